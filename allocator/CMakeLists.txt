@@ -1,0 +1,2 @@
+swarm_add_library(swarm_search_area SOURCES search_area.cpp)
+swarm_add_library(swarm_assignment SOURCES assignment.cpp DEPS swarm_search_area)

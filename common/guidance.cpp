@@ -1,0 +1,56 @@
+#include "common/guidance.hpp"
+
+#include <cmath>
+
+namespace swarm {
+
+GuidanceConfig GuidanceConfig::from_scenario(const Scenario& scenario) {
+  const ScenarioParams& p = scenario.params;
+  GuidanceConfig c;
+  c.sensor = SensorGeometry::from_phi_deg(p.phi_deg);
+  c.vehicle = VehicleParams{p.m, p.J};
+  c.gains = ControllerGains{p.k1, p.gain_matrix()};
+  c.repulsion = RepulsionParams{p.repulsion, p.kappa,    p.rs, {p.psi[0], p.psi[1], p.psi[2]},
+                                p.psi_mode,  p.S};
+  c.rz_min = p.rz_min;
+  c.assignment = p.assignment;
+  c.num_targets = static_cast<int>(scenario.targets.size());
+  return c;
+}
+
+double footprint_distance(const Eigen::Vector3d& gamma, const TargetKinematics& target) {
+  const double dx = gamma.x() - target.pos.x();
+  const double dy = gamma.y() - target.pos.y();
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+DistanceReport make_distance_report(int uav_id, const Eigen::Vector3d& gamma,
+                                    const TargetField& field) {
+  DistanceReport r;
+  r.uav_id = uav_id;
+  r.inside_area = field.area.contains(gamma.x(), gamma.y());
+  r.distances.reserve(field.targets.size());
+  for (const TargetKinematics& target : field.targets) {
+    r.distances.push_back(footprint_distance(gamma, target));
+  }
+  return r;
+}
+
+NeighbourBody as_neighbour(int uav_id, const StateVector& x, const SensorGeometry& sensor) {
+  return NeighbourBody{uav_id, body_position(x), footprint_output(x, sensor)};
+}
+
+GuidanceResult compute_guidance(int uav_id, double altitude_cmd, const StateVector& x,
+                                int target_index, const TargetField& field,
+                                std::span<const NeighbourBody> neighbours,
+                                const GuidanceConfig& config) {
+  GuidanceResult out;
+  out.target_index = target_index;
+  out.ref = reference_for(field, target_index, altitude_cmd);
+  out.Fr = repulsion_force(as_neighbour(uav_id, x, config.sensor), neighbours, config.repulsion);
+  out.control = compute_control(x, out.ref, out.Fr, config.sensor, config.vehicle, config.gains,
+                                config.rz_min);
+  return out;
+}
+
+}  // namespace swarm

@@ -1,0 +1,214 @@
+#include "common/run_metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace swarm {
+
+std::optional<ClosestPair> closest_pair(std::span<const NeighbourBody> bodies,
+                                        double collect_radius,
+                                        std::vector<std::pair<int, int>>* close_pairs) {
+  if (bodies.size() < 2) return std::nullopt;
+  std::vector<std::size_t> order(bodies.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return bodies[a].p.x() < bodies[b].p.x() ||
+           (bodies[a].p.x() == bodies[b].p.x() && bodies[a].id < bodies[b].id);
+  });
+  ClosestPair best{std::numeric_limits<double>::infinity(), 0, 0};
+  for (std::size_t ii = 0; ii < order.size(); ++ii) {
+    const NeighbourBody& a = bodies[order[ii]];
+    for (std::size_t jj = ii + 1; jj < order.size(); ++jj) {
+      const NeighbourBody& b = bodies[order[jj]];
+      const double window = std::max(best.distance, collect_radius);
+      if (b.p.x() - a.p.x() > window) break;
+      const double d = (a.p - b.p).norm();
+      const int lo = std::min(a.id, b.id), hi = std::max(a.id, b.id);
+      if (close_pairs != nullptr && d < collect_radius) close_pairs->emplace_back(lo, hi);
+      if (d < best.distance ||
+          (d == best.distance && std::pair(lo, hi) < std::pair(best.id_a, best.id_b))) {
+        best = ClosestPair{d, lo, hi};
+      }
+    }
+  }
+  return best;
+}
+
+RunMetrics::RunMetrics(const Scenario& scenario)
+    : scenario_(scenario), config_(GuidanceConfig::from_scenario(scenario)) {
+  for (const UavSpec& u : scenario.uavs) {
+    PerUav p;
+    p.id = u.id;
+    uavs_.push_back(p);
+  }
+}
+
+void RunMetrics::observe(const TickRecord& record, bool sample_costs) {
+  const ScenarioParams& params = scenario_.params;
+  const bool final_tick = record.k >= params.num_steps();
+  std::vector<NeighbourBody> active;
+  active.reserve(record.uavs.size());
+  for (std::size_t i = 0; i < record.uavs.size() && i < uavs_.size(); ++i) {
+    const UavTickRecord& r = record.uavs[i];
+    PerUav& m = uavs_[i];
+    if (r.status != m.last_status) {
+      events_.push_back({record.t, r.id,
+                         r.status == VehicleStatus::kActive ? "rejoined" : to_string(r.status)});
+      m.last_status = r.status;
+    }
+    if (r.status == VehicleStatus::kActive) {
+      if (m.seen && r.target_index != m.last_target) ++m.switches;
+      m.last_target = r.target_index;
+      m.seen = true;
+      const double err = (r.gamma.head<2>() - r.ref.head<2>()).norm();
+      if (err < params.converge_tol) {
+        if (!m.below_tol_since) m.below_tol_since = record.t;
+      } else {
+        m.below_tol_since.reset();
+      }
+      if (!final_tick) m.max_abs_u = std::max(m.max_abs_u, r.u.cwiseAbs().maxCoeff());
+      active.push_back(NeighbourBody{r.id, body_position(r.x), r.gamma});
+    } else {
+      m.below_tol_since.reset();
+    }
+    m.last = r;
+  }
+
+  std::vector<std::pair<int, int>> close;
+  if (const auto pair = closest_pair(active, params.collision_radius, &close)) {
+    if (!min_pair_ || pair->distance < min_pair_->distance) {
+      min_pair_ = pair;
+      min_pair_t_ = record.t;
+    }
+  }
+  for (const auto& pr : close) {
+    const auto it = std::lower_bound(collision_pairs_.begin(), collision_pairs_.end(), pr);
+    if (it == collision_pairs_.end() || *it != pr) {
+      collision_first_t_.insert(collision_first_t_.begin() + (it - collision_pairs_.begin()),
+                                record.t);
+      collision_pairs_.insert(it, pr);
+    }
+  }
+
+  if (sample_costs && !active.empty()) {
+    const TargetField field = evaluate_targets(scenario_, record.t);
+    std::vector<DistanceReport> table;
+    table.reserve(active.size());
+    for (const NeighbourBody& b : active) table.push_back(make_distance_report(b.id, b.gamma, field));
+    last_cost_greedy_ = assignment_cost(table, assign_greedy(table, config_.num_targets));
+    last_cost_optimal_ = assignment_cost(table, assign_optimal(table, config_.num_targets));
+    cost_greedy_sum_ += last_cost_greedy_;
+    cost_optimal_sum_ += last_cost_optimal_;
+    ++cost_samples_;
+    have_cost_ = true;
+  }
+  last_ = record;
+  ++ticks_;
+}
+
+bool RunMetrics::any_vehicle_fault() const { return !events_.empty(); }
+
+namespace {
+
+int target_id(const Scenario& s, int index) {
+  return index == kCentroid ? -1 : s.targets.at(static_cast<std::size_t>(index)).id;
+}
+
+nlohmann::json state_json(const StateVector& x) {
+  return {{"rx", x[kRx]},       {"ry", x[kRy]}, {"theta", x[kTheta]}, {"v", x[kV]},
+          {"omega", x[kOmega]}, {"rz", x[kRz]}, {"vz", x[kVz]}};
+}
+
+nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+nlohmann::json RunMetrics::summary() const {
+  using nlohmann::json;
+  json out;
+  out["scenario"] = scenario_.name;
+  out["status"] = any_vehicle_fault() ? "completed_with_faults" : "completed";
+  out["dt"] = scenario_.params.dt;
+  out["t_end"] = last_.t;
+  out["ticks"] = ticks_;
+  out["repulsion"] = std::string(to_string(scenario_.params.repulsion));
+  out["psi_mode"] = std::string(to_string(scenario_.params.psi_mode));
+  out["assignment"] = std::string(to_string(scenario_.params.assignment));
+
+  json uavs = json::array();
+  for (const PerUav& m : uavs_) {
+    const UavTickRecord& r = m.last;
+    json u;
+    u["id"] = m.id;
+    u["status"] = to_string(r.status);
+    u["final_state"] = state_json(r.x);
+    u["final_footprint"] = vec3(r.gamma);
+    u["final_reference"] = vec3(r.ref);
+    u["final_assignment"] = target_id(scenario_, r.target_index);
+    u["final_error_xy"] = (r.gamma.head<2>() - r.ref.head<2>()).norm();
+    u["assignment_switches"] = m.switches;
+    u["convergence_time"] = m.below_tol_since ? json(*m.below_tol_since) : json(nullptr);
+    u["max_abs_u"] = m.max_abs_u;
+    uavs.push_back(u);
+  }
+  out["uavs"] = uavs;
+
+  if (min_pair_) {
+    out["min_pair_distance"] = {{"value", min_pair_->distance},
+                                {"t", min_pair_t_},
+                                {"pair", {min_pair_->id_a, min_pair_->id_b}}};
+  } else {
+    out["min_pair_distance"] = nullptr;
+  }
+  out["collision_radius"] = scenario_.params.collision_radius;
+  out["collision"] = !collision_pairs_.empty();
+  json pairs = json::array();
+  for (std::size_t i = 0; i < collision_pairs_.size(); ++i) {
+    pairs.push_back({{"pair", {collision_pairs_[i].first, collision_pairs_[i].second}},
+                     {"first_t", collision_first_t_[i]}});
+  }
+  out["collision_pairs"] = pairs;
+
+  // Footprint set of each target (and of the centroid, target -1) at the final tick: the
+  // active UAVs whose final reference is that point, and how far their footprints are from it.
+  const TargetField field = evaluate_targets(scenario_, last_.t);
+  json spread = json::array();
+  for (int index = kCentroid; index < static_cast<int>(field.targets.size()); ++index) {
+    const Eigen::Vector2d point =
+        index == kCentroid ? field.centroid.pos : field.targets[static_cast<std::size_t>(index)].pos;
+    json ids = json::array();
+    double max_d = 0.0, sum_d2 = 0.0;
+    int count = 0;
+    for (const UavTickRecord& r : last_.uavs) {
+      if (r.status != VehicleStatus::kActive) continue;
+      if ((r.ref.head<2>() - point).norm() > 1e-9) continue;
+      const double d = (r.gamma.head<2>() - point).norm();
+      ids.push_back(r.id);
+      max_d = std::max(max_d, d);
+      sum_d2 += d * d;
+      ++count;
+    }
+    spread.push_back({{"target", target_id(scenario_, index)},
+                      {"position", {point.x(), point.y()}},
+                      {"uavs", ids},
+                      {"max_distance", count ? json(max_d) : json(nullptr)},
+                      {"rms_distance", count ? json(std::sqrt(sum_d2 / count)) : json(nullptr)}});
+  }
+  out["footprint_spread"] = spread;
+
+  if (have_cost_) {
+    out["assignment_cost"] = {
+        {"samples", cost_samples_},
+        {"greedy", {{"final", last_cost_greedy_}, {"mean", cost_greedy_sum_ / cost_samples_}}},
+        {"optimal", {{"final", last_cost_optimal_}, {"mean", cost_optimal_sum_ / cost_samples_}}}};
+  } else {
+    out["assignment_cost"] = nullptr;
+  }
+  json events = json::array();
+  for (const Event& e : events_) events.push_back({{"t", e.t}, {"uav", e.uav_id}, {"event", e.what}});
+  out["events"] = events;
+  return out;
+}
+
+}  // namespace swarm

@@ -1,0 +1,130 @@
+#pragma once
+// Scenario: everything one run needs, loaded from YAML (or JSON of the same shape).
+// The file format is documented in README.md ("Scenario format"); defaults are those below.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "allocator/assignment.hpp"
+#include "common/repulsion.hpp"  // RepulsionProfile, PsiMode
+
+namespace swarm {
+
+
+struct TargetMotionSpec {
+  enum class Type { kStatic, kConstantVelocity, kCircle };
+  Type type = Type::kStatic;
+  double vx = 0.0, vy = 0.0;  ///< [m/s] constant_velocity
+  double radius = 0.0;        ///< [m] circle radius; (x, y) of the target is the centre
+  double omega = 0.0;         ///< [rad/s] circle angular rate (counter-clockwise if > 0)
+  double phase_deg = 0.0;     ///< [deg] circle phase at t = 0
+};
+
+struct TargetSpec {
+  int id = 0;
+  double x = 0.0, y = 0.0, z = 0.0;  ///< [m] position at t = 0 (circle: its centre)
+  TargetMotionSpec motion;
+};
+
+struct UavSpec {
+  int id = 0;
+  double x = 0.0, y = 0.0, z = 0.0;  ///< [m] initial body position (z = altitude)
+  double theta_deg = 0.0;            ///< [deg] initial heading
+  double v = 0.0;                    ///< [m/s] initial planar speed
+  double omega = 0.0;                ///< [rad/s] initial yaw rate
+  double vz = 0.0;                   ///< [m/s] initial climb rate
+  double altitude_cmd = 0.0;         ///< [m] commanded altitude (defaults to params.altitude)
+};
+
+struct ScenarioParams {
+  double m = 1.0, J = 1.0;      ///< [kg], [kg m^2]
+  double phi_deg = 85.0;        ///< [deg] sensor depression angle, 0 < φ < 90
+  double k1 = 1.0;              ///< [1/s] output error gain, > 0
+  double k2 = 1.0;              ///< [1/s] K = -k2 I unless K is given
+  std::optional<Eigen::Matrix3d> K;  ///< explicit Hurwitz gain (params.K: 3 rows of 3)
+  RepulsionProfile repulsion = RepulsionProfile::kGaussian3d;
+  double kappa = 2.0;           ///< [1/s^2] repulsion gain
+  double rs = 3.0;              ///< [m] repulsion length scale
+  std::array<double, 3> psi{1.0, 1.0, 1.0};  ///< [m] Ψ offset
+  PsiMode psi_mode = PsiMode::kPaper;
+  double S = 3.0;               ///< [m] altitude-profile neighbour range
+  double dt = 0.01;             ///< [s] > 0
+  double t_end = 60.0;          ///< [s] > 0; ticks k = 0 .. round(t_end/dt)
+  double altitude = 20.0;       ///< [m] default commanded altitude
+  double D_l = 40.0, D_w = 40.0;  ///< [m] search area extents (params.D.l, params.D.w)
+  double collision_radius = 2.0;  ///< [m]
+  double rz_min = 1.0;          ///< [m] altitude floor: at or below it a vehicle faults
+  double converge_tol = 1.0;    ///< [m]
+  AssignmentMethod assignment = AssignmentMethod::kGreedy;
+
+  /// K as used by the controller: params.K if given, else -k2 I.
+  Eigen::Matrix3d gain_matrix() const;
+  /// Number of steps: round(t_end / dt).
+  std::int64_t num_steps() const;
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string source;  ///< file path or "builtin:<name>", for messages
+  ScenarioParams params;
+  std::vector<UavSpec> uavs;        ///< sorted by increasing id
+  std::vector<TargetSpec> targets;  ///< sorted by increasing id
+};
+
+/// A scenario error names the file, the line (1-based, 0 if unknown) and the key path
+/// (e.g. "params.kappa", "uavs[2].theta_deg"). what() is "FILE:LINE: KEY: message".
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(std::string file, int line, std::string key, const std::string& message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string key_;
+};
+
+/// One `--set key=value` override of a parameter by name: "kappa", "repulsion", "D.l",
+/// "psi" (value "1,1,1" or "[1,1,1]"), "K" (9 comma-separated numbers, row-major), ...
+/// Keys are the names under `params:`; an unknown name is a ScenarioError.
+struct ParamOverride {
+  std::string key;
+  std::string value;
+};
+
+/// Parses "key=value"; throws ScenarioError (file "--set") when there is no '='.
+ParamOverride parse_override(const std::string& assignment);
+
+/// Parses and validates YAML/JSON text. `source` names it in errors. Overrides are applied
+/// to the parameters before validation, so a bad override gets the same checks.
+/// Throws ScenarioError on any bad input (see README for the list of checks).
+Scenario parse_scenario(const std::string& text, const std::string& source,
+                        const std::vector<ParamOverride>& overrides = {});
+
+/// Loads a scenario file, or a builtin scenario by name when `path_or_name` is not an
+/// existing file but names one (see builtin_scenario_names()). Throws ScenarioError.
+Scenario load_scenario(const std::string& path_or_name,
+                       const std::vector<ParamOverride>& overrides = {});
+
+/// Names of the scenarios shipped in scenarios/ and embedded at build time.
+std::vector<std::string> builtin_scenario_names();
+/// YAML text of a builtin scenario, or std::nullopt.
+std::optional<std::string> builtin_scenario_text(const std::string& name);
+
+/// Name of the scenario `swarm run` uses when given none.
+inline constexpr const char* kDefaultScenario = "paper_fig5";
+
+std::string_view to_string(RepulsionProfile p);
+std::string_view to_string(PsiMode p);
+
+}  // namespace swarm

@@ -1,0 +1,44 @@
+#include "sim/plant.hpp"
+
+#include <numbers>
+#include <stdexcept>
+
+#include "common/rk4.hpp"
+
+namespace swarm {
+
+Plant::Plant(const Scenario& scenario)
+    : params_{scenario.params.m, scenario.params.J},
+      dt_(scenario.params.dt),
+      rz_min_(scenario.params.rz_min) {
+  vehicles_.reserve(scenario.uavs.size());
+  for (const UavSpec& u : scenario.uavs) {
+    PlantVehicle v;
+    v.id = u.id;
+    v.altitude_cmd = u.altitude_cmd;
+    v.x << u.x, u.y, u.theta_deg * std::numbers::pi / 180.0, u.v, u.omega, u.z, u.vz;
+    vehicles_.push_back(v);
+  }
+}
+
+void Plant::step(std::span<const InputVector> controls) {
+  if (controls.size() != vehicles_.size()) {
+    throw std::invalid_argument("Plant::step: one control per vehicle expected");
+  }
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    PlantVehicle& v = vehicles_[i];
+    if (v.status != VehicleStatus::kActive) continue;
+    const StateVector next = rk4_step(v.x, controls[i], dt_, params_);
+    // A non-finite state can only come from a non-finite control, which the controller
+    // never produces; treat it as the altitude fault rather than propagating NaN.
+    if (!next.allFinite()) {
+      v.status = VehicleStatus::kFaultMinAltitude;
+      continue;
+    }
+    v.x = next;
+    if (!(v.x[kRz] > rz_min_)) v.status = VehicleStatus::kFaultMinAltitude;
+  }
+  ++tick_;
+}
+
+}  // namespace swarm

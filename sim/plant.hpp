@@ -1,0 +1,49 @@
+#pragma once
+// The simulated plant: every vehicle's state, stepped with held controls by RK4 (MODEL.md §6).
+// Used by the in-process simulator and by the swarm-sim process alike.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "common/scenario.hpp"
+#include "common/vehicle_state.hpp"
+
+namespace swarm {
+
+struct PlantVehicle {
+  int id = 0;
+  double altitude_cmd = 0.0;  ///< [m]
+  StateVector x = StateVector::Zero();
+  VehicleStatus status = VehicleStatus::kActive;
+};
+
+/// Fault policy (README "Faults"): a vehicle whose altitude reaches rz <= rz_min after a step
+/// becomes kFaultMinAltitude and is frozen at that state for the rest of the run; it leaves
+/// the assignment table and the repulsion of the others and is not stepped again.
+/// A kLost vehicle (distributed mode) is frozen likewise until set back to kActive.
+class Plant {
+ public:
+  /// Initial states from the scenario's UAVs (sorted by id); tick 0.
+  explicit Plant(const Scenario& scenario);
+
+  std::int64_t tick() const { return tick_; }
+  /// t_k = k dt (never accumulated).
+  double time() const { return static_cast<double>(tick_) * dt_; }
+  std::span<const PlantVehicle> vehicles() const { return vehicles_; }
+  std::span<PlantVehicle> vehicles() { return vehicles_; }
+
+  /// Advances every kActive vehicle by dt with controls[i] held (index-aligned with
+  /// vehicles()), then applies the fault policy, then tick += 1. Throws
+  /// std::invalid_argument if controls.size() != vehicles().size().
+  void step(std::span<const InputVector> controls);
+
+ private:
+  std::vector<PlantVehicle> vehicles_;
+  VehicleParams params_;
+  double dt_;
+  double rz_min_;
+  std::int64_t tick_ = 0;
+};
+
+}  // namespace swarm

@@ -1,0 +1,8 @@
+swarm_add_test(vehicle_model_test SOURCES vehicle_model_test.cpp footprint_output_test.cpp
+  DEPS swarm_vehicle_model swarm_footprint_output swarm_rk4 LABELS unit)
+swarm_add_test(controller_test SOURCES controller_test.cpp
+  DEPS swarm_controller swarm_rk4 swarm_vehicle_model LABELS unit)
+swarm_add_test(repulsion_test SOURCES repulsion_test.cpp
+  DEPS swarm_repulsion swarm_neighbour_grid LABELS unit)
+swarm_add_test(target_motion_test SOURCES target_motion_test.cpp DEPS swarm_target_motion LABELS unit)
+include(scenario_tests.cmake)

@@ -1,0 +1,134 @@
+#include "tools/swarm/commands.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "common/scenario.hpp"
+#include "sim/in_process_run.hpp"
+
+namespace swarm::cli {
+namespace {
+
+std::vector<ParamOverride> parse_sets(const std::vector<std::string>& sets) {
+  std::vector<ParamOverride> out;
+  for (const std::string& s : sets) out.push_back(parse_override(s));
+  return out;
+}
+
+void print_summary(const nlohmann::json& s, const std::filesystem::path& out) {
+  std::cout << "scenario " << s["scenario"].get<std::string>() << ": " << s["status"].get<std::string>()
+            << ", t = " << s["t_end"].get<double>() << " s, " << s["ticks"].get<long long>()
+            << " ticks\n";
+  for (const auto& u : s["uavs"]) {
+    std::cout << "  uav " << u["id"] << ": " << u["status"].get<std::string>() << ", assigned "
+              << (u["final_assignment"].get<int>() < 0 ? std::string("centroid")
+                                                        : "target " + u["final_assignment"].dump())
+              << ", final xy error " << u["final_error_xy"].get<double>() << " m, converged at "
+              << (u["convergence_time"].is_null() ? std::string("never")
+                                                  : u["convergence_time"].dump() + " s")
+              << "\n";
+  }
+  if (!s["min_pair_distance"].is_null()) {
+    const auto& m = s["min_pair_distance"];
+    std::cout << "  min pair distance " << m["value"].get<double>() << " m at t = " << m["t"]
+              << " s (uavs " << m["pair"][0] << ", " << m["pair"][1] << ")\n";
+  }
+  std::cout << "  collision (< " << s["collision_radius"] << " m): "
+            << (s["collision"].get<bool>() ? "YES " + s["collision_pairs"].dump() : "no") << "\n";
+  std::cout << "outputs in " << out.string() << "\n";
+}
+
+std::filesystem::path plot_script() {
+  for (const char* candidate : {SWARM_PLOT_SCRIPT_SOURCE, SWARM_PLOT_SCRIPT_INSTALLED}) {
+    if (std::filesystem::exists(candidate)) return candidate;
+  }
+  return {};
+}
+
+}  // namespace
+
+int validate_command(const std::string& scenario_arg, const std::vector<std::string>& sets) {
+  try {
+    const Scenario s = load_scenario(scenario_arg.empty() ? kDefaultScenario : scenario_arg,
+                                     parse_sets(sets));
+    std::cout << s.source << ": ok (" << s.name << ", " << s.uavs.size() << " UAVs, "
+              << s.targets.size() << " targets, " << s.params.num_steps() << " steps of "
+              << s.params.dt << " s)\n";
+    return kExitOk;
+  } catch (const ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+int list_command() {
+  for (const std::string& name : builtin_scenario_names()) std::cout << name << "\n";
+  return kExitOk;
+}
+
+int plot_command(const std::string& out_dir) {
+  const std::filesystem::path script = plot_script();
+  if (script.empty()) {
+    std::cerr << "error: plot_run.py not found (looked in " << SWARM_PLOT_SCRIPT_SOURCE << " and "
+              << SWARM_PLOT_SCRIPT_INSTALLED << ")\n";
+    return kExitFailure;
+  }
+  // Debian's python3-matplotlib lives with /usr/bin/python3; a python3 earlier on PATH
+  // (pyenv, venv) may lack it.
+  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = python + " '" + script.string() + "' '" + out_dir + "'";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    std::cerr << "error: plotting failed (" << cmd << ")\n";
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
+  Scenario scenario;
+  try {
+    scenario = load_scenario(options.scenario.empty() ? kDefaultScenario : options.scenario,
+                             parse_sets(options.sets));
+  } catch (const ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const std::filesystem::path out =
+      options.out_dir.empty() ? std::filesystem::path("out") / scenario.name
+                              : std::filesystem::path(options.out_dir);
+  try {
+    RunRecorder recorder(scenario, out, options.every);
+    const auto start = std::chrono::steady_clock::now();
+    auto last_print = start;
+    auto progress = [&](const RunProgress& p) {
+      if (options.quiet) return;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_print < std::chrono::seconds(1) && p.k != p.total) return;
+      last_print = now;
+      const double wall = std::chrono::duration<double>(now - start).count();
+      std::fprintf(stderr, "[swarm] t = %.2f / %.2f s, tick %lld / %lld, %.0f ticks/s\n", p.t,
+                   scenario.params.t_end, static_cast<long long>(p.k),
+                   static_cast<long long>(p.total), wall > 0 ? static_cast<double>(p.k) / wall : 0.0);
+    };
+    run_in_process(scenario, recorder, &stop, progress);
+    const nlohmann::json summary = recorder.finish({{"mode", "in-process"}});
+    if (!options.quiet) print_summary(summary, out);
+  } catch (const std::exception& e) {
+    if (stop.load()) {
+      std::cerr << "interrupted: no outputs written\n";
+      return kExitInterrupted;
+    }
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  if (options.plot) return plot_command(out.string());
+  return kExitOk;
+}
+
+}  // namespace swarm::cli

@@ -1,0 +1,59 @@
+// `swarm`: run, validate and plot dds-swarm scenarios. Parses arguments, installs signal
+// handlers, and hands over to the subcommands in commands.cpp.
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <iostream>
+
+#include "tools/swarm/commands.hpp"
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dds-swarm: cooperative 3-D path planning of UAV swarms over Fast DDS"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "dds-swarm 0.1.0");
+
+  swarm::cli::RunOptions run;
+  auto* run_cmd = app.add_subcommand("run", "Run a scenario (default: the builtin paper_fig5)");
+  run_cmd->add_option("scenario", run.scenario, "Scenario file or builtin name (see `swarm list`)");
+  run_cmd->add_option("--out", run.out_dir, "Output folder (default out/<scenario name>)");
+  run_cmd->add_option("--set", run.sets, "Override a parameter: --set kappa=3 --set D.l=100")
+      ->take_all();
+  run_cmd->add_option("--every", run.every, "Write every K-th tick to trajectory.csv (plus the last)")
+      ->check(CLI::PositiveNumber);
+  run_cmd->add_flag("--plot", run.plot, "Draw PNG plots of the run (python3-matplotlib)");
+  run_cmd->add_flag("--quiet,-q", run.quiet, "No progress or summary output");
+  run_cmd->add_flag("--in-process", run.in_process, "Compute the whole swarm in this process");
+
+  std::string validate_scenario;
+  std::vector<std::string> validate_sets;
+  auto* validate_cmd = app.add_subcommand("validate", "Check a scenario file and report errors");
+  validate_cmd->add_option("scenario", validate_scenario, "Scenario file or builtin name")->required();
+  validate_cmd->add_option("--set", validate_sets, "Override a parameter")->take_all();
+
+  auto* list_cmd = app.add_subcommand("list", "List the builtin scenarios");
+
+  std::string plot_dir;
+  auto* plot_cmd = app.add_subcommand("plot", "Draw the PNG plots of a finished run");
+  plot_cmd->add_option("out_dir", plot_dir, "Output folder of a run")->required()->check(CLI::ExistingDirectory);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : swarm::cli::kExitBadInput;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  if (*run_cmd) return swarm::cli::run_command(run, g_stop);
+  if (*validate_cmd) return swarm::cli::validate_command(validate_scenario, validate_sets);
+  if (*list_cmd) return swarm::cli::list_command();
+  if (*plot_cmd) return swarm::cli::plot_command(plot_dir);
+  return swarm::cli::kExitBadInput;
+}
