@@ -12,10 +12,10 @@ struct SearchArea {
 
   /// Closed membership: |x - cx| <= l/2 and |y - cy| <= w/2 (MODEL.md §5).
   ///
-  /// Evaluated as cx - l/2 <= x <= cx + l/2 (and likewise for y): the same set in exact
-  /// arithmetic, but a point computed as `cx + l/2` or `cx - l/2` in floating point is then
-  /// always inside, which `std::abs(x - cx) <= l/2` does not guarantee (the subtraction can
-  /// round up by one ulp; that happens for ~40 % of random centres).
+  /// Evaluated literally as MODEL.md writes it, so that every implementation of the model
+  /// classifies the same floating-point footprints alike. (A point computed as `cx + l/2`
+  /// can then fall outside by one rounding of x - cx; the bounds form cx - l/2 <= x would
+  /// differ from the model's definition in exactly those cases.)
   /// Expects l >= 0 and w >= 0 (not checked here). l == 0 (or w == 0) is a degenerate
   /// segment: only x == cx (y == cy) is inside. Returns false if x or y is NaN.
   bool contains(double x, double y) const;

@@ -1,0 +1,22 @@
+# Smoke tests of tools/plot_run.py (Debian's /usr/bin/python3 with python3-matplotlib).
+# Both are skipped (exit code 77) when that Python cannot import matplotlib.
+# The same Python `swarm run --plot` / `swarm plot` use (tools/swarm/commands.cpp).
+if(EXISTS /usr/bin/python3)
+  set(SWARM_PLOT_PYTHON /usr/bin/python3)
+else()
+  set(SWARM_PLOT_PYTHON python3)
+endif()
+find_program(SWARM_BASH bash REQUIRED)
+
+# `swarm run --plot` draws the four PNGs of a short paper_fig5 run.
+add_test(NAME plot_run_smoke
+  COMMAND ${SWARM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_smoke.sh smoke
+          ${SWARM_PLOT_PYTHON} $<TARGET_FILE:swarm> ${CMAKE_CURRENT_BINARY_DIR}/plot_smoke)
+set_tests_properties(plot_run_smoke PROPERTIES LABELS tools SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Missing or malformed run outputs: exit code 2 and no PNG written.
+add_test(NAME plot_run_bad_input
+  COMMAND ${SWARM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_smoke.sh bad_input
+          ${SWARM_PLOT_PYTHON} ${PROJECT_SOURCE_DIR}/tools/plot_run.py
+          ${CMAKE_CURRENT_BINARY_DIR}/plot_bad_input)
+set_tests_properties(plot_run_bad_input PROPERTIES LABELS tools SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -1,0 +1,784 @@
+#!/usr/bin/python3
+"""Draw the PNG plots of a finished dds-swarm run (like Schumacher et al., ACC 2006, Fig. 2-5).
+
+Usage: /usr/bin/python3 tools/plot_run.py OUT_DIR [--every-n N]
+
+Reads OUT_DIR/trajectory.csv and OUT_DIR/summary.json (written by `swarm run --out OUT_DIR`)
+and writes into OUT_DIR:
+  trajectories_3d.png  3-D paths of each UAV body (solid) and its sensor footprint on the
+                       ground z = 0 (dashed), start markers, targets (final positions)
+  top_view.png         the same seen from above, full view and a zoom on the end positions
+  min_separation.png   minimum pairwise 3-D body distance over time and the collision radius
+  assignment.png       assigned target of each UAV over time (-1 = centroid)
+
+Needs matplotlib (Debian: python3-matplotlib, with /usr/bin/python3). Exit codes: 0 ok,
+1 plotting failed, 2 missing or malformed input. Every PNG is drawn to a temporary file
+first; the four are renamed into place only once all of them have been drawn, so a failed
+run never leaves a partial set behind (plots of an earlier run are left untouched).
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+import warnings
+
+EXIT_OK = 0
+EXIT_FAILURE = 1
+EXIT_BAD_INPUT = 2
+
+CSV_COLUMNS = ("t", "id", "rx", "ry", "theta", "v", "omega", "rz", "vz", "gamma_x", "gamma_y",
+               "ref_x", "ref_y", "ref_z", "assigned")
+PLOT_NAMES = ("trajectories_3d.png", "top_view.png", "min_separation.png", "assignment.png")
+
+# Automatic subsampling when --every-n is not given.
+MAX_DRAWN_TICKS = 3000          # ticks per UAV drawn in the trajectory plots
+MAX_SEPARATION_PAIRS = 40e6     # (ticks x UAV pairs) evaluated for the min-separation plot
+MANY_UAVS = 10                  # above this: compact legend, colour bar, assignment raster
+
+PROG = "plot_run.py"
+
+
+class InputError(Exception):
+    """Missing or malformed run outputs (exit code 2)."""
+
+
+def fail(message, code):
+    print(f"{PROG}: error: {message}", file=sys.stderr)
+    return code
+
+
+# --------------------------------------------------------------------------------------------
+# Input
+# --------------------------------------------------------------------------------------------
+
+def _is_number(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def read_summary(path):
+    if not os.path.isfile(path):
+        raise InputError(f"{path} is missing (is this the output folder of a finished `swarm run`?)")
+    try:
+        with open(path, encoding="utf-8") as f:
+            s = json.load(f)
+    except (OSError, UnicodeDecodeError) as e:
+        raise InputError(f"cannot read {path}: {e}") from None
+    except ValueError as e:
+        raise InputError(f"{path} is not valid JSON: {e}") from None
+    if not isinstance(s, dict):
+        raise InputError(f"{path}: expected a JSON object at the top level")
+
+    def need(key, check, what):
+        if key not in s:
+            raise InputError(f"{path}: missing key '{key}'")
+        if not check(s[key]):
+            raise InputError(f"{path}: '{key}' must be {what}, got {json.dumps(s[key])[:80]}")
+        return s[key]
+
+    need("scenario", lambda v: isinstance(v, str) and v != "", "a non-empty string")
+    need("collision_radius", lambda v: _is_number(v) and v >= 0, "a number >= 0")
+    need("footprint_spread", lambda v: isinstance(v, list), "a list")
+    for i, fs in enumerate(s["footprint_spread"]):
+        ok = (isinstance(fs, dict) and isinstance(fs.get("target"), int)
+              and isinstance(fs.get("position"), list) and len(fs["position"]) >= 2
+              and all(_is_number(p) for p in fs["position"][:2]))
+        if not ok:
+            raise InputError(f"{path}: footprint_spread[{i}] needs an integer 'target' and a "
+                             f"'position' [x, y], got {json.dumps(fs)[:80]}")
+    m = s.get("min_pair_distance")
+    if m is not None:
+        ok = (isinstance(m, dict) and _is_number(m.get("value")) and _is_number(m.get("t"))
+              and isinstance(m.get("pair"), list) and len(m["pair"]) == 2)
+        if not ok:
+            raise InputError(f"{path}: min_pair_distance must be null or {{value, t, pair}}")
+    if "uavs" in s and not isinstance(s["uavs"], list):
+        raise InputError(f"{path}: 'uavs' must be a list")
+    return s
+
+
+class Run:
+    """trajectory.csv as dense (tick x UAV) arrays; NaN (or -2 for `assigned`) where a UAV has
+    no row at a tick."""
+
+    def __init__(self, times, ids, cols, present):
+        self.times = times              # (T,)
+        self.ids = ids                  # (N,) int
+        self.present = present          # (T, N) bool
+        self.pos = cols["pos"]          # (T, N, 3) rx, ry, rz
+        self.foot = cols["foot"]        # (T, N, 2) gamma_x, gamma_y
+        self.ref = cols["ref"]          # (T, N, 2) ref_x, ref_y
+        self.assigned = cols["assigned"]  # (T, N) int, -1 centroid, -2 no row
+
+    @property
+    def n_ticks(self):
+        return len(self.times)
+
+    @property
+    def n_uavs(self):
+        return len(self.ids)
+
+
+def diagnose_csv(path, header):
+    """The first malformed line of a CSV numpy refused (slow; only run after a failure)."""
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            for lineno, row in enumerate(csv.reader(f), start=1):
+                if lineno == 1 or not row:
+                    continue
+                if len(row) != len(header):
+                    return f"line {lineno}: {len(row)} fields, the header has {len(header)}"
+                for name, value in zip(header, row):
+                    try:
+                        float(value)
+                    except ValueError:
+                        return f"line {lineno}: {name} = {value!r} is not a number"
+    except (OSError, UnicodeDecodeError, csv.Error):
+        return None
+    return None
+
+
+def read_trajectory(np, path):
+    if not os.path.isfile(path):
+        raise InputError(f"{path} is missing (is this the output folder of a finished `swarm run`?)")
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            header_line = f.readline()
+    except (OSError, UnicodeDecodeError) as e:
+        raise InputError(f"cannot read {path}: {e}") from None
+    if not header_line.strip():
+        raise InputError(f"{path} is empty (no header line)")
+    header = [h.strip() for h in next(csv.reader([header_line]))]
+    missing = [c for c in CSV_COLUMNS if c not in header]
+    if missing:
+        raise InputError(f"{path}: missing column(s) {', '.join(missing)} "
+                         f"(header is: {','.join(header)})")
+    dupes = sorted({h for h in header if header.count(h) > 1})
+    if dupes:
+        raise InputError(f"{path}: duplicate column(s) {', '.join(dupes)}")
+    col = {name: header.index(name) for name in CSV_COLUMNS}
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # "input contained no data" is handled below
+            data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, dtype=float,
+                              encoding="utf-8")
+    except ValueError as e:
+        raise InputError(f"{path}: {diagnose_csv(path, header) or f'malformed data: {e}'}") \
+            from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise InputError(f"cannot read {path}: {e}") from None
+    if data.size == 0:
+        raise InputError(f"{path} has a header but no data rows")
+    if data.shape[1] != len(header):
+        raise InputError(f"{path}: rows have {data.shape[1]} fields, header has {len(header)}")
+
+    t = data[:, col["t"]]
+    uid = data[:, col["id"]]
+    asg = data[:, col["assigned"]]
+    for name, v in (("t", t), ("id", uid), ("assigned", asg)):
+        bad = np.flatnonzero(~np.isfinite(v))
+        if bad.size:
+            raise InputError(f"{path}: line {bad[0] + 2}: non-finite '{name}'")
+    for name, v in (("id", uid), ("assigned", asg)):
+        bad = np.flatnonzero(v != np.round(v))
+        if bad.size:
+            raise InputError(f"{path}: line {bad[0] + 2}: '{name}' is not an integer")
+    bad = np.flatnonzero(asg < -1)
+    if bad.size:
+        raise InputError(f"{path}: line {bad[0] + 2}: 'assigned' below -1")
+    bad = np.flatnonzero(np.diff(t) < 0)
+    if bad.size:
+        raise InputError(f"{path}: line {bad[0] + 3}: rows are not in time order")
+
+    times, t_idx = np.unique(t, return_inverse=True)
+    ids, u_idx = np.unique(uid.astype(np.int64), return_inverse=True)
+    T, N = len(times), len(ids)
+    flat = t_idx * N + u_idx
+    if np.unique(flat).size != flat.size:
+        raise InputError(f"{path}: more than one row for the same (t, id)")
+
+    def dense(columns):
+        out = np.full((T, N, len(columns)), np.nan)
+        for k, name in enumerate(columns):
+            out[t_idx, u_idx, k] = data[:, col[name]]
+        return out
+
+    present = np.zeros((T, N), dtype=bool)
+    present[t_idx, u_idx] = True
+    assigned = np.full((T, N), -2, dtype=np.int64)
+    assigned[t_idx, u_idx] = asg.astype(np.int64)
+    cols = {"pos": dense(("rx", "ry", "rz")), "foot": dense(("gamma_x", "gamma_y")),
+            "ref": dense(("ref_x", "ref_y")), "assigned": assigned}
+    return Run(times, ids, cols, present)
+
+
+# --------------------------------------------------------------------------------------------
+# Derived data
+# --------------------------------------------------------------------------------------------
+
+def tick_indices(np, n_ticks, every):
+    """Every `every`-th tick plus the last one."""
+    idx = np.arange(0, n_ticks, every)
+    if idx[-1] != n_ticks - 1:
+        idx = np.append(idx, n_ticks - 1)
+    return idx
+
+
+def min_separation(np, pos):
+    """Per tick: the smallest 3-D distance between two UAV bodies (NaN if < 2 UAVs present)."""
+    T, N, _ = pos.shape
+    out = np.full(T, np.nan)
+    if N < 2:
+        return out
+    iu, ju = np.triu_indices(N, 1)
+    chunk = max(1, int(2e6 // len(iu)))
+    for s in range(0, T, chunk):
+        p = pos[s:s + chunk]
+        d = p[:, iu, :] - p[:, ju, :]
+        dist = np.sqrt(np.einsum("cpk,cpk->cp", d, d))
+        dist[np.isnan(dist)] = np.inf
+        m = dist.min(axis=1)
+        m[np.isinf(m)] = np.nan
+        out[s:s + chunk] = m
+    return out
+
+
+def target_info(np, run, summary):
+    """Targets (id >= 0) and centroid (-1): final position and, where it moved, its path from
+    the references of the UAVs assigned to it."""
+    final = {}
+    for fs in summary["footprint_spread"]:
+        final[int(fs["target"])] = (float(fs["position"][0]), float(fs["position"][1]))
+    seen = set(int(a) for a in np.unique(run.assigned) if a >= -1)
+    info = {}
+    for k in sorted(seen | set(final)):
+        mask = run.assigned == k
+        rows = np.flatnonzero(mask.any(axis=1))
+        path = None
+        if rows.size:
+            first = mask[rows].argmax(axis=1)
+            path = run.ref[rows, first, :]
+        pos = final.get(k)
+        if pos is None and path is not None:
+            pos = (float(path[-1, 0]), float(path[-1, 1]))
+        moved = (path is not None and path.shape[0] > 1
+                 and float(np.nanmax(np.ptp(path, axis=0))) > 0.5)
+        info[k] = {"pos": pos, "path": path if moved else None, "label": f"T{k}",
+                   "hidden": False}
+    # A centroid on top of a target (a single target, say) is named in the target's label.
+    c = info.get(-1)
+    if c and c["pos"]:
+        for k, v in info.items():
+            if k >= 0 and v["pos"] and math.dist(v["pos"], c["pos"]) < 0.5:
+                v["label"] += " (= centroid)"
+                c["hidden"] = True
+                break
+    return info
+
+
+# --------------------------------------------------------------------------------------------
+# Drawing
+# --------------------------------------------------------------------------------------------
+
+def uav_colours(plt, np, n):
+    if n <= MANY_UAVS:
+        cmap = plt.get_cmap("tab10")
+        return [cmap(i) for i in range(n)]
+    cmap = plt.get_cmap("turbo")
+    return [cmap(x) for x in np.linspace(0.05, 0.95, n)]
+
+
+def title_for(summary, what):
+    return f"{summary['scenario']}: {what}"
+
+
+def subtitle_for(summary, run):
+    bits = [f"{run.n_uavs} UAV{'s' if run.n_uavs != 1 else ''}",
+            f"t = {run.times[0]:g}-{run.times[-1]:g} s"]
+    for key in ("repulsion", "assignment"):
+        if isinstance(summary.get(key), str):
+            bits.append(f"{key} {summary[key]}")
+    return ", ".join(bits)
+
+
+def style_handles(Line2D, targets, have_paths):
+    h = [Line2D([], [], color="0.2", lw=1.5, label="UAV body"),
+         Line2D([], [], color="0.2", lw=1.0, ls="--", label="sensor footprint (ground)"),
+         Line2D([], [], color="0.2", marker="o", ls="", label="start"),
+         Line2D([], [], color="0.2", marker="^", ls="", label="end")]
+    if any(k >= 0 and v["pos"] for k, v in targets.items()):
+        h.append(Line2D([], [], color="red", marker="*", markersize=13, markeredgecolor="k",
+                        ls="", label="target (final position)"))
+    if targets.get(-1, {}).get("pos") and not targets[-1]["hidden"]:
+        h.append(Line2D([], [], color="0.35", marker="X", markersize=9, markeredgecolor="k",
+                        ls="", label="centroid (final)"))
+    if have_paths:
+        h.append(Line2D([], [], color="red", lw=1.0, ls=":", label="target / centroid path"))
+    return h
+
+
+def add_uav_colourbar(plt, mpl, fig, ax, colours, ids, **kw):
+    cmap = mpl.colors.ListedColormap(colours)
+    bounds = list(range(len(ids) + 1))
+    norm = mpl.colors.BoundaryNorm(bounds, cmap.N)
+    sm = mpl.cm.ScalarMappable(norm=norm, cmap=cmap)
+    cb = fig.colorbar(sm, ax=ax, **kw)
+    step = max(1, int(math.ceil(len(ids) / 12)))
+    ticks = list(range(0, len(ids), step))
+    cb.set_ticks([i + 0.5 for i in ticks])
+    cb.set_ticklabels([str(ids[i]) for i in ticks])
+    cb.set_label("UAV id")
+    return cb
+
+
+def draw_targets_2d(ax, targets, label_ids=True):
+    for k, v in targets.items():
+        if v["path"] is not None:
+            ax.plot(v["path"][:, 0], v["path"][:, 1], ":", color="red" if k >= 0 else "0.35",
+                    lw=1.0, zorder=3)
+    for k, v in targets.items():
+        if not v["pos"] or v["hidden"]:
+            continue
+        x, y = v["pos"]
+        if k >= 0:
+            ax.plot(x, y, "*", color="red", markersize=15, markeredgecolor="k", zorder=6)
+            if label_ids:
+                ax.annotate(v["label"], (x, y), xytext=(7, 7), textcoords="offset points",
+                            color="darkred", fontsize=9, fontweight="bold", zorder=7)
+        else:
+            ax.plot(x, y, "X", color="0.35", markersize=10, markeredgecolor="k", zorder=5)
+
+
+def square_limits(xs, ys, pad_frac=0.06, min_span=10.0):
+    x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
+    span = max(x1 - x0, y1 - y0, min_span) * (1 + 2 * pad_frac)
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    return (cx - span / 2, cx + span / 2), (cy - span / 2, cy + span / 2)
+
+
+def finite_extent(np, *arrays):
+    xs, ys = [], []
+    for a in arrays:
+        a = np.asarray(a, dtype=float).reshape(-1, a.shape[-1])
+        good = np.all(np.isfinite(a[:, :2]), axis=1)
+        if good.any():
+            xs += [float(a[good, 0].min()), float(a[good, 0].max())]
+            ys += [float(a[good, 1].min()), float(a[good, 1].max())]
+    return xs, ys
+
+
+def endpoints(np, run):
+    """For every UAV with rows: (column j, first tick, last tick) as three int arrays."""
+    has = run.present.any(axis=0)
+    j = np.flatnonzero(has)
+    first = run.present.argmax(axis=0)[has]
+    last = (run.n_ticks - 1 - run.present[::-1].argmax(axis=0))[has]
+    return j, first, last
+
+
+def plot_3d(plt, mpl, np, run, summary, targets, idx):
+    from matplotlib.lines import Line2D
+    N = run.n_uavs
+    colours = uav_colours(plt, np, N)
+    fig = plt.figure(figsize=(11, 7.5))
+    ax = fig.add_subplot(projection="3d")
+    pos, foot = run.pos[idx], run.foot[idx]
+    for j in range(N):
+        c = colours[j]
+        ax.plot(pos[:, j, 0], pos[:, j, 1], pos[:, j, 2], "-", color=c, lw=1.4)
+        ax.plot(foot[:, j, 0], foot[:, j, 1], np.zeros(len(idx)), "--", color=c, lw=0.9)
+    js, first, last = endpoints(np, run)
+    if js.size:
+        cs = np.array([colours[j] for j in js]).reshape(-1, 4)
+        p0, p1, f0 = run.pos[first, js], run.pos[last, js], run.foot[first, js]
+        ax.scatter(p0[:, 0], p0[:, 1], p0[:, 2], c=cs, marker="o", s=30, edgecolors="k",
+                   depthshade=False)
+        ax.scatter(f0[:, 0], f0[:, 1], np.zeros(len(js)), c=cs, marker="o", s=12,
+                   depthshade=False)
+        ax.scatter(p1[:, 0], p1[:, 1], p1[:, 2], c=cs, marker="^", s=30, edgecolors="k",
+                   depthshade=False)
+        if N > MANY_UAVS:
+            for k, j in enumerate(js):
+                ax.text(p0[k, 0], p0[k, 1], p0[k, 2] + 1.5, str(run.ids[j]), fontsize=7,
+                        color="0.15")
+    for k, v in targets.items():
+        if v["path"] is not None:
+            ax.plot(v["path"][:, 0], v["path"][:, 1], np.zeros(len(v["path"])), ":",
+                    color="red" if k >= 0 else "0.35", lw=1.0)
+        if not v["pos"] or v["hidden"]:
+            continue
+        x, y = v["pos"]
+        if k >= 0:
+            ax.scatter([x], [y], [0], marker="*", s=220, color="red", edgecolors="k",
+                       depthshade=False, zorder=10)
+            ax.text(x, y, 1.0, " " + v["label"], color="darkred", fontsize=9, fontweight="bold")
+        else:
+            ax.scatter([x], [y], [0], marker="X", s=90, color="0.35", edgecolors="k",
+                       depthshade=False, zorder=9)
+
+    tpos = [v["pos"] for v in targets.values() if v["pos"]]
+    xs, ys = finite_extent(np, run.pos, run.foot, np.array(tpos) if tpos else np.zeros((0, 2)))
+    xl, yl = square_limits(xs, ys)
+    ax.set_xlim(*xl)
+    ax.set_ylim(*yl)
+    zmax = float(np.nanmax(run.pos[..., 2])) if np.isfinite(run.pos[..., 2]).any() else 1.0
+    ax.set_zlim(0, max(zmax, 1.0) * 1.15)
+    ax.set_box_aspect((1, 1, 0.4))
+    ax.view_init(elev=24, azim=-60)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    fig.suptitle(title_for(summary, "3-D trajectories") + "\n" + subtitle_for(summary, run),
+                 fontsize=12)
+
+    have_paths = any(v["path"] is not None for v in targets.values())
+    handles = style_handles(Line2D, targets, have_paths)
+    if N <= MANY_UAVS:
+        handles = [Line2D([], [], color=colours[j], lw=2, label=f"UAV {run.ids[j]}")
+                   for j in range(N)] + handles
+        fig.legend(handles=handles, loc="center right", fontsize=9, framealpha=0.9)
+        ax.set_position([-0.04, -0.1, 0.84, 1.12])
+    else:
+        fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8, framealpha=0.9)
+        ax.set_position([-0.05, 0.02, 0.93, 1.0])
+        add_uav_colourbar(plt, mpl, fig, None, colours, list(run.ids),
+                          cax=fig.add_axes([0.89, 0.25, 0.018, 0.5]))
+    return fig
+
+
+def plot_top(plt, mpl, np, run, summary, targets, idx):
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Rectangle
+    N = run.n_uavs
+    colours = uav_colours(plt, np, N)
+    fig, (ax_full, ax_zoom) = plt.subplots(1, 2, figsize=(15, 7.6))
+    pos, foot = run.pos[idx], run.foot[idx]
+    js, first, last = endpoints(np, run)
+    cs = np.array([colours[j] for j in js]).reshape(-1, 4)
+    p0, p1, f1 = run.pos[first, js, :2], run.pos[last, js, :2], run.foot[last, js]
+    ends = list(p1) + list(f1)
+    for ax in (ax_full, ax_zoom):
+        for j in range(N):
+            c = colours[j]
+            # The footprint runs cot(phi) * rz ahead of the body, so the two paths nearly
+            # coincide from above: the body is a broad translucent band, the footprint a
+            # thin dashed line on top of it.
+            ax.plot(pos[:, j, 0], pos[:, j, 1], "-", color=c, lw=3.0, alpha=0.45, zorder=2,
+                    solid_capstyle="butt")
+            ax.plot(foot[:, j, 0], foot[:, j, 1], "--", color=c, lw=1.0, zorder=3)
+        if js.size:
+            ax.scatter(p0[:, 0], p0[:, 1], c=cs, marker="o", s=36, edgecolors="k", zorder=4)
+            ax.scatter(p1[:, 0], p1[:, 1], c=cs, marker="^", s=49, edgecolors="k", zorder=4)
+            ax.scatter(f1[:, 0], f1[:, 1], c=cs, marker="o", s=16, edgecolors="k",
+                       linewidths=0.6, zorder=8)
+        if ax is ax_full and N > MANY_UAVS:
+            for k, j in enumerate(js):
+                ax.annotate(str(run.ids[j]), p0[k], xytext=(4, 4), textcoords="offset points",
+                            fontsize=7, color="0.15")
+        draw_targets_2d(ax, targets)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(True, alpha=0.3)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+
+    tpos = [v["pos"] for v in targets.values() if v["pos"]]
+    xs, ys = finite_extent(np, run.pos, run.foot, np.array(tpos) if tpos else np.zeros((0, 2)))
+    xl, yl = square_limits(xs, ys)
+    ax_full.set_xlim(*xl)
+    ax_full.set_ylim(*yl)
+    ax_full.set_title("full view")
+
+    zx, zy = finite_extent(np, np.array(ends) if ends else np.zeros((0, 2)),
+                           np.array(tpos) if tpos else np.zeros((0, 2)))
+    if zx:
+        zxl, zyl = square_limits(zx, zy, pad_frac=0.12, min_span=20.0)
+        ax_zoom.set_xlim(*zxl)
+        ax_zoom.set_ylim(*zyl)
+        ax_full.add_patch(Rectangle((zxl[0], zyl[0]), zxl[1] - zxl[0], zyl[1] - zyl[0],
+                                    fill=False, ls=":", lw=1.0, ec="0.3", zorder=1))
+    ax_zoom.set_title("zoom on the end positions (dotted box at left)")
+
+    fig.suptitle(title_for(summary, "top view (x-y)") + "\n" + subtitle_for(summary, run),
+                 fontsize=12)
+    have_paths = any(v["path"] is not None for v in targets.values())
+    handles = style_handles(Line2D, targets, have_paths)
+    handles[0] = Line2D([], [], color="0.2", lw=3.0, alpha=0.45, label="UAV body")
+    handles.insert(4, Line2D([], [], color="0.2", marker="o", markersize=4, ls="",
+                             markeredgecolor="k", label="final footprint"))
+    if N <= MANY_UAVS:
+        handles = [Line2D([], [], color=colours[j], lw=2, label=f"UAV {run.ids[j]}")
+                   for j in range(N)] + handles
+        fig.legend(handles=handles, loc="center right", fontsize=9, framealpha=0.9)
+        fig.subplots_adjust(left=0.05, right=0.83, top=0.87, bottom=0.08, wspace=0.18)
+    else:
+        fig.legend(handles=handles, loc="lower center", ncol=5, fontsize=8, framealpha=0.9)
+        fig.subplots_adjust(left=0.05, right=0.92, top=0.87, bottom=0.13, wspace=0.15)
+        add_uav_colourbar(plt, mpl, fig, [ax_full, ax_zoom], colours, list(run.ids),
+                          shrink=0.8, pad=0.02)
+    return fig
+
+
+def plot_min_separation(plt, np, run, summary, idx, every):
+    fig, ax = plt.subplots(figsize=(11, 5.5))
+    radius = float(summary["collision_radius"])
+    collision = summary.get("collision")
+    head = title_for(summary, "minimum pairwise body distance (3-D)")
+    sub = subtitle_for(summary, run)
+    if isinstance(collision, bool):
+        pairs = summary.get("collision_pairs")
+        n_pairs = len(pairs) if isinstance(pairs, list) else None
+        sub += ", collision: " + (("YES" + (f" ({n_pairs} pair{'s' if n_pairs != 1 else ''})"
+                                            if n_pairs else "")) if collision else "no")
+    ax.set_title(head + "\n" + sub, fontsize=12)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("min distance between two UAV bodies [m]")
+    ax.grid(True, which="both", alpha=0.3)
+
+    if run.n_uavs < 2:
+        ax.text(0.5, 0.5, "a single UAV: no pairs", transform=ax.transAxes, ha="center",
+                fontsize=14)
+        ax.axhline(radius, color="red", ls="--", lw=1.2)
+        return fig
+
+    t = run.times[idx]
+    d = min_separation(np, run.pos[idx])
+    label = "min over pairs" + (f" (1 in {every} recorded ticks)" if every > 1 else "")
+    ax.plot(t, d, "-", color="tab:blue", lw=1.5, label=label)
+    good = d[np.isfinite(d)]
+    lo = float(good.min()) if good.size else radius
+    hi = float(good.max()) if good.size else radius
+    m = summary.get("min_pair_distance")
+    if m is not None:
+        lo = min(lo, float(m["value"]))
+    use_log = lo > 0 and hi / max(lo, 1e-12) > 10
+    if use_log:
+        ax.set_yscale("log")
+        ax.set_ylim(min(lo, radius) / 1.6, max(hi, radius) * 1.6)
+    else:
+        ax.set_ylim(0, max(hi, radius) * 1.1)
+    ymin = ax.get_ylim()[0]
+    ax.axhspan(ymin, radius, color="red", alpha=0.08, lw=0)
+    ax.axhline(radius, color="red", ls="--", lw=1.2, label=f"collision radius {radius:g} m")
+    if m is not None:
+        pair = m["pair"]
+        ax.plot([m["t"]], [m["value"]], "v", color="red", markeredgecolor="k", markersize=9,
+                zorder=5, clip_on=False, label=f"minimum {m['value']:.3g} m at t = {m['t']:g} s "
+                                f"(UAVs {pair[0]}, {pair[1]}; every simulated tick)")
+    ax.set_xlim(float(run.times[0]), float(run.times[-1]))
+    ax.legend(loc="best", fontsize=9, framealpha=0.9)
+    fig.tight_layout()
+    return fig
+
+
+def assignment_steps(np, run, j):
+    """Change points of UAV j's assignment: (t, value) arrays for a steps-post plot, exact
+    (from every recorded tick); NaN where the UAV has no row."""
+    a = run.assigned[:, j].astype(float)
+    a[a < -1] = np.nan
+    change = np.flatnonzero((a[1:] != a[:-1]) & ~(np.isnan(a[1:]) & np.isnan(a[:-1]))) + 1
+    pts = np.concatenate(([0], change))
+    t = np.append(run.times[pts], run.times[-1])
+    v = np.append(a[pts], a[-1])
+    return t, v
+
+
+def plot_assignment(plt, mpl, np, run, summary, targets):
+    from matplotlib.patches import Patch
+    N = run.n_uavs
+    values = sorted(set(int(v) for v in np.unique(run.assigned) if v >= -1)
+                    | set(k for k in targets if k >= -1))
+    labels = {v: ("centroid" if v < 0 else f"target {v}") for v in values}
+    head = title_for(summary, "task assignment over time") + "\n" + subtitle_for(summary, run)
+    t0, t1 = float(run.times[0]), float(run.times[-1])
+
+    if N <= MANY_UAVS:
+        colours = uav_colours(plt, np, N)
+        fig, ax = plt.subplots(figsize=(11, 5))
+        # One evenly spaced row per assignment (centroid, target 1, ...), whatever the ids.
+        row = {v: i for i, v in enumerate(values)}
+        lookup = np.full(max(values) + 2, np.nan)
+        for v, i in row.items():
+            lookup[v + 1] = i
+        spread = 0.3 if N > 1 else 0.0
+        for j in range(N):
+            off = (j / (N - 1) - 0.5) * spread if N > 1 else 0.0
+            t, v = assignment_steps(np, run, j)
+            y = np.full(v.shape, np.nan)
+            good = np.isfinite(v)
+            y[good] = lookup[v[good].astype(np.int64) + 1]
+            ax.plot(t, y + off, drawstyle="steps-post", color=colours[j], lw=2,
+                    label=f"UAV {run.ids[j]}")
+        ax.set_yticks(range(len(values)))
+        ax.set_yticklabels([labels[v] for v in values])
+        ax.set_ylim(-0.5, len(values) - 0.5)
+        ax.set_xlim(t0, t1)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("assigned to")
+        ax.grid(True, axis="x", alpha=0.3)
+        for i in range(len(values)):
+            ax.axhline(i, color="0.85", lw=0.8, zorder=0)
+        ax.set_title(head, fontsize=12)
+        if N > 1:
+            ax.text(0.995, 0.01, "lines offset vertically so coinciding UAVs stay visible",
+                    transform=ax.transAxes, ha="right", va="bottom", fontsize=8, color="0.4")
+        ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=9)
+        fig.tight_layout()
+        return fig
+
+    # Many UAVs: UAVs per target over time (steps) and a UAV x time raster.
+    fig, (ax_n, ax_r) = plt.subplots(2, 1, figsize=(12, 9), sharex=True,
+                                     gridspec_kw={"height_ratios": [1, 2.6]})
+    cat_colours = {}
+    tab = plt.get_cmap("tab10")
+    k = 0
+    for v in values:
+        if v < 0:
+            cat_colours[v] = (0.6, 0.6, 0.6, 1.0)
+        else:
+            cat_colours[v] = tab(k % 10)
+            k += 1
+    a = run.assigned
+    # Down-sample columns for huge runs, keeping the last tick (both panels are at most a
+    # few thousand pixels wide anyway).
+    step = max(1, int(math.ceil(run.n_ticks / 4000)))
+    cols = tick_indices(np, run.n_ticks, step)
+    # Stacked: how many UAVs hold each assignment (targets at the bottom, centroid on top).
+    lower = np.zeros(len(cols))
+    for v in [v for v in values if v >= 0] + [v for v in values if v < 0]:
+        upper = lower + (a[cols] == v).sum(axis=1)
+        ax_n.fill_between(run.times[cols], lower, upper, step="post", color=cat_colours[v],
+                          lw=0, label=labels[v])
+        lower = upper
+    ax_n.set_ylim(0, N)
+    ax_n.set_ylabel("UAVs assigned (stacked)")
+    ax_n.grid(True, alpha=0.3)
+    ax_n.set_title(head, fontsize=12)
+
+    cat_index = {v: i for i, v in enumerate(values)}
+    grid = np.full(a.shape, np.nan)
+    for v, i in cat_index.items():
+        grid[a == v] = i
+    cmap = mpl.colors.ListedColormap([cat_colours[v] for v in values])
+    cmap.set_bad("white")
+    norm = mpl.colors.BoundaryNorm(np.arange(len(values) + 1) - 0.5, cmap.N)
+    ax_r.imshow(np.ma.masked_invalid(grid[cols].T), aspect="auto", interpolation="nearest",
+                origin="lower", cmap=cmap, norm=norm,
+                extent=(t0, t1, -0.5, N - 0.5))
+    ystep = max(1, int(math.ceil(N / 25)))
+    ax_r.set_yticks(range(0, N, ystep))
+    ax_r.set_yticklabels([str(run.ids[j]) for j in range(0, N, ystep)], fontsize=8)
+    ax_r.set_ylabel("UAV id")
+    ax_r.set_xlabel("t [s]")
+    ax_r.set_xlim(t0, t1)
+    ax_r.legend(handles=[Patch(color=cat_colours[v], label=labels[v]) for v in values],
+                loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+# --------------------------------------------------------------------------------------------
+# Main
+# --------------------------------------------------------------------------------------------
+
+def parse_args(argv):
+    p = argparse.ArgumentParser(
+        prog=PROG,
+        description="Draw trajectories_3d.png, top_view.png, min_separation.png and "
+                    "assignment.png for a finished `swarm run` into its output folder.")
+    p.add_argument("out_dir", metavar="OUT_DIR",
+                   help="output folder of a run (holds trajectory.csv and summary.json)")
+
+    def positive(s):
+        try:
+            n = int(s)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not an integer: {s!r}") from None
+        if n < 1:
+            raise argparse.ArgumentTypeError("must be >= 1")
+        return n
+
+    p.add_argument("--every-n", type=positive, default=None, metavar="N",
+                   help="use every N-th recorded tick (plus the last) for the trajectory and "
+                        "min-separation plots; default: automatic (at most "
+                        f"{MAX_DRAWN_TICKS} drawn ticks, and the separation at full resolution "
+                        "unless that is very large). Assignment changes are always exact.")
+    return p.parse_args(argv)
+
+
+def main(argv):
+    args = parse_args(argv)
+    out_dir = args.out_dir
+    if not os.path.isdir(out_dir):
+        what = "not a folder" if os.path.exists(out_dir) else "no such folder"
+        return fail(f"{out_dir}: {what}", EXIT_BAD_INPUT)
+
+    try:
+        import numpy as np
+    except ImportError as e:
+        return fail(f"numpy is not available to {sys.executable} ({e}); "
+                    "run with /usr/bin/python3 (Debian python3-matplotlib)", EXIT_FAILURE)
+    try:
+        summary = read_summary(os.path.join(out_dir, "summary.json"))
+        run = read_trajectory(np, os.path.join(out_dir, "trajectory.csv"))
+    except InputError as e:
+        return fail(f"{e}; no plots written", EXIT_BAD_INPUT)
+
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib as mpl
+        import matplotlib.pyplot as plt
+    except ImportError as e:
+        return fail(f"matplotlib is not available to {sys.executable} ({e}); "
+                    "run with /usr/bin/python3 (Debian python3-matplotlib)", EXIT_FAILURE)
+
+    T, N = run.n_ticks, run.n_uavs
+    if args.every_n is not None:
+        every_traj = every_sep = args.every_n
+    else:
+        every_traj = max(1, int(math.ceil(T / MAX_DRAWN_TICKS)))
+        pairs = N * (N - 1) / 2
+        every_sep = max(1, int(math.ceil(T * pairs / MAX_SEPARATION_PAIRS)))
+    idx_traj = tick_indices(np, T, every_traj)
+    idx_sep = tick_indices(np, T, every_sep)
+    targets = target_info(np, run, summary)
+
+    plt.rcParams.update({"figure.dpi": 100, "savefig.dpi": 110})
+    makers = {
+        "trajectories_3d.png": lambda: plot_3d(plt, mpl, np, run, summary, targets, idx_traj),
+        "top_view.png": lambda: plot_top(plt, mpl, np, run, summary, targets, idx_traj),
+        "min_separation.png": lambda: plot_min_separation(plt, np, run, summary, idx_sep,
+                                                          every_sep),
+        "assignment.png": lambda: plot_assignment(plt, mpl, np, run, summary, targets),
+    }
+    temps = {}
+    try:
+        for name in PLOT_NAMES:
+            fig = makers[name]()
+            tmp = os.path.join(out_dir, f".{name}.{os.getpid()}.partial")
+            temps[name] = tmp
+            try:
+                fig.savefig(tmp, format="png")
+            finally:
+                plt.close(fig)
+        for name in PLOT_NAMES:
+            os.replace(temps.pop(name), os.path.join(out_dir, name))
+    except Exception as e:  # noqa: BLE001 - report any drawing failure, clean up, exit 1
+        for tmp in temps.values():
+            try:
+                os.remove(tmp)
+            except OSError:
+                pass
+        return fail(f"plotting failed: {type(e).__name__}: {e}; no plots written",
+                    EXIT_FAILURE)
+
+    note = f" (1 in {every_traj} recorded ticks drawn)" if every_traj > 1 else ""
+    print(f"plots in {out_dir}: {', '.join(PLOT_NAMES)}{note}")
+    return EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

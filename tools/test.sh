@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Quick start, command 2: install what is missing, build, and run the whole test suite.
+#   tools/test.sh            the suite (unit, scenario, integration, tools; docker if a daemon runs)
+#   tools/test.sh --asan     also the suite again under AddressSanitizer + UBSan
+#   tools/test.sh --docker   also install docker and start a daemon for the docker tests
+set -euo pipefail
+cd "$(dirname "$0")/.."
+asan=0
+docker=0
+for a in "$@"; do
+  case "$a" in
+    --asan) asan=1 ;;
+    --docker) docker=1 ;;
+    *) echo "usage: tools/test.sh [--asan] [--docker]" >&2; exit 2 ;;
+  esac
+done
+if [[ $docker -eq 1 ]]; then tools/install_deps.sh --docker; else tools/install_deps.sh; fi
+jobs=$(nproc)
+
+cmake --preset default >/dev/null
+cmake --build --preset default -j "$jobs"
+ctest --preset default -j "$jobs"
+
+if [[ $asan -eq 1 ]]; then
+  cmake --preset asan >/dev/null
+  cmake --build --preset asan -j "$jobs"
+  ctest --preset asan -j "$jobs" -LE 'docker|benchmark'
+fi
