@@ -1,6 +1,7 @@
 #pragma once
 // Scenario: everything one run needs, loaded from YAML (or JSON of the same shape).
-// The file format is documented in README.md ("Scenario format"); defaults are those below.
+// The file format is documented in README.md ("Scenario format"; the full text, with the list
+// of checks, is in scenarios/README.md); defaults are those below.
 
 #include <Eigen/Core>
 #include <array>
@@ -80,7 +81,10 @@ struct Scenario {
 };
 
 /// A scenario error names the file, the line (1-based, 0 if unknown) and the key path
-/// (e.g. "params.kappa", "uavs[2].theta_deg"). what() is "FILE:LINE: KEY: message".
+/// (e.g. "params.kappa", "uavs[2].theta_deg"; list indices count in file order, before
+/// sorting). what() is "FILE:LINE: KEY: message", or "FILE:LINE: message" when the key is
+/// empty (YAML syntax errors, a missing file). An error caused by a --set override has
+/// file "--set" and line 0.
 class ScenarioError : public std::runtime_error {
  public:
   ScenarioError(std::string file, int line, std::string key, const std::string& message);
@@ -102,17 +106,21 @@ struct ParamOverride {
   std::string value;
 };
 
-/// Parses "key=value"; throws ScenarioError (file "--set") when there is no '='.
+/// Parses "key=value" (whitespace around key and value is trimmed); throws ScenarioError
+/// (file "--set") when there is no '=' or the key is empty.
 ParamOverride parse_override(const std::string& assignment);
 
 /// Parses and validates YAML/JSON text. `source` names it in errors. Overrides are applied
 /// to the parameters before validation, so a bad override gets the same checks.
 /// Throws ScenarioError on any bad input (see README for the list of checks).
+/// Without a `name:` key the name is the stem of `source`.
 Scenario parse_scenario(const std::string& text, const std::string& source,
                         const std::vector<ParamOverride>& overrides = {});
 
 /// Loads a scenario file, or a builtin scenario by name when `path_or_name` is not an
-/// existing file but names one (see builtin_scenario_names()). Throws ScenarioError.
+/// existing file but names one (see builtin_scenario_names()); the name may carry ".yaml"
+/// or a "builtin:" prefix, and the Scenario's source is then "builtin:<name>".
+/// Throws ScenarioError (a missing file's message lists the builtin names).
 Scenario load_scenario(const std::string& path_or_name,
                        const std::vector<ParamOverride>& overrides = {});
 

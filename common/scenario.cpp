@@ -1,0 +1,924 @@
+// Scenario loader: YAML/JSON text -> validated Scenario. See common/scenario.hpp and
+// scenarios/README.md for the format and the list of checks.
+
+#include "common/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <complex>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <span>
+#include <string_view>
+#include <system_error>
+
+#include "scenarios/builtin_scenarios.hpp"
+
+namespace swarm {
+
+// ---------------------------------------------------------------------------------------
+// Small public pieces
+// ---------------------------------------------------------------------------------------
+
+namespace {
+
+std::string format_error(const std::string& file, int line, const std::string& key,
+                         const std::string& message) {
+  std::string out = file + ":" + std::to_string(line) + ": ";
+  if (!key.empty()) out += key + ": ";
+  out += message;
+  return out;
+}
+
+}  // namespace
+
+ScenarioError::ScenarioError(std::string file, int line, std::string key,
+                             const std::string& message)
+    : std::runtime_error(format_error(file, line, key, message)),
+      file_(std::move(file)),
+      line_(line),
+      key_(std::move(key)) {}
+
+Eigen::Matrix3d ScenarioParams::gain_matrix() const {
+  if (K) return *K;
+  return -k2 * Eigen::Matrix3d::Identity();
+}
+
+std::int64_t ScenarioParams::num_steps() const {
+  return static_cast<std::int64_t>(std::llround(t_end / dt));
+}
+
+std::string_view to_string(RepulsionProfile p) {
+  switch (p) {
+    case RepulsionProfile::kNone: return "none";
+    case RepulsionProfile::kGaussian3d: return "gaussian3d";
+    case RepulsionProfile::kAltitude: return "altitude";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(PsiMode p) {
+  switch (p) {
+    case PsiMode::kPaper: return "paper";
+    case PsiMode::kAntisymmetric: return "antisymmetric";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr const char* kSetSource = "--set";
+
+std::string_view trim(std::string_view s) {
+  const auto is_space = [](char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\n';
+  };
+  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+std::string format_number(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string join(std::span<const std::string_view> items, std::string_view sep = ", ") {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += sep;
+    out += items[i];
+  }
+  return out;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      const char ca = static_cast<char>(std::tolower(static_cast<unsigned char>(a[i - 1])));
+      const char cb = static_cast<char>(std::tolower(static_cast<unsigned char>(b[j - 1])));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (ca == cb ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// " (did you mean 'x'?)" for a near miss among `known`, else "".
+std::string suggestion(std::string_view name, std::span<const std::string_view> known) {
+  std::string_view best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const auto k : known) {
+    const std::size_t d = edit_distance(name, k);
+    if (d < best_d) {
+      best_d = d;
+      best = k;
+    }
+  }
+  if (best.empty() || best_d > std::max<std::size_t>(1, std::min(name.size(), best.size()) / 3)) {
+    return "";
+  }
+  return " (did you mean '" + std::string(best) + "'?)";
+}
+
+// ---------------------------------------------------------------------------------------
+// Keys
+// ---------------------------------------------------------------------------------------
+
+constexpr std::string_view kTopKeys[] = {"name", "description", "params", "uavs", "targets"};
+constexpr std::string_view kParamKeys[] = {
+    "m",   "J",    "phi_deg",  "k1", "k2", "K",        "repulsion", "kappa",
+    "rs",  "psi",  "psi_mode", "S",  "dt", "t_end",    "altitude",  "D",
+    "collision_radius", "rz_min", "converge_tol", "assignment"};
+constexpr std::string_view kAreaKeys[] = {"l", "w"};
+/// Names accepted by --set: the params keys, with D spelled out as D.l and D.w.
+constexpr std::string_view kOverrideKeys[] = {
+    "m",   "J",   "phi_deg",  "k1", "k2", "K",     "repulsion", "kappa",
+    "rs",  "psi", "psi_mode", "S",  "dt", "t_end", "altitude",  "D.l",
+    "D.w", "collision_radius", "rz_min", "converge_tol", "assignment"};
+constexpr std::string_view kUavKeys[] = {"id", "x", "y", "z", "theta_deg",
+                                         "v",  "omega", "vz", "altitude_cmd"};
+constexpr std::string_view kTargetKeys[] = {"id", "x", "y", "z", "motion"};
+constexpr std::string_view kMotionKeys[] = {"type", "vx", "vy", "radius", "omega", "phase_deg"};
+constexpr std::string_view kStaticKeys[] = {"type"};
+constexpr std::string_view kConstantVelocityKeys[] = {"type", "vx", "vy"};
+constexpr std::string_view kCircleKeys[] = {"type", "radius", "omega", "phase_deg"};
+
+// ---------------------------------------------------------------------------------------
+// The parse context: where things are, and how to complain about them
+// ---------------------------------------------------------------------------------------
+
+int mark_line(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  return m.is_null() ? 0 : m.line + 1;
+}
+
+std::string child_path(const std::string& parent, std::string_view key) {
+  return parent.empty() ? std::string(key) : parent + "." + std::string(key);
+}
+
+std::string index_path(const std::string& parent, std::size_t i) {
+  return parent + "[" + std::to_string(i) + "]";
+}
+
+/// A value in the tree, with its key path and the 1-based line to blame.
+struct Field {
+  YAML::Node node;
+  std::string path;
+  int line = 0;
+};
+
+std::string describe(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Undefined:
+    case YAML::NodeType::Null: return "nothing (null)";
+    case YAML::NodeType::Sequence: return "a sequence";
+    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Scalar:
+      if (n.Tag() == "!") return "the string \"" + n.Scalar() + "\"";
+      return "'" + n.Scalar() + "'";
+  }
+  return "something else";
+}
+
+class Context {
+ public:
+  Context(std::string source, std::map<std::string, std::string> overridden)
+      : source_(std::move(source)), overridden_(std::move(overridden)) {}
+
+  const std::string& source() const { return source_; }
+
+  /// The --set assignment that produced `path` (or one of its parents), if any.
+  const std::string* override_for(const std::string& path) const {
+    for (const auto& [key, text] : overridden_) {
+      if (path.size() >= key.size() && path.compare(0, key.size(), key) == 0 &&
+          (path.size() == key.size() || path[key.size()] == '.' || path[key.size()] == '[')) {
+        return &text;
+      }
+    }
+    return nullptr;
+  }
+  bool overridden(const Field& f) const { return override_for(f.path) != nullptr; }
+
+  [[noreturn]] void fail(const Field& f, const std::string& message) const {
+    if (const std::string* text = override_for(f.path)) {
+      throw ScenarioError(kSetSource, 0, f.path,
+                          message + " (from --set " + *text + ", applied to " + source_ + ")");
+    }
+    throw ScenarioError(source_, f.line, f.path, message);
+  }
+
+  double number(const Field& f) const {
+    const YAML::Node& n = f.node;
+    if (!n.IsScalar()) fail(f, "expected a number, got " + describe(n));
+    const std::string& s = n.Scalar();
+    const std::string& tag = n.Tag();
+    if (tag != "?" && tag != "tag:yaml.org,2002:float" && tag != "tag:yaml.org,2002:int") {
+      fail(f, "expected a number, got " + describe(n));
+    }
+    std::string_view body = s;
+    bool negative = false;
+    if (!body.empty() && (body.front() == '+' || body.front() == '-')) {
+      negative = body.front() == '-';
+      body.remove_prefix(1);
+    }
+    std::string lower(body);
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (lower == ".inf" || lower == "inf" || lower == "infinity" || lower == ".nan" ||
+        lower == "nan") {
+      fail(f, "must be a finite number, got " + s);
+    }
+    const bool starts_ok =
+        !body.empty() && (std::isdigit(static_cast<unsigned char>(body.front())) ||
+                          (body.front() == '.' && body.size() > 1 &&
+                           std::isdigit(static_cast<unsigned char>(body[1]))));
+    double v = 0.0;
+    const auto [ptr, ec] = std::from_chars(body.data(), body.data() + body.size(), v);
+    if (starts_ok && ec == std::errc::result_out_of_range &&
+        ptr == body.data() + body.size()) {
+      fail(f, "must be a finite number, got " + s + " (out of the range of a double)");
+    }
+    if (!starts_ok || ec != std::errc() || ptr != body.data() + body.size()) {
+      fail(f, "expected a number, got " + describe(n));
+    }
+    if (negative) v = -v;
+    if (!std::isfinite(v)) fail(f, "must be a finite number, got " + s);
+    return v;
+  }
+
+  int integer(const Field& f) const {
+    const YAML::Node& n = f.node;
+    if (!n.IsScalar() || (n.Tag() != "?" && n.Tag() != "tag:yaml.org,2002:int")) {
+      fail(f, "expected an integer, got " + describe(n));
+    }
+    std::string_view body = n.Scalar();
+    if (!body.empty() && body.front() == '+') body.remove_prefix(1);
+    long long v = 0;
+    const auto [ptr, ec] = std::from_chars(body.data(), body.data() + body.size(), v, 10);
+    const bool whole = !body.empty() && ptr == body.data() + body.size();
+    if (whole && (ec == std::errc::result_out_of_range || v < std::numeric_limits<int>::min() ||
+                  v > std::numeric_limits<int>::max())) {
+      fail(f, "must be an integer in [" + std::to_string(std::numeric_limits<int>::min()) + ", " +
+                  std::to_string(std::numeric_limits<int>::max()) + "], got " + n.Scalar());
+    }
+    if (ec != std::errc() || !whole) {
+      fail(f, "expected an integer, got " + describe(n));
+    }
+    return static_cast<int>(v);
+  }
+
+  std::string string(const Field& f) const {
+    if (!f.node.IsScalar()) fail(f, "expected a string, got " + describe(f.node));
+    return f.node.Scalar();
+  }
+
+  template <typename E>
+  E enumeration(const Field& f, std::span<const std::pair<std::string_view, E>> values) const {
+    std::vector<std::string_view> names;
+    for (const auto& [name, value] : values) names.push_back(name);
+    if (f.node.IsScalar()) {
+      for (const auto& [name, value] : values) {
+        if (f.node.Scalar() == name) return value;
+      }
+    }
+    std::string msg = "must be one of " + join(names) + "; got " + describe(f.node);
+    if (f.node.IsScalar()) msg += suggestion(f.node.Scalar(), names);
+    fail(f, msg);
+  }
+
+ private:
+  std::string source_;
+  std::map<std::string, std::string> overridden_;  ///< key path -> "key=value" text
+};
+
+/// A mapping whose keys are checked against an allowed list (unknown keys, non-scalar keys
+/// and duplicate keys are errors), with lookup by key.
+class MapReader {
+ public:
+  MapReader(const Context& ctx, const Field& self, std::span<const std::string_view> allowed,
+            std::string_view what = "")
+      : ctx_(ctx), self_(self) {
+    if (!self.node.IsMap()) {
+      ctx.fail(self, "expected a mapping" + std::string(what.empty() ? "" : " of ") +
+                         std::string(what) + ", got " + describe(self.node));
+    }
+    for (auto it = self.node.begin(); it != self.node.end(); ++it) {
+      const YAML::Node key = it->first;
+      const YAML::Node value = it->second;
+      const int key_line = mark_line(key) > 0 ? mark_line(key) : self.line;
+      if (!key.IsScalar()) {
+        ctx.fail(Field{key, self.path, key_line}, "keys must be names, got " + describe(key));
+      }
+      const std::string name = key.Scalar();
+      Field child{value, child_path(self.path, name),
+                  (value.IsNull() || mark_line(value) == 0) ? key_line : mark_line(value)};
+      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+        ctx.fail(Field{key, child.path, key_line},
+                 "unknown key '" + name + "'" + suggestion(name, allowed) +
+                     "; allowed here: " + join(allowed));
+      }
+      for (const auto& [seen, field] : entries_) {
+        if (seen == name) {
+          ctx.fail(Field{key, child.path, key_line},
+                   "duplicate key '" + name + "' (first given on line " +
+                       std::to_string(field.line) + ")");
+        }
+      }
+      entries_.emplace_back(name, std::move(child));
+    }
+  }
+
+  std::optional<Field> get(std::string_view key) const {
+    for (const auto& [name, field] : entries_) {
+      if (name == key) return field;
+    }
+    return std::nullopt;
+  }
+
+  Field require(std::string_view key) const {
+    if (auto f = get(key)) return *f;
+    ctx_.fail(Field{YAML::Node(), child_path(self_.path, key), self_.line},
+              "missing required key '" + std::string(key) + "'");
+  }
+
+  const Field& self() const { return self_; }
+  const std::vector<std::pair<std::string, Field>>& entries() const { return entries_; }
+
+ private:
+  const Context& ctx_;
+  Field self_;
+  std::vector<std::pair<std::string, Field>> entries_;
+};
+
+Field element(const Field& seq, std::size_t i) {
+  const YAML::Node n = seq.node[i];
+  const int line = mark_line(n);
+  return Field{n, index_path(seq.path, i), (n.IsNull() || line == 0) ? seq.line : line};
+}
+
+// ---------------------------------------------------------------------------------------
+// Parameters
+// ---------------------------------------------------------------------------------------
+
+constexpr std::pair<std::string_view, RepulsionProfile> kRepulsionNames[] = {
+    {"none", RepulsionProfile::kNone},
+    {"gaussian3d", RepulsionProfile::kGaussian3d},
+    {"altitude", RepulsionProfile::kAltitude}};
+constexpr std::pair<std::string_view, PsiMode> kPsiModeNames[] = {
+    {"paper", PsiMode::kPaper}, {"antisymmetric", PsiMode::kAntisymmetric}};
+constexpr std::pair<std::string_view, TargetMotionSpec::Type> kMotionNames[] = {
+    {"static", TargetMotionSpec::Type::kStatic},
+    {"constant_velocity", TargetMotionSpec::Type::kConstantVelocity},
+    {"circle", TargetMotionSpec::Type::kCircle}};
+
+/// The parameters, plus where each given one is (for error messages).
+struct ParsedParams {
+  ScenarioParams params;
+  std::map<std::string, Field, std::less<>> fields;  ///< by name under params ("D.l", ...)
+  Field params_field;                                ///< the params mapping itself
+
+  /// The field of `name`, or (not given) a stand-in at the params mapping.
+  Field at(std::string_view name) const {
+    if (auto it = fields.find(name); it != fields.end()) return it->second;
+    return Field{YAML::Node(), "params." + std::string(name), params_field.line};
+  }
+  bool given(std::string_view name) const { return fields.find(name) != fields.end(); }
+};
+
+std::vector<double> number_list(const Context& ctx, const Field& f, std::size_t n,
+                                std::string_view what) {
+  if (!f.node.IsSequence() || f.node.size() != n) {
+    std::string got = describe(f.node);
+    if (f.node.IsSequence()) {
+      got = std::to_string(f.node.size()) + (f.node.size() == 1 ? " item" : " items");
+    }
+    ctx.fail(f, "expected " + std::string(what) + ", got " + got);
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n; ++i) out.push_back(ctx.number(element(f, i)));
+  return out;
+}
+
+Eigen::Matrix3d parse_matrix(const Context& ctx, const Field& f) {
+  constexpr std::string_view what = "3 rows of 3 numbers, e.g. [[-1, 0, 0], [0, -1, 0], [0, 0, -1]]";
+  if (!f.node.IsSequence() || f.node.size() != 3) {
+    std::string got = describe(f.node);
+    if (f.node.IsSequence()) {
+      got = std::to_string(f.node.size()) + (f.node.size() == 1 ? " row" : " rows");
+    }
+    ctx.fail(f, "expected " + std::string(what) + ", got " + got);
+  }
+  Eigen::Matrix3d K;
+  for (std::size_t r = 0; r < 3; ++r) {
+    const auto row = number_list(ctx, element(f, r), 3, "a row of 3 numbers");
+    for (std::size_t c = 0; c < 3; ++c) {
+      K(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = row[c];
+    }
+  }
+  return K;
+}
+
+ParsedParams parse_params(const Context& ctx, const std::optional<Field>& field) {
+  ParsedParams out;
+  ScenarioParams& p = out.params;
+  if (!field) return out;
+  out.params_field = *field;
+  if (field->node.IsNull()) return out;  // "params:" with nothing under it: all defaults
+
+  const MapReader m(ctx, *field, kParamKeys, "parameters");
+  for (const auto& [name, f] : m.entries()) out.fields.emplace(name, f);
+
+  const auto num = [&](std::string_view key, double& dst) {
+    if (auto f = m.get(key)) dst = ctx.number(*f);
+  };
+  num("m", p.m);
+  num("J", p.J);
+  num("phi_deg", p.phi_deg);
+  num("k1", p.k1);
+  num("k2", p.k2);
+  if (auto f = m.get("K")) p.K = parse_matrix(ctx, *f);
+  if (auto f = m.get("repulsion")) {
+    p.repulsion = ctx.enumeration<RepulsionProfile>(*f, kRepulsionNames);
+  }
+  num("kappa", p.kappa);
+  num("rs", p.rs);
+  if (auto f = m.get("psi")) {
+    const auto v = number_list(ctx, *f, 3, "3 numbers [x, y, z]");
+    p.psi = {v[0], v[1], v[2]};
+  }
+  if (auto f = m.get("psi_mode")) p.psi_mode = ctx.enumeration<PsiMode>(*f, kPsiModeNames);
+  num("S", p.S);
+  num("dt", p.dt);
+  num("t_end", p.t_end);
+  num("altitude", p.altitude);
+  if (auto f = m.get("D")) {
+    const MapReader d(ctx, *f, kAreaKeys, "l and w");
+    if (auto l = d.get("l")) {
+      p.D_l = ctx.number(*l);
+      out.fields.emplace("D.l", *l);
+    }
+    if (auto w = d.get("w")) {
+      p.D_w = ctx.number(*w);
+      out.fields.emplace("D.w", *w);
+    }
+  }
+  num("collision_radius", p.collision_radius);
+  num("rz_min", p.rz_min);
+  num("converge_tol", p.converge_tol);
+  if (auto f = m.get("assignment")) {
+    static constexpr std::string_view kNames[] = {"greedy", "optimal"};
+    const std::string name = f->node.IsScalar() ? f->node.Scalar() : std::string();
+    try {
+      if (!f->node.IsScalar()) throw std::invalid_argument("not a scalar");
+      p.assignment = parse_assignment_method(name);
+    } catch (const std::invalid_argument&) {
+      ctx.fail(*f, "must be one of " + join(kNames) + "; got " + describe(f->node) +
+                       (f->node.IsScalar() ? suggestion(name, kNames) : std::string()));
+    }
+  }
+  return out;
+}
+
+/// Picks which of two fields to blame for a cross-check: one set by --set first, then one
+/// written in the file, then `a`.
+Field blame(const Context& ctx, const ParsedParams& pp, std::string_view a, std::string_view b) {
+  const Field fa = pp.at(a), fb = pp.at(b);
+  if (ctx.overridden(fa)) return fa;
+  if (ctx.overridden(fb)) return fb;
+  if (pp.given(a)) return fa;
+  if (pp.given(b)) return fb;
+  return fa;
+}
+
+void validate_params(const Context& ctx, const ParsedParams& pp) {
+  const ScenarioParams& p = pp.params;
+  const auto got = [](double v) { return ", got " + format_number(v); };
+  const auto positive = [&](std::string_view key, double v, std::string_view unit) {
+    if (!(v > 0.0)) {
+      ctx.fail(pp.at(key), "must be > 0" + std::string(unit) + got(v));
+    }
+  };
+  const auto non_negative = [&](std::string_view key, double v, std::string_view unit) {
+    if (!(v >= 0.0)) {
+      ctx.fail(pp.at(key), "must be >= 0" + std::string(unit) + got(v));
+    }
+  };
+
+  positive("m", p.m, " kg");
+  positive("J", p.J, " kg m^2");
+  if (!(p.phi_deg > 0.0 && p.phi_deg < 90.0)) {
+    ctx.fail(pp.at("phi_deg"), "must lie in (0, 90) degrees" + got(p.phi_deg));
+  }
+  positive("k1", p.k1, " 1/s");
+  if (!(p.k2 > 0.0)) {
+    ctx.fail(pp.at("k2"), "must be > 0 1/s, so that K = -k2 I is Hurwitz" + got(p.k2));
+  }
+  if (p.K) {
+    const Eigen::EigenSolver<Eigen::Matrix3d> solver(*p.K, /*computeEigenvectors=*/false);
+    if (solver.info() != Eigen::Success) {
+      ctx.fail(pp.at("K"), "eigenvalues could not be computed");
+    }
+    const Eigen::Vector3cd ev = solver.eigenvalues();
+    std::string list;
+    bool hurwitz = true;
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      const std::complex<double> l = ev(i);
+      if (!(l.real() < 0.0)) hurwitz = false;
+      if (i > 0) list += ", ";
+      list += format_number(l.real());
+      if (l.imag() != 0.0) {
+        list += (l.imag() > 0 ? "+" : "-") + format_number(std::abs(l.imag())) + "i";
+      }
+    }
+    if (!hurwitz) {
+      ctx.fail(pp.at("K"),
+               "must be Hurwitz (every eigenvalue with a negative real part); eigenvalues are " +
+                   list);
+    }
+  }
+  non_negative("kappa", p.kappa, " 1/s^2");
+  positive("rs", p.rs, " m");
+  non_negative("S", p.S, " m");
+  positive("dt", p.dt, " s");
+  positive("t_end", p.t_end, " s");
+  positive("D.l", p.D_l, " m");
+  positive("D.w", p.D_w, " m");
+  non_negative("collision_radius", p.collision_radius, " m");
+  non_negative("rz_min", p.rz_min, " m");
+  positive("converge_tol", p.converge_tol, " m");
+
+  if (!(p.altitude > p.rz_min)) {
+    const Field f = blame(ctx, pp, "altitude", "rz_min");
+    if (f.path == "params.rz_min") {
+      ctx.fail(f, "must be below the commanded altitude " + format_number(p.altitude) +
+                      " m" + got(p.rz_min));
+    }
+    ctx.fail(f, "must be above rz_min = " + format_number(p.rz_min) + " m" + got(p.altitude));
+  }
+
+  const double ratio = p.t_end / p.dt;
+  const double steps = std::round(ratio);
+  if (!(ratio <= 1e12)) {
+    ctx.fail(blame(ctx, pp, "t_end", "dt"),
+             "t_end / dt = " + format_number(ratio) + " steps is too many (at most 1e12)");
+  }
+  if (steps < 1.0 || std::abs(ratio - steps) > 1e-9 * ratio) {
+    ctx.fail(blame(ctx, pp, "t_end", "dt"),
+             "t_end = " + format_number(p.t_end) + " s must be a whole number of steps of dt = " +
+                 format_number(p.dt) + " s (t_end / dt = " + format_number(ratio) + ")");
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// UAVs and targets
+// ---------------------------------------------------------------------------------------
+
+/// The list under `key`: a non-empty sequence.
+Field require_list(const Context& ctx, const MapReader& root, std::string_view key,
+                   std::string_view one, std::string_view many) {
+  const Field f = root.require(key);
+  if (!f.node.IsSequence()) {
+    ctx.fail(f, "expected a sequence of " + std::string(many) + ", got " + describe(f.node));
+  }
+  if (f.node.size() == 0) ctx.fail(f, "must list at least one " + std::string(one));
+  return f;
+}
+
+std::vector<UavSpec> parse_uavs(const Context& ctx, const MapReader& root,
+                                const ScenarioParams& p) {
+  const Field list = require_list(ctx, root, "uavs", "UAV", "UAVs");
+  std::vector<UavSpec> uavs;
+  std::map<int, Field> ids;
+  for (std::size_t i = 0; i < list.node.size(); ++i) {
+    const MapReader m(ctx, element(list, i), kUavKeys, "UAV fields");
+    UavSpec u;
+    const Field id = m.require("id");
+    u.id = ctx.integer(id);
+    u.x = ctx.number(m.require("x"));
+    u.y = ctx.number(m.require("y"));
+    const Field z = m.require("z");
+    u.z = ctx.number(z);
+    if (auto f = m.get("theta_deg")) u.theta_deg = ctx.number(*f);
+    if (auto f = m.get("v")) u.v = ctx.number(*f);
+    if (auto f = m.get("omega")) u.omega = ctx.number(*f);
+    if (auto f = m.get("vz")) u.vz = ctx.number(*f);
+    u.altitude_cmd = p.altitude;
+    if (auto f = m.get("altitude_cmd")) {
+      u.altitude_cmd = ctx.number(*f);
+      if (!(u.altitude_cmd > p.rz_min)) {
+        ctx.fail(*f, "commanded altitude must be above rz_min = " + format_number(p.rz_min) +
+                         " m, got " + format_number(u.altitude_cmd));
+      }
+    }
+    if (!(u.z > p.rz_min)) {
+      ctx.fail(z, "starting altitude must be above rz_min = " + format_number(p.rz_min) +
+                      " m, got " + format_number(u.z));
+    }
+    if (auto [it, fresh] = ids.emplace(u.id, id); !fresh) {
+      ctx.fail(id, "duplicate UAV id " + std::to_string(u.id) + " (also used by " +
+                       it->second.path.substr(0, it->second.path.rfind('.')) + " on line " +
+                       std::to_string(it->second.line) + ")");
+    }
+    uavs.push_back(u);
+  }
+  std::stable_sort(uavs.begin(), uavs.end(),
+                   [](const UavSpec& a, const UavSpec& b) { return a.id < b.id; });
+  return uavs;
+}
+
+TargetMotionSpec parse_motion(const Context& ctx, const Field& field) {
+  const MapReader m(ctx, field, kMotionKeys, "motion fields");
+  TargetMotionSpec motion;
+  motion.type = ctx.enumeration<TargetMotionSpec::Type>(m.require("type"), kMotionNames);
+  std::span<const std::string_view> allowed;
+  std::string_view type_name;
+  switch (motion.type) {
+    case TargetMotionSpec::Type::kStatic:
+      allowed = kStaticKeys;
+      type_name = "static";
+      break;
+    case TargetMotionSpec::Type::kConstantVelocity:
+      allowed = kConstantVelocityKeys;
+      type_name = "constant_velocity";
+      break;
+    case TargetMotionSpec::Type::kCircle:
+      allowed = kCircleKeys;
+      type_name = "circle";
+      break;
+  }
+  for (const auto& [name, f] : m.entries()) {
+    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+      ctx.fail(f, "'" + name + "' does not apply to motion type " + std::string(type_name) +
+                      " (its keys: " + join(allowed) + ")");
+    }
+  }
+  switch (motion.type) {
+    case TargetMotionSpec::Type::kStatic: break;
+    case TargetMotionSpec::Type::kConstantVelocity:
+      if (auto f = m.get("vx")) motion.vx = ctx.number(*f);
+      if (auto f = m.get("vy")) motion.vy = ctx.number(*f);
+      break;
+    case TargetMotionSpec::Type::kCircle: {
+      const Field radius = m.require("radius");
+      motion.radius = ctx.number(radius);
+      if (!(motion.radius >= 0.0)) {
+        ctx.fail(radius, "circle radius must be >= 0 m, got " + format_number(motion.radius));
+      }
+      motion.omega = ctx.number(m.require("omega"));
+      if (auto f = m.get("phase_deg")) motion.phase_deg = ctx.number(*f);
+      break;
+    }
+  }
+  return motion;
+}
+
+std::vector<TargetSpec> parse_targets(const Context& ctx, const MapReader& root) {
+  const Field list = require_list(ctx, root, "targets", "target", "targets");
+  std::vector<TargetSpec> targets;
+  std::map<int, Field> ids;
+  for (std::size_t i = 0; i < list.node.size(); ++i) {
+    const MapReader m(ctx, element(list, i), kTargetKeys, "target fields");
+    TargetSpec t;
+    const Field id = m.require("id");
+    t.id = ctx.integer(id);
+    t.x = ctx.number(m.require("x"));
+    t.y = ctx.number(m.require("y"));
+    if (auto f = m.get("z")) t.z = ctx.number(*f);
+    if (auto f = m.get("motion")) t.motion = parse_motion(ctx, *f);
+    if (auto [it, fresh] = ids.emplace(t.id, id); !fresh) {
+      ctx.fail(id, "duplicate target id " + std::to_string(t.id) + " (also used by " +
+                       it->second.path.substr(0, it->second.path.rfind('.')) + " on line " +
+                       std::to_string(it->second.line) + ")");
+    }
+    targets.push_back(t);
+  }
+  std::stable_sort(targets.begin(), targets.end(),
+                   [](const TargetSpec& a, const TargetSpec& b) { return a.id < b.id; });
+  return targets;
+}
+
+// ---------------------------------------------------------------------------------------
+// Overrides
+// ---------------------------------------------------------------------------------------
+
+[[noreturn]] void override_error(const ParamOverride& o, const std::string& key,
+                                 const std::string& message) {
+  throw ScenarioError(kSetSource, 0, key, message + " (in --set " + o.key + "=" + o.value + ")");
+}
+
+/// One YAML scalar from override text.
+YAML::Node override_scalar(const ParamOverride& o, const std::string& key, std::string_view text) {
+  YAML::Node n;
+  try {
+    n = YAML::Load(std::string(trim(text)));
+  } catch (const YAML::Exception& e) {
+    override_error(o, key, "cannot parse value '" + std::string(text) + "': " + e.msg);
+  }
+  if (n.IsNull()) override_error(o, key, "empty value");
+  if (!n.IsScalar()) {
+    override_error(o, key, "expected a single value, got " + describe(n));
+  }
+  return n;
+}
+
+/// Splits "a,b,c" or "[a, b, c]" (brackets anywhere are ignored) into YAML scalars.
+std::vector<YAML::Node> override_list(const ParamOverride& o, const std::string& key) {
+  std::string text;
+  for (const char c : o.value) {
+    if (c != '[' && c != ']') text += c;
+  }
+  std::vector<YAML::Node> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string_view piece =
+        std::string_view(text).substr(start, comma == std::string::npos ? std::string::npos
+                                                                        : comma - start);
+    if (trim(piece).empty()) override_error(o, key, "empty item in comma-separated list");
+    out.push_back(override_scalar(o, key, piece));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+/// Writes every override into root.params; returns key path -> "key=value" of each.
+std::map<std::string, std::string> apply_overrides(YAML::Node& root,
+                                                   const std::vector<ParamOverride>& overrides) {
+  std::map<std::string, std::string> applied;
+  for (const ParamOverride& o0 : overrides) {
+    ParamOverride o{std::string(trim(o0.key)), std::string(trim(o0.value))};
+    std::string name = o.key;
+    if (name.rfind("params.", 0) == 0) name = name.substr(7);
+    if (std::find(std::begin(kOverrideKeys), std::end(kOverrideKeys), name) ==
+        std::end(kOverrideKeys)) {
+      throw ScenarioError(kSetSource, 0, o.key,
+                          "unknown parameter '" + o.key + "'" + suggestion(name, kOverrideKeys) +
+                              "; known: " + join(kOverrideKeys));
+    }
+    const std::string path = "params." + name;
+
+    YAML::Node value;
+    if (name == "psi") {
+      for (const YAML::Node& item : override_list(o, path)) value.push_back(item);
+    } else if (name == "K") {
+      const std::vector<YAML::Node> items = override_list(o, path);
+      if (items.size() != 9) {
+        override_error(o, path, "expected 9 comma-separated numbers (row-major), got " +
+                                    std::to_string(items.size()));
+      }
+      for (std::size_t r = 0; r < 3; ++r) {
+        YAML::Node row;
+        for (std::size_t c = 0; c < 3; ++c) row.push_back(items[3 * r + c]);
+        value.push_back(row);
+      }
+    } else {
+      value = override_scalar(o, path, o.value);
+    }
+
+    if (!root["params"] || root["params"].IsNull()) {
+      root["params"] = YAML::Node(YAML::NodeType::Map);
+    }
+    YAML::Node params = root["params"];
+    if (!params.IsMap()) continue;  // reported by the parser, against the file
+    if (name == "D.l" || name == "D.w") {
+      if (!params["D"] || params["D"].IsNull()) params["D"] = YAML::Node(YAML::NodeType::Map);
+      YAML::Node d = params["D"];
+      if (!d.IsMap()) continue;  // reported by the parser, against the file
+      d[name.substr(2)] = value;
+    } else {
+      params[name] = value;
+    }
+    applied[path] = o.key + "=" + o.value;
+  }
+  return applied;
+}
+
+std::string stem_of(const std::string& source) {
+  std::string s = source;
+  if (s.rfind("builtin:", 0) == 0) return s.substr(8);
+  return std::filesystem::path(s).stem().string();
+}
+
+}  // namespace
+
+ParamOverride parse_override(const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos) {
+    throw ScenarioError(kSetSource, 0, std::string(trim(assignment)),
+                        "expected key=value, got '" + assignment + "'");
+  }
+  ParamOverride o{std::string(trim(std::string_view(assignment).substr(0, eq))),
+                  std::string(trim(std::string_view(assignment).substr(eq + 1)))};
+  if (o.key.empty()) {
+    throw ScenarioError(kSetSource, 0, "", "missing key in '" + assignment + "' (expected key=value)");
+  }
+  return o;
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& source,
+                        const std::vector<ParamOverride>& overrides) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(source, e.mark.is_null() ? 0 : e.mark.line + 1, "",
+                        "YAML syntax error: " + e.msg);
+  }
+  if (docs.empty() || docs.front().IsNull()) {
+    throw ScenarioError(source, 1, "",
+                        "empty scenario: expected a mapping with name, description, params, "
+                        "uavs and targets");
+  }
+  if (docs.size() > 1) {
+    throw ScenarioError(source, mark_line(docs[1]), "",
+                        "more than one YAML document; a scenario file holds exactly one");
+  }
+  YAML::Node root = docs.front();
+  if (!root.IsMap()) {
+    throw ScenarioError(source, mark_line(root), "",
+                        "expected a mapping with name, description, params, uavs and targets; got " +
+                            describe(root));
+  }
+
+  const Context ctx(source, apply_overrides(root, overrides));
+  const MapReader top(ctx, Field{root, "", mark_line(root)}, kTopKeys);
+
+  Scenario s;
+  s.source = source;
+  s.name = stem_of(source);
+  if (auto f = top.get("name")) {
+    s.name = ctx.string(*f);
+    if (trim(s.name).empty()) ctx.fail(*f, "must not be empty");
+  }
+  if (auto f = top.get("description")) s.description = ctx.string(*f);
+
+  const ParsedParams pp = parse_params(ctx, top.get("params"));
+  validate_params(ctx, pp);
+  s.params = pp.params;
+  s.uavs = parse_uavs(ctx, top, s.params);
+  s.targets = parse_targets(ctx, top);
+  return s;
+}
+
+std::vector<std::string> builtin_scenario_names() {
+  std::vector<std::string> names;
+  for (const auto& b : builtin::builtin_scenarios()) names.emplace_back(b.name);
+  return names;
+}
+
+std::optional<std::string> builtin_scenario_text(const std::string& name) {
+  for (const auto& b : builtin::builtin_scenarios()) {
+    if (b.name == name) return std::string(b.text);
+  }
+  return std::nullopt;
+}
+
+Scenario load_scenario(const std::string& path_or_name,
+                       const std::vector<ParamOverride>& overrides) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path path(path_or_name);
+  if (!path_or_name.empty() && fs::is_regular_file(path, ec)) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in.is_open()) throw ScenarioError(path_or_name, 0, "", "cannot open the file");
+    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    if (in.bad()) throw ScenarioError(path_or_name, 0, "", "cannot read the file");
+    return parse_scenario(text, path_or_name, overrides);
+  }
+  if (!path_or_name.empty() && fs::exists(path, ec)) {
+    throw ScenarioError(path_or_name, 0, "", "is not a regular file");
+  }
+
+  std::string name = path_or_name;
+  if (name.rfind("builtin:", 0) == 0) name = name.substr(8);
+  if (name.size() > 5 && name.compare(name.size() - 5, 5, ".yaml") == 0) {
+    name.resize(name.size() - 5);
+  }
+  if (auto text = builtin_scenario_text(name)) {
+    return parse_scenario(*text, "builtin:" + name, overrides);
+  }
+
+  std::string names;
+  for (const auto& n : builtin_scenario_names()) names += (names.empty() ? "" : ", ") + n;
+  throw ScenarioError(path_or_name, 0, "",
+                      "no such file, and no builtin scenario of that name (builtin scenarios: " +
+                          (names.empty() ? std::string("none") : names) + ")");
+}
+
+}  // namespace swarm
