@@ -20,3 +20,9 @@ add_test(NAME plot_run_bad_input
           ${SWARM_PLOT_PYTHON} ${PROJECT_SOURCE_DIR}/tools/plot_run.py
           ${CMAKE_CURRENT_BINARY_DIR}/plot_bad_input)
 set_tests_properties(plot_run_bad_input PROPERTIES LABELS tools SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# The swarm command's exit codes, error messages and bad-input handling.
+add_test(NAME swarm_cli
+  COMMAND ${SWARM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/swarm_cli_test.sh $<TARGET_FILE:swarm>
+          ${CMAKE_CURRENT_BINARY_DIR}/swarm_cli)
+set_tests_properties(swarm_cli PROPERTIES LABELS tools TIMEOUT 120)

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# The `swarm` command as a user meets it: exit codes, error messages that name file, line
+# and key, --set, and no output files after bad input.
+#   swarm_cli_test.sh SWARM_BINARY WORK_DIR
+set -u
+swarm=$1
+work=$2
+rm -rf "$work"
+mkdir -p "$work"
+fails=0
+check() {  # check NAME EXPECTED_RC PATTERN -- COMMAND...
+  local name=$1 want=$2 pattern=$3
+  shift 4
+  local out rc
+  out=$("$@" 2>&1)
+  rc=$?
+  if [[ $rc -ne $want ]]; then
+    echo "FAIL $name: exit $rc, wanted $want"; echo "$out" | head -5; fails=$((fails + 1)); return
+  fi
+  if [[ -n "$pattern" ]] && ! grep -qE -- "$pattern" <<<"$out"; then
+    echo "FAIL $name: output lacks /$pattern/"; echo "$out" | head -5; fails=$((fails + 1)); return
+  fi
+  echo "ok   $name"
+}
+
+cat >"$work/bad_phi.yaml" <<'YAML'
+name: bad_phi
+params:
+  dt: 0.01
+  phi_deg: 95
+uavs:
+  - {id: 1, x: 0, y: 0, z: 20}
+targets:
+  - {id: 1, x: 10, y: 0}
+YAML
+cat >"$work/unknown_key.yaml" <<'YAML'
+name: unknown_key
+params: {dt: 0.01, t_end: 1}
+uavs:
+  - {id: 1, x: 0, y: 0, z: 20, speed: 3}
+targets:
+  - {id: 1, x: 10, y: 0}
+YAML
+printf 'name: [unclosed\n' >"$work/syntax.yaml"
+
+check validate_builtin 0 "ok" -- "$swarm" validate paper_fig5
+check validate_bad_phi 2 "bad_phi.yaml:4: params.phi_deg" -- "$swarm" validate "$work/bad_phi.yaml"
+check validate_unknown_key 2 "unknown_key.yaml:4: uavs\[0\]\.speed" -- "$swarm" validate "$work/unknown_key.yaml"
+check validate_syntax 2 "syntax.yaml:[0-9]+" -- "$swarm" validate "$work/syntax.yaml"
+check validate_missing_file 2 "no_such.yaml" -- "$swarm" validate "$work/no_such.yaml"
+check set_unknown 2 "nonsense" -- "$swarm" validate paper_fig5 --set nonsense=3
+check set_bad_value 2 "params.kappa" -- "$swarm" validate paper_fig5 --set kappa=abc
+check set_ok 0 "ok" -- "$swarm" validate paper_fig5 --set kappa=3 --set repulsion=altitude --set D.l=100
+check run_bad_scenario 2 "params.phi_deg" -- "$swarm" run "$work/bad_phi.yaml" --out "$work/out_bad" -q --in-process
+if [[ -e "$work/out_bad" ]]; then echo "FAIL run_bad_scenario left $work/out_bad"; fails=$((fails + 1)); fi
+check bad_every 2 "every" -- "$swarm" run paper_fig5 --every 0 --out "$work/out_every" --in-process
+check unknown_option 2 "" -- "$swarm" run --frobnicate
+check run_short 0 "" -- "$swarm" run paper_fig5 --set t_end=2 --out "$work/out_ok" -q --in-process
+for f in trajectory.csv summary.json; do
+  [[ -s "$work/out_ok/$f" ]] || { echo "FAIL run_short: no $f"; fails=$((fails + 1)); }
+done
+check progress_shown 0 "ticks/s" -- "$swarm" run paper_fig5 --set t_end=1 --out "$work/out_p" --in-process
+
+echo "$fails failed"
+[[ $fails -eq 0 ]]
