@@ -5,6 +5,7 @@ swarm_add_library(swarm_rk4 SOURCES rk4.cpp DEPS swarm_vehicle_model)
 swarm_add_library(swarm_controller SOURCES controller.cpp DEPS swarm_footprint_output)
 swarm_add_library(swarm_repulsion SOURCES repulsion.cpp DEPS Eigen3::Eigen)
 swarm_add_library(swarm_neighbour_grid SOURCES neighbour_grid.cpp DEPS Eigen3::Eigen)
+swarm_add_library(swarm_neighbour_candidates SOURCES neighbour_candidates.cpp DEPS Eigen3::Eigen)
 swarm_add_library(swarm_target_motion SOURCES target_motion.cpp DEPS swarm_scenario)
 swarm_add_library(swarm_guidance SOURCES guidance.cpp
   DEPS swarm_controller swarm_repulsion swarm_target_motion swarm_assignment swarm_scenario)

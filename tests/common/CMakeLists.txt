@@ -3,6 +3,6 @@ swarm_add_test(vehicle_model_test SOURCES vehicle_model_test.cpp footprint_outpu
 swarm_add_test(controller_test SOURCES controller_test.cpp
   DEPS swarm_controller swarm_rk4 swarm_vehicle_model LABELS unit)
 swarm_add_test(repulsion_test SOURCES repulsion_test.cpp
-  DEPS swarm_repulsion swarm_neighbour_grid LABELS unit)
+  DEPS swarm_repulsion swarm_neighbour_grid swarm_neighbour_candidates swarm_footprint_output LABELS unit)
 swarm_add_test(target_motion_test SOURCES target_motion_test.cpp DEPS swarm_target_motion LABELS unit)
 include(scenario_tests.cmake)

@@ -156,3 +156,36 @@ TEST(NeighbourGrid, SparseSwarmDoesNotAllocateHugeGrid) {
 
 }  // namespace
 }  // namespace swarm
+
+#include "common/footprint_output.hpp"
+#include "common/neighbour_candidates.hpp"
+
+namespace swarm {
+namespace {
+
+TEST(NeighbourCandidates, NeverMissesANeighbourAndIsSymmetric) {
+  std::mt19937 rng(33);
+  std::uniform_real_distribution<double> xy(-40, 40), z(2, 60), ang(-3.14, 3.14);
+  const SensorGeometry g = SensorGeometry::from_phi_deg(40);  // long look-ahead: L ~ 1.2 rz
+  const double cutoff = 27.0;
+  int neighbours = 0, candidates = 0;
+  for (int n = 0; n < 20000; ++n) {
+    StateVector a, b;
+    a << xy(rng), xy(rng), ang(rng), 0, 0, z(rng), 0;
+    b << xy(rng), xy(rng), ang(rng), 0, 0, z(rng), 0;
+    const Eigen::Vector3d ga = footprint_output(a, g), gb = footprint_output(b, g);
+    const bool cand = may_be_neighbours(ga, gb, g.c, cutoff);
+    EXPECT_EQ(cand, may_be_neighbours(gb, ga, g.c, cutoff));
+    if ((body_position(a) - body_position(b)).norm() < cutoff) {
+      ++neighbours;
+      EXPECT_TRUE(cand);
+    }
+    candidates += cand;
+  }
+  EXPECT_GT(neighbours, 100);
+  EXPECT_LT(candidates, 20000);  // it does exclude far pairs
+  EXPECT_FALSE(may_be_neighbours({0, 0, 20}, {0, 0, 20}, 0.1, 0.0));
+}
+
+}  // namespace
+}  // namespace swarm
