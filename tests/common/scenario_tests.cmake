@@ -4,3 +4,5 @@ swarm_add_test(scenario_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/scenario_test.cpp
 # The test compares the embedded builtins with the files on disk in scenarios/.
 cmake_path(SET _swarm_scenario_dir NORMALIZE "${CMAKE_CURRENT_LIST_DIR}/../../scenarios")
 target_compile_definitions(scenario_test PRIVATE "SWARM_SCENARIO_DIR=\"${_swarm_scenario_dir}\"")
+swarm_add_test(scenario_yaml_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/scenario_yaml_test.cpp
+  DEPS swarm_scenario_yaml LABELS unit)

@@ -1,0 +1,19 @@
+# The agent side of the middleware (a small public library) and the swarm-agent process.
+# DDS foundation (Fast DDS 2.9): transport (participant), topics and QoS, a node helper.
+swarm_add_library(swarm_participant SOURCES participant.cpp
+  DEPS fastrtps PRIVATE_DEPS CLI11::CLI11)
+swarm_add_library(swarm_topics SOURCES topics.cpp DEPS fastrtps swarm_idl)
+swarm_add_library(swarm_dds_node SOURCES dds_node.cpp DEPS swarm_participant swarm_topics)
+# The stock agent's decision, without DDS.
+swarm_add_library(swarm_agent_core SOURCES agent_core.cpp
+  DEPS swarm_guidance swarm_neighbour_candidates swarm_assignment swarm_scenario)
+# SwarmAgent: joining, the tick protocol, validation, liveliness; a Policy decides.
+swarm_add_library(swarm_agent SOURCES swarm_agent.cpp
+  DEPS swarm_agent_core swarm_dds_node swarm_participant spdlog::spdlog)
+
+add_executable(swarm-agent main.cpp)
+target_link_libraries(swarm-agent PRIVATE swarm_agent CLI11::CLI11 spdlog::spdlog)
+swarm_warnings(swarm-agent)
+set_target_properties(swarm-agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS swarm-agent RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+

@@ -1,0 +1,41 @@
+// swarm-agent: one UAV of a dds-swarm run. Parses arguments, installs signal handlers and
+// runs the stock SwarmAgent (agent/swarm_agent.hpp). It needs only its id and the domain:
+// the scenario comes from the sim over DDS.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+
+#include "agent/swarm_agent.hpp"
+
+namespace {
+swarm::middleware::SwarmAgent* g_agent = nullptr;
+extern "C" void on_signal(int) {
+  if (g_agent != nullptr) g_agent->stop();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  swarm::middleware::AgentOptions options;
+  CLI::App app{"swarm-agent: one UAV of a dds-swarm run (loopback-only DDS unless told otherwise)"};
+  app.add_option("--id", options.uav_id, "UAV id of the scenario")->required();
+  swarm::middleware::add_transport_options(app, options.transport);
+  app.add_option("--join-timeout", options.join_timeout_s, "Seconds to wait for a sim's scenario")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--sim-timeout", options.sim_timeout_s, "Seconds of sim silence before leaving")
+      ->check(CLI::PositiveNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : swarm::middleware::kAgentBadArgs;
+  }
+  spdlog::set_pattern("%H:%M:%S.%e %^%l%$ %v");
+  swarm::middleware::SwarmAgent agent(options, swarm::middleware::stock_policy());
+  g_agent = &agent;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const int rc = agent.run();
+  g_agent = nullptr;
+  return rc;
+}

@@ -1,0 +1,131 @@
+#pragma once
+// DomainParticipant creation for every dds-swarm process, with the network it may use made
+// explicit. The default is LOOPBACK ONLY: a participant created here never sends a packet
+// off 127.0.0.1 unless the caller asks for a real interface or an XML profile, and even an
+// XML profile is refused if it would fall back to Fast DDS's "every interface" defaults.
+//
+// Why (docs FASTDDS_NOTES.md "Safety first"): left at its defaults a Fast DDS 2.9
+// participant uses the builtin UDPv4 transport on every interface and multicasts discovery
+// to 239.255.0.1 out of the real network card. Loopback-only needs ALL of: builtin
+// transports off; a UDPv4 transport whitelisted to 127.0.0.1; a metatraffic unicast locator
+// on 127.0.0.1 (also stops the multicast announcements); initial peers on 127.0.0.1 with a
+// peer range >= the number of participants on the host.
+//
+// Modes
+//   kLoopback  (default) UDPv4 whitelisted to 127.0.0.1, metatraffic + user-data unicast
+//              locators on 127.0.0.1, unicast initial peers 127.0.0.1 over
+//              max_participants_per_host participant ids, no multicast at all. Optionally
+//              + SHM (shared_memory; off by default: see agent/README.md for the measurement).
+//   kInterface UDPv4 whitelisted to exactly interface_address (one real NIC, IPv4). Discovery
+//              by multicast on that interface, or unicast to `peers` if given.
+//   kXmlProfile loads profile_file (must exist and parse) and uses profile_name (or the
+//              file's is_default_profile participant profile); then refuses to start if the
+//              QoS still uses builtin transports / a transport without interface whitelist.
+//
+// Environment: ROS_DISCOVERY_SERVER silently turns a SIMPLE-discovery participant of Fast DDS
+// 2.9 into a discovery-server client; it is accepted in loopback mode only when every server
+// is on 127.x.x.x / localhost. FASTRTPS_DEFAULT_PROFILES_FILE does not affect loopback or
+// interface mode (their QoS is built from scratch, not from the factory default).
+// FASTDDS_BUILTIN_TRANSPORTS does not exist in 2.9.
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+namespace CLI {
+class App;
+}
+
+namespace swarm::middleware {
+
+enum class TransportMode { kLoopback, kInterface, kXmlProfile };
+
+/// "loopback" | "interface" | "xml-profile".
+std::string_view to_string(TransportMode mode);
+
+struct TransportOptions {
+  std::uint32_t domain_id = 0;  ///< DDS domain id, 0..232 (ports 7400 + 250 * domain + ...)
+  TransportMode mode = TransportMode::kLoopback;
+  /// kInterface: IPv4 address (dotted quad) of the one interface to use.
+  std::string interface_address;
+  /// kInterface: optional unicast initial peers (IPv4). Empty = multicast discovery on the
+  /// interface. Each peer is probed over max_participants_per_host participant ids.
+  std::vector<std::string> peers;
+  /// kXmlProfile: path of the Fast DDS XML profiles file.
+  std::string profile_file;
+  /// kXmlProfile: participant profile name in that file; empty = its is_default_profile one.
+  std::string profile_name;
+  /// Initial-peer range (Fast DDS maxInitialPeersRange, default 4 there!): must be >= the
+  /// number of participants on one host or the later ones are never discovered. At most
+  /// 120: participant id 120 would use the well-known ports of domain_id + 1.
+  std::uint32_t max_participants_per_host = 120;
+  /// kLoopback only: add the shared-memory transport next to UDPv4 on 127.0.0.1. A SIGKILLed
+  /// SHM participant leaves files in /dev/shm (`fastdds shm clean`).
+  bool shared_memory = false;
+};
+
+/// Every error of this module (bad option, missing/invalid profile, unsafe QoS, creation).
+class TransportError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// delete_contained_entities() then delete_participant() (the only safe order in 2.9).
+struct ParticipantDeleter {
+  void operator()(eprosima::fastdds::dds::DomainParticipant* participant) const noexcept;
+};
+using ParticipantPtr = std::unique_ptr<eprosima::fastdds::dds::DomainParticipant,
+                                       ParticipantDeleter>;
+
+/// Discovery / liveliness timing of the participants built here (not applied to XML mode).
+/// Participant lease only governs when a dead participant's endpoints are unmatched and its
+/// resources freed; fast death detection is the per-writer liveliness of topics.hpp.
+inline constexpr double kParticipantLeaseS = 5.0;          ///< [s]
+inline constexpr double kParticipantAnnouncementS = 1.0;   ///< [s]
+
+/// Builds (and validates) the participant QoS for `options`; no participant is created.
+/// kXmlProfile loads the file into the DomainParticipantFactory (a side effect).
+/// Throws TransportError on invalid options or an unsafe result.
+eprosima::fastdds::dds::DomainParticipantQos make_participant_qos(
+    std::string_view name, const TransportOptions& options);
+
+/// make_participant_qos + DomainParticipantFactory::create_participant. Never returns null:
+/// throws TransportError (with the reason) instead.
+ParticipantPtr create_participant(std::string_view name, const TransportOptions& options);
+
+/// Reasons why `qos` would use EVERY network interface (empty = none): builtin transports
+/// on, a socket transport (UDP/TCP, also under a chaining transport) with an empty or
+/// wildcard interface whitelist, or a transport type this check does not know.
+std::vector<std::string> every_interface_problems(
+    const eprosima::fastdds::dds::DomainParticipantQos& qos);
+
+/// Stricter: reasons why `qos` could send anything off loopback (empty = loopback only):
+/// every_interface_problems plus any whitelist entry, locator or initial peer that is not
+/// 127.x.x.x, any multicast locator, or an empty metatraffic unicast locator list (which
+/// makes Fast DDS announce by multicast).
+std::vector<std::string> loopback_problems(
+    const eprosima::fastdds::dds::DomainParticipantQos& qos);
+
+/// Throws TransportError listing every_interface_problems(qos), if any.
+void require_not_every_interface(const eprosima::fastdds::dds::DomainParticipantQos& qos);
+
+/// Adds --domain, --dds-interface IP, --dds-peer IP (repeatable), --dds-profile FILE,
+/// --dds-profile-name NAME, --dds-shm, --dds-max-participants N to `app`; parsing sets
+/// `options` (mode follows from --dds-interface / --dds-profile, which exclude each other).
+/// `options` must outlive app.parse().
+void add_transport_options(CLI::App& app, TransportOptions& options);
+
+/// Minimal parser without CLI11: consumes the options above from `args` (leaving the
+/// rest, in order) and returns the result. Throws TransportError on a bad value.
+TransportOptions parse_transport_args(std::vector<std::string>& args);
+
+/// One line for logs, e.g. "domain 7, loopback (UDPv4 127.0.0.1, 120 peers)".
+std::string describe(const TransportOptions& options);
+
+}  // namespace swarm::middleware

@@ -1,0 +1,579 @@
+#include "agent/swarm_agent.hpp"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <set>
+
+#include "agent/dds_node.hpp"
+#include "idl/swarm_msgs.h"
+#include "idl/swarm_msgsPubSubTypes.h"
+
+namespace swarm::middleware {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace msgs = swarm::msgs;
+using Clock = std::chrono::steady_clock;
+using eprosima::fastrtps::rtps::GuidPrefix_t;
+
+PolicyFactory stock_policy() {
+  return [](const Scenario& scenario, int uav_id) -> Policy {
+    auto core = std::make_shared<AgentCore>(scenario, uav_id);
+    return [core](const TickContext& ctx) {
+      const AgentCore::Decision d = core->decide(ctx.t, ctx.state, ctx.table, ctx.neighbours);
+      return TickOutput{d.guidance.control.u, d.guidance.target_index,
+                        assignment_digest(d.assignment)};
+    };
+  };
+}
+
+std::uint64_t assignment_digest(const Assignment& assignment) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](std::int64_t v) {
+    for (int i = 0; i < 8; ++i) {
+      h ^= static_cast<std::uint64_t>(v >> (8 * i)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  };
+  for (const auto& e : assignment.entries) {
+    mix(e.uav_id);
+    mix(e.target_index);
+  }
+  return h;
+}
+
+namespace {
+
+bool all_finite(std::initializer_list<double> values) {
+  return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
+}
+
+}  // namespace
+
+struct SwarmAgent::Impl {
+  explicit Impl(const AgentOptions& o) : options(o) {}
+
+  const AgentOptions& options;
+  std::mutex m;
+  std::condition_variable cv;
+
+  // ---- inbox (guarded by m) ----
+  std::optional<msgs::ScenarioInfo> scenario_info;
+  std::map<std::int64_t, msgs::TickInfo> ticks;  // latest round of each tick
+  std::map<std::int64_t, msgs::UavState> states;
+  std::map<std::int64_t, std::map<int, DistanceRow>> rows;
+  std::map<std::int64_t, std::map<int, NeighbourBody>> poses;
+  std::map<int, DistanceRow> latest_rows;        // realtime: newest row per UAV
+  std::map<int, NeighbourBody> latest_poses;     // realtime: newest pose per peer
+  std::map<int, std::int64_t> latest_row_tick, latest_pose_tick;
+  bool sim_lost = false;
+  bool duplicate_seen = false;
+  AgentStats stats;
+  std::int64_t current_tick = -1;
+  Clock::time_point last_sim_activity = Clock::now();
+
+  // ---- run constants (set once the scenario is known, before endpoints exist) ----
+  std::uint64_t run_id = 0;
+  std::optional<Scenario> scenario;
+  std::set<int> known_ids;
+  std::size_t num_targets = 0;
+  RunMode mode = RunMode::kLockstep;
+  GuidPrefix_t self;
+
+  // Listeners outlive the node (declared first, destroyed last).
+  SampleListener<msgs::ScenarioInfo> scenario_listener;
+  SampleListener<msgs::TickInfo> tick_listener;
+  SampleListener<msgs::UavState> state_listener;
+  SampleListener<msgs::TargetDistances> distances_listener;
+  SampleListener<msgs::Pose> pose_listener;
+  SampleListener<msgs::AgentStatus> status_listener;
+  std::unique_ptr<DdsNode> node;
+  std::unique_ptr<LivelinessKeeper> keeper;
+  fdds::DataWriter* distances_writer = nullptr;
+  fdds::DataWriter* pose_writer = nullptr;
+  fdds::DataWriter* control_writer = nullptr;
+  fdds::DataWriter* status_writer = nullptr;
+
+  // Tick-range rule for per-tick samples: the current tick and the next one are fine.
+  bool tick_ok(std::int64_t tick) {
+    if (current_tick < 0) return tick >= 0;
+    if (tick < current_tick && mode == RunMode::kLockstep) {
+      ++stats.rejected_stale_tick;
+      return false;
+    }
+    if (tick > current_tick + 1) {
+      ++stats.rejected_future_tick;
+      return false;
+    }
+    // Realtime: an older sample is not an error (the newest one per UAV is kept).
+    return tick >= 0;
+  }
+  bool id_ok(int id) {
+    if (known_ids.count(id) == 0) {
+      ++stats.rejected_unknown_id;
+      return false;
+    }
+    return true;
+  }
+
+  void on_distances(const msgs::TargetDistances& s, const fdds::SampleInfo& info) {
+    std::lock_guard lock(m);
+    if (s.run_id() != run_id) return;  // another run on this domain
+    if (writer_participant(info) == self) return;  // our own row, kept locally
+    if (!id_ok(s.uav_id())) return;
+    if (s.uav_id() == options.uav_id) {  // someone else speaking for this UAV
+      ++stats.rejected_unknown_id;
+      return;
+    }
+    if (s.distances().size() != num_targets) {
+      ++stats.rejected_malformed;
+      return;
+    }
+    bool finite = all_finite({s.gamma_x(), s.gamma_y(), s.gamma_z()});
+    bool negative = false;
+    for (double d : s.distances()) {
+      finite = finite && std::isfinite(d);
+      negative = negative || d < 0.0;
+    }
+    if (!finite) {
+      ++stats.rejected_nonfinite;
+      return;
+    }
+    if (negative) {
+      ++stats.rejected_malformed;
+      return;
+    }
+    if (!tick_ok(s.tick())) return;
+    DistanceRow row{s.uav_id(), s.inside_area(), {s.gamma_x(), s.gamma_y(), s.gamma_z()},
+                    s.distances()};
+    if (mode == RunMode::kRealtime) {
+      if (s.tick() >= latest_row_tick[s.uav_id()]) {
+        latest_row_tick[s.uav_id()] = s.tick();
+        latest_rows[s.uav_id()] = row;
+      }
+    } else {
+      rows[s.tick()][s.uav_id()] = std::move(row);
+    }
+    cv.notify_all();
+  }
+
+  void on_pose(const msgs::Pose& s, const fdds::SampleInfo& info) {
+    std::lock_guard lock(m);
+    if (s.run_id() != run_id || writer_participant(info) == self) return;
+    if (!id_ok(s.uav_id())) return;
+    if (s.recipient_id() != options.uav_id || s.uav_id() == options.uav_id) {
+      ++stats.rejected_malformed;
+      return;
+    }
+    if (!all_finite({s.rx(), s.ry(), s.rz(), s.theta(), s.v(), s.vz(), s.gamma_x(), s.gamma_y(),
+                     s.gamma_z()})) {
+      ++stats.rejected_nonfinite;
+      return;
+    }
+    if (!tick_ok(s.tick())) return;
+    NeighbourBody body{s.uav_id(), {s.rx(), s.ry(), s.rz()}, {s.gamma_x(), s.gamma_y(), s.gamma_z()}};
+    if (mode == RunMode::kRealtime) {
+      if (s.tick() >= latest_pose_tick[s.uav_id()]) {
+        latest_pose_tick[s.uav_id()] = s.tick();
+        latest_poses[s.uav_id()] = body;
+      }
+    } else {
+      poses[s.tick()][s.uav_id()] = body;
+    }
+    cv.notify_all();
+  }
+
+  void on_state(const msgs::UavState& s, const fdds::SampleInfo&) {
+    std::lock_guard lock(m);
+    if (s.run_id() != run_id) return;
+    if (s.uav_id() != options.uav_id) {
+      ++stats.rejected_malformed;
+      return;
+    }
+    if (!all_finite({s.t(), s.rx(), s.ry(), s.theta(), s.v(), s.omega(), s.rz(), s.vz()})) {
+      ++stats.rejected_nonfinite;
+      return;
+    }
+    last_sim_activity = Clock::now();
+    states[s.tick()] = s;
+    cv.notify_all();
+  }
+
+  void on_tick(const msgs::TickInfo& s, const fdds::SampleInfo&) {
+    std::lock_guard lock(m);
+    if (s.run_id() != run_id) return;
+    last_sim_activity = Clock::now();
+    auto it = ticks.find(s.tick());
+    if (it == ticks.end() || s.round() > it->second.round() || s.finished()) ticks[s.tick()] = s;
+    cv.notify_all();
+  }
+};
+
+SwarmAgent::SwarmAgent(AgentOptions options, PolicyFactory policy_factory)
+    : options_(std::move(options)), factory_(std::move(policy_factory)) {}
+
+SwarmAgent::~SwarmAgent() {
+  if (impl_ && impl_->keeper) {
+    // The keeper must stop asserting before the writers go.
+    impl_->keeper.reset();
+  }
+}
+
+AgentStats SwarmAgent::stats() const {
+  if (!impl_) return {};
+  std::lock_guard lock(impl_->m);
+  return impl_->stats;
+}
+
+int SwarmAgent::run() {
+  impl_ = std::make_unique<Impl>(options_);
+  Impl& s = *impl_;
+  const int id = options_.uav_id;
+  const std::string who = "[agent " + std::to_string(id) + "]";
+  try {
+    s.node = std::make_unique<DdsNode>("swarm-agent-" + std::to_string(id), options_.transport);
+  } catch (const std::exception& e) {
+    spdlog::error("{} cannot join the swarm: {}", who, e.what());
+    return kAgentError;
+  }
+  s.self = s.node->guid_prefix();
+  spdlog::info("{} joining domain {} ({})", who, options_.transport.domain_id,
+               describe(options_.transport));
+
+  // 1. The scenario (TRANSIENT_LOCAL: also for an agent started after the sim).
+  s.scenario_listener.on_sample = [&s](const msgs::ScenarioInfo& info, const fdds::SampleInfo&) {
+    std::lock_guard lock(s.m);
+    s.scenario_info = info;
+    s.cv.notify_all();
+  };
+  const QosSizing one{1, RunMode::kLockstep, 8};
+  fdds::DataReader* scenario_reader =
+      s.node->make_reader(TopicId::kScenarioInfo, one, &s.scenario_listener);
+  {
+    std::unique_lock lock(s.m);
+    const auto deadline = Clock::now() + std::chrono::duration<double>(options_.join_timeout_s);
+    while (!s.scenario_info && !stop_.load() && Clock::now() < deadline) {
+      s.cv.wait_for(lock, std::chrono::milliseconds(50));
+    }
+    if (stop_.load()) return kAgentStopped;
+    if (!s.scenario_info) {
+      spdlog::error("{} no sim published a scenario on domain {} within {} s", who,
+                    options_.transport.domain_id, options_.join_timeout_s);
+      return kAgentError;
+    }
+  }
+  msgs::ScenarioInfo info = *s.scenario_info;
+  try {
+    s.scenario = parse_scenario(info.scenario_yaml(), "ScenarioInfo(" + info.name() + ")");
+    s.mode = parse_run_mode(info.mode());
+  } catch (const std::exception& e) {
+    spdlog::error("{} the sim's scenario is unusable: {}", who, e.what());
+    return kAgentError;
+  }
+  const Scenario& scenario = *s.scenario;
+  Policy policy;
+  try {
+    policy = factory_(scenario, id);
+  } catch (const std::exception& e) {
+    spdlog::error("{} cannot fly in scenario {}: {}", who, scenario.name, e.what());
+    return kAgentError;
+  }
+  AgentCore core(scenario, id);  // own row and pose peers: protocol, not policy
+  {
+    std::lock_guard lock(s.m);
+    s.run_id = info.run_id();
+    for (const UavSpec& u : scenario.uavs) s.known_ids.insert(u.id);
+    s.num_targets = scenario.targets.size();
+  }
+  const QosSizing sizing{static_cast<int>(scenario.uavs.size()), s.mode, 8};
+
+  // 2. Is an agent with this id already live? (AgentStatus is TRANSIENT_LOCAL with a lease.)
+  s.status_listener.on_sample = [&s, id](const msgs::AgentStatus& st, const fdds::SampleInfo& si) {
+    std::lock_guard lock(s.m);
+    if (st.uav_id() == id && st.run_id() == s.run_id && writer_participant(si) != s.self &&
+        st.state() == msgs::AGENT_READY &&
+        si.instance_state == fdds::ALIVE_INSTANCE_STATE) {
+      s.duplicate_seen = true;
+      s.cv.notify_all();
+    }
+  };
+  s.node->make_reader(TopicId::kAgentStatus, sizing, &s.status_listener);
+  {
+    std::unique_lock lock(s.m);
+    s.cv.wait_for(lock, std::chrono::duration<double>(options_.duplicate_check_s),
+                  [&] { return s.duplicate_seen || stop_.load(); });
+    if (s.duplicate_seen) {
+      spdlog::error("{} refused: an agent with uav id {} is already live in run {:x}", who, id,
+                    s.run_id);
+      return kAgentDuplicate;
+    }
+  }
+
+  // 3. Endpoints of the tick protocol.
+  s.tick_listener.on_sample = [&s](const msgs::TickInfo& t, const fdds::SampleInfo& i) { s.on_tick(t, i); };
+  s.tick_listener.on_liveliness = [&s](const fdds::LivelinessChangedStatus& st) {
+    if (st.not_alive_count_change > 0 && st.alive_count == 0) {
+      std::lock_guard lock(s.m);
+      s.sim_lost = true;
+      s.cv.notify_all();
+    }
+  };
+  s.state_listener.on_sample = [&s](const msgs::UavState& t, const fdds::SampleInfo& i) { s.on_state(t, i); };
+  s.distances_listener.on_sample = [&s](const msgs::TargetDistances& t, const fdds::SampleInfo& i) {
+    s.on_distances(t, i);
+  };
+  s.pose_listener.on_sample = [&s](const msgs::Pose& t, const fdds::SampleInfo& i) { s.on_pose(t, i); };
+  try {
+    s.distances_writer = s.node->make_writer(TopicId::kTargetDistances, sizing);
+    s.pose_writer = s.node->make_writer(TopicId::kPose, sizing);
+    s.control_writer = s.node->make_writer(TopicId::kControl, sizing);
+    s.status_writer = s.node->make_writer(TopicId::kAgentStatus, sizing);
+    s.node->make_reader(TopicId::kTickInfo, sizing, &s.tick_listener);
+    s.node->make_reader(TopicId::kUavState, sizing, &s.state_listener,
+                        create_uav_state_filter(s.node->participant(), id, sizing));
+    s.node->make_reader(TopicId::kTargetDistances, sizing, &s.distances_listener);
+    s.node->make_reader(TopicId::kPose, sizing, &s.pose_listener,
+                        create_pose_filter(s.node->participant(), id, sizing));
+  } catch (const std::exception& e) {
+    spdlog::error("{} cannot create its DDS endpoints: {}", who, e.what());
+    return kAgentError;
+  }
+  (void)scenario_reader;
+  s.keeper = std::make_unique<LivelinessKeeper>();
+  s.keeper->add(s.control_writer);
+  s.keeper->add(s.status_writer);
+
+  auto publish_status = [&](msgs::AgentState state) {
+    msgs::AgentStatus st;
+    st.uav_id(id);
+    st.run_id(s.run_id);
+    st.state(state);
+    st.pid(static_cast<int32_t>(::getpid()));
+    {
+      std::lock_guard lock(s.m);
+      st.rejected_samples(s.stats.rejected_total());
+    }
+    s.status_writer->write(&st);
+  };
+  publish_status(msgs::AGENT_READY);
+  spdlog::info("{} joined run {:x}: scenario {} ({} UAVs, {} targets), {}", who, s.run_id,
+               scenario.name, scenario.uavs.size(), scenario.targets.size(), info.mode());
+
+  auto finish = [&](int code, const std::string& why) {
+    if (code != kAgentDone) publish_status(msgs::AGENT_LEAVING);
+    const AgentStats st = stats();
+    spdlog::info(
+        "{} {}: {} ticks, rejected {} (nonfinite {}, unknown id {}, stale tick {}, future tick "
+        "{}, malformed {})",
+        who, why, st.ticks, st.rejected_total(), st.rejected_nonfinite, st.rejected_unknown_id,
+        st.rejected_stale_tick, st.rejected_future_tick, st.rejected_malformed);
+    s.keeper.reset();
+    return code;
+  };
+
+  // 4. The ticks.
+  std::int64_t k = -1;           // tick being worked on
+  std::int32_t done_round = -1;  // round of k whose Control was published
+  bool row_sent = false;
+  std::set<int> poses_sent;
+  std::optional<DistanceRow> own_row;
+  std::optional<msgs::UavState> own_state;
+  const auto sim_timeout = std::chrono::duration<double>(options_.sim_timeout_s);
+
+  std::unique_lock lock(s.m);
+  while (true) {
+    if (stop_.load()) return lock.unlock(), finish(kAgentStopped, "stopped");
+    if (s.sim_lost) {
+      lock.unlock();
+      spdlog::error("{} lost the sim (TickInfo liveliness expired); leaving", who);
+      return finish(kAgentError, "sim lost");
+    }
+    if (Clock::now() - s.last_sim_activity > sim_timeout) {
+      lock.unlock();
+      spdlog::error("{} heard nothing from the sim for {} s; leaving", who, options_.sim_timeout_s);
+      return finish(kAgentError, "sim silent");
+    }
+    // Move on to the newest tick the sim has announced (lockstep: the next one; realtime:
+    // possibly skipping ticks we were too slow for).
+    if (!s.ticks.empty() && s.ticks.rbegin()->first > k) {
+      const std::int64_t next = s.mode == RunMode::kLockstep && k >= 0 && s.ticks.count(k + 1)
+                                    ? k + 1
+                                    : s.ticks.rbegin()->first;
+      k = next;
+      s.current_tick = k;
+      done_round = -1;
+      row_sent = false;
+      poses_sent.clear();
+      own_row.reset();
+      own_state.reset();
+      // Forget what is older than this tick.
+      s.ticks.erase(s.ticks.begin(), s.ticks.lower_bound(k));
+      s.states.erase(s.states.begin(), s.states.lower_bound(k));
+      s.rows.erase(s.rows.begin(), s.rows.lower_bound(k));
+      s.poses.erase(s.poses.begin(), s.poses.lower_bound(k));
+    }
+    const auto tick_it = k >= 0 ? s.ticks.find(k) : s.ticks.end();
+    if (tick_it == s.ticks.end()) {
+      s.cv.wait_for(lock, std::chrono::milliseconds(100));
+      continue;
+    }
+    const msgs::TickInfo tick = tick_it->second;
+    if (tick.finished()) {
+      lock.unlock();
+      return finish(kAgentDone, "run finished");
+    }
+    const auto& roster = tick.roster();
+    const bool in_roster = std::binary_search(roster.begin(), roster.end(), id);
+    if (!in_roster || tick.round() <= done_round) {
+      s.cv.wait_for(lock, std::chrono::milliseconds(100));
+      continue;
+    }
+    if (!own_state) {
+      const auto st = s.states.find(k);
+      if (st == s.states.end()) {
+        s.cv.wait_for(lock, std::chrono::milliseconds(100));
+        continue;
+      }
+      own_state = st->second;
+    }
+    StateVector x;
+    x << own_state->rx(), own_state->ry(), own_state->theta(), own_state->v(), own_state->omega(),
+        own_state->rz(), own_state->vz();
+    const double t = own_state->t();
+
+    if (!row_sent) {
+      own_row = core.own_row(t, x);
+      msgs::TargetDistances td;
+      td.uav_id(id);
+      td.run_id(s.run_id);
+      td.tick(k);
+      td.inside_area(own_row->inside_area);
+      td.gamma_x(own_row->gamma.x());
+      td.gamma_y(own_row->gamma.y());
+      td.gamma_z(own_row->gamma.z());
+      td.distances(own_row->distances);
+      lock.unlock();
+      s.distances_writer->write(&td);
+      lock.lock();
+      row_sent = true;
+      continue;  // re-check the inbox
+    }
+
+    // The table: this UAV's row and the tick's row of every other roster member.
+    std::vector<DistanceRow> table;
+    table.reserve(roster.size());
+    bool complete = true;
+    for (int member : roster) {
+      if (member == id) {
+        table.push_back(*own_row);
+        continue;
+      }
+      if (s.mode == RunMode::kLockstep) {
+        const auto rit = s.rows.find(k);
+        const auto row = rit == s.rows.end() ? decltype(rit->second)::const_iterator{}
+                                             : rit->second.find(member);
+        if (rit == s.rows.end() || row == rit->second.end()) {
+          complete = false;
+          break;
+        }
+        table.push_back(row->second);
+      } else if (auto row = s.latest_rows.find(member); row != s.latest_rows.end()) {
+        table.push_back(row->second);
+      }
+    }
+    if (!complete) {
+      s.cv.wait_for(lock, std::chrono::milliseconds(100));
+      continue;
+    }
+    const std::vector<int> peers = core.pose_peers(table, own_row->gamma);
+    std::vector<int> to_send;
+    for (int p : peers) {
+      if (poses_sent.insert(p).second) to_send.push_back(p);
+    }
+    if (!to_send.empty()) {
+      msgs::Pose pose;
+      pose.uav_id(id);
+      pose.run_id(s.run_id);
+      pose.tick(k);
+      pose.rx(x[kRx]);
+      pose.ry(x[kRy]);
+      pose.rz(x[kRz]);
+      pose.theta(x[kTheta]);
+      pose.v(x[kV]);
+      pose.vz(x[kVz]);
+      pose.gamma_x(own_row->gamma.x());
+      pose.gamma_y(own_row->gamma.y());
+      pose.gamma_z(own_row->gamma.z());
+      lock.unlock();
+      for (int p : to_send) {
+        pose.recipient_id(p);
+        s.pose_writer->write(&pose);
+      }
+      lock.lock();
+      continue;
+    }
+    std::vector<NeighbourBody> neighbours;
+    neighbours.reserve(peers.size());
+    for (int p : peers) {
+      if (s.mode == RunMode::kLockstep) {
+        const auto pit = s.poses.find(k);
+        if (pit == s.poses.end() || pit->second.count(p) == 0) {
+          complete = false;
+          break;
+        }
+        neighbours.push_back(pit->second.at(p));
+      } else if (auto pose = s.latest_poses.find(p); pose != s.latest_poses.end()) {
+        neighbours.push_back(pose->second);
+      }
+    }
+    if (!complete) {
+      s.cv.wait_for(lock, std::chrono::milliseconds(100));
+      continue;
+    }
+
+    // Decide and publish Control(k, round).
+    std::sort(table.begin(), table.end(),
+              [](const DistanceRow& a, const DistanceRow& b) { return a.uav_id < b.uav_id; });
+    const std::int32_t round = tick.round();
+    lock.unlock();
+    TickContext ctx;
+    ctx.tick = k;
+    ctx.t = t;
+    ctx.scenario = &scenario;
+    ctx.uav_id = id;
+    ctx.state = x;
+    ctx.table = table;
+    ctx.neighbours = neighbours;
+    TickOutput out;
+    try {
+      out = policy(ctx);
+    } catch (const std::exception& e) {
+      spdlog::error("{} policy failed at tick {}: {}", who, k, e.what());
+      return finish(kAgentError, "policy failed");
+    }
+    msgs::Control c;
+    c.uav_id(id);
+    c.run_id(s.run_id);
+    c.tick(k);
+    c.round(round);
+    c.u1(out.u[0]);
+    c.u2(out.u[1]);
+    c.u3(out.u[2]);
+    c.assigned_target(out.assigned_target);
+    c.assignment_digest(out.assignment_digest);
+    s.control_writer->write(&c);
+    s.keeper->note_write(s.control_writer);
+    lock.lock();
+    done_round = round;
+    ++s.stats.ticks;
+  }
+}
+
+}  // namespace swarm::middleware

@@ -1,0 +1,105 @@
+#pragma once
+// SwarmAgent: one UAV's membership of a dds-swarm run — the public library for writing an
+// agent. It joins the domain, receives the scenario (it needs nothing but its id and the
+// domain), takes part in the tick protocol (README "Distributed swarm"), validates every
+// sample it receives, and calls a Policy for the decision of each tick.
+//
+// A custom agent (another controller or allocator) is a Policy: see
+// agent/examples/custom_agent.cpp. The stock policy is AgentCore (the paper's greedy
+// assignment and feedback-linearizing controller).
+//
+//   swarm::middleware::AgentOptions opt;  opt.uav_id = 3;  opt.transport.domain_id = 7;
+//   swarm::middleware::SwarmAgent agent(opt, swarm::middleware::stock_policy());
+//   return agent.run();   // blocks until the run ends, the sim is lost, or stop()
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "agent/agent_core.hpp"
+#include "agent/participant.hpp"
+
+namespace swarm::middleware {
+
+struct AgentOptions {
+  int uav_id = 0;
+  TransportOptions transport;
+  double join_timeout_s = 30.0;     ///< [s] wait this long for a sim's scenario
+  double sim_timeout_s = 10.0;      ///< [s] no tick for this long (or its lease lost): sim gone
+  double duplicate_check_s = 1.0;   ///< [s] look for a live agent with the same id first
+};
+
+/// What a policy sees at one tick. Everything here crossed DDS (or is the agent's own state).
+struct TickContext {
+  std::int64_t tick = 0;
+  double t = 0.0;  ///< [s] t_k = k dt
+  const Scenario* scenario = nullptr;
+  int uav_id = 0;
+  StateVector state = StateVector::Zero();   ///< this UAV's state of tick k (from the sim)
+  std::span<const DistanceRow> table;        ///< the tick's rows of every roster UAV, id order
+  std::span<const NeighbourBody> neighbours; ///< poses of this UAV's pose peers, id order
+};
+
+struct TickOutput {
+  InputVector u = InputVector::Zero();  ///< held over [t_k, t_k+1)
+  int assigned_target = kCentroid;      ///< target index this UAV flies to
+  std::uint64_t assignment_digest = 0;  ///< assignment_digest() of the whole assignment
+};
+
+using Policy = std::function<TickOutput(const TickContext&)>;
+/// Builds the policy once the scenario is known. May throw (the agent then exits 1).
+using PolicyFactory = std::function<Policy(const Scenario&, int uav_id)>;
+
+/// The stock policy: AgentCore::decide (greedy or optimal per scenario, paper controller).
+PolicyFactory stock_policy();
+
+/// FNV-1a over (uav_id, target_index) of every entry: equal digests = equal assignments.
+std::uint64_t assignment_digest(const Assignment& assignment);
+
+/// Counters of what this agent received and rejected.
+struct AgentStats {
+  std::uint64_t ticks = 0;            ///< controls published
+  std::uint64_t rejected_nonfinite = 0;
+  std::uint64_t rejected_unknown_id = 0;
+  std::uint64_t rejected_stale_tick = 0;
+  std::uint64_t rejected_future_tick = 0;
+  std::uint64_t rejected_malformed = 0;  ///< e.g. wrong number of distances
+  std::uint64_t rejected_total() const {
+    return rejected_nonfinite + rejected_unknown_id + rejected_stale_tick + rejected_future_tick +
+           rejected_malformed;
+  }
+};
+
+enum AgentExit : int {
+  kAgentDone = 0,       ///< the run finished
+  kAgentError = 1,      ///< sim lost, no scenario, DDS failure
+  kAgentBadArgs = 2,
+  kAgentDuplicate = 3,  ///< an agent with this id is already live
+  kAgentStopped = 130,  ///< stop() (SIGINT / SIGTERM)
+};
+
+class SwarmAgent {
+ public:
+  SwarmAgent(AgentOptions options, PolicyFactory policy_factory);
+  ~SwarmAgent();
+  SwarmAgent(const SwarmAgent&) = delete;
+  SwarmAgent& operator=(const SwarmAgent&) = delete;
+
+  /// Joins and flies until the run ends. Returns an AgentExit code; logs with spdlog.
+  int run();
+  /// Asks run() to leave cleanly; async-signal-safe (sets an atomic flag).
+  void stop() { stop_.store(true); }
+  AgentStats stats() const;
+
+ private:
+  struct Impl;
+  AgentOptions options_;
+  PolicyFactory factory_;
+  std::atomic<bool> stop_{false};
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace swarm::middleware

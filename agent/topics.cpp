@@ -1,0 +1,336 @@
+#include "agent/topics.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <thread>
+#include <charconv>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "idl/swarm_msgsPubSubTypes.h"
+#include "idl/swarm_msgsTypeObject.h"
+
+namespace swarm::middleware {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::Duration_t;
+
+namespace {
+
+struct TopicTraits {
+  TopicId id;
+  const char* name;
+  const char* type;
+};
+
+constexpr TopicTraits kTraits[] = {
+    {TopicId::kScenarioInfo, kScenarioInfoTopic, "swarm::msgs::ScenarioInfo"},
+    {TopicId::kTickInfo, kTickInfoTopic, "swarm::msgs::TickInfo"},
+    {TopicId::kUavState, kUavStateTopic, "swarm::msgs::UavState"},
+    {TopicId::kTargetDistances, kTargetDistancesTopic, "swarm::msgs::TargetDistances"},
+    {TopicId::kPose, kPoseTopic, "swarm::msgs::Pose"},
+    {TopicId::kControl, kControlTopic, "swarm::msgs::Control"},
+    {TopicId::kAgentStatus, kAgentStatusTopic, "swarm::msgs::AgentStatus"},
+};
+
+const TopicTraits& traits(TopicId id) {
+  for (const auto& t : kTraits) {
+    if (t.id == id) return t;
+  }
+  throw std::invalid_argument("unknown TopicId");
+}
+
+/// The QoS that both ends of a topic share; applied to TopicQos, DataWriterQos and
+/// DataReaderQos alike so that writer and reader can never be incompatible by accident.
+struct Common {
+  fdds::ReliabilityQosPolicyKind reliability = fdds::RELIABLE_RELIABILITY_QOS;
+  fdds::DurabilityQosPolicyKind durability = fdds::VOLATILE_DURABILITY_QOS;
+  int depth = kPerUavDepth;  // KEEP_LAST depth per instance
+  int instances = 1;
+  bool liveliness = true;  // lease kLivelinessLeaseS; else infinite (no death detection)
+};
+
+Common common(TopicId id, const QosSizing& s) {
+  if (s.num_uavs < 1) throw std::invalid_argument("QosSizing::num_uavs must be >= 1");
+  const bool lockstep = s.mode == RunMode::kLockstep;
+  const auto best_effort_in_realtime =
+      lockstep ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  Common c;
+  c.instances = s.num_uavs;
+  switch (id) {
+    case TopicId::kScenarioInfo:
+      // One keyless sample per run, for late joiners: TRANSIENT_LOCAL + KEEP_LAST 1.
+      c.durability = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      c.depth = 1;
+      c.instances = 1;
+      c.liveliness = false;
+      break;
+    case TopicId::kTickInfo:
+      // Keyless, one sample (or a few rounds) per tick; the agents must see every round.
+      // Its lease is how agents learn that the sim died.
+      c.depth = 4;
+      c.instances = 1;
+      break;
+    case TopicId::kUavState:
+      // No lease: Fast DDS 2.9.1 silently disables writer-side content filtering on a
+      // writer whose liveliness lease is finite (DataWriterImpl::enable).
+      c.reliability = best_effort_in_realtime;
+      c.depth = lockstep ? kPerUavDepth : 1;
+      c.liveliness = false;
+      break;
+    case TopicId::kTargetDistances:
+      // All-to-all: N^2 deliveries per tick, inherent to every agent assigning on the
+      // whole table. Deaths show on Control (the sim re-rounds), so no lease here.
+      c.reliability = best_effort_in_realtime;
+      c.depth = lockstep ? kPerUavDepth : 1;
+      c.liveliness = false;
+      break;
+    case TopicId::kPose:
+      // Keyed by (uav_id, recipient_id): up to N^2 instances in the worst case (all UAVs
+      // in one cut-off), each reader sees only its own N. Writer-side filter: no lease.
+      c.reliability = best_effort_in_realtime;
+      c.depth = lockstep ? kPerUavDepth : 1;
+      c.instances = s.num_uavs * s.num_uavs;
+      c.liveliness = false;
+      break;
+    case TopicId::kControl:
+      // The sim blocks on every live agent's Control(k): never lose one. Its lease is how
+      // the sim learns that an agent died.
+      c.depth = kPerUavDepth;
+      break;
+    case TopicId::kAgentStatus:
+      // Joins are seen by a sim started after its agents (TRANSIENT_LOCAL); the lease lets a
+      // second agent with the same id see whether the first is still alive.
+      c.durability = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      c.depth = 1;
+      break;
+  }
+  return c;
+}
+
+template <class Qos>
+void apply_common(Qos& q, const Common& c) {
+  q.reliability().kind = c.reliability;
+  // A reliable writer whose history is full (KEEP_LAST never is) would block write() this
+  // long; keep it short so a stuck reader cannot stall the sim for long.
+  q.reliability().max_blocking_time = Duration_t(0.1);
+  q.durability().kind = c.durability;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = c.depth;
+  // Sized to the swarm (default max_instances = 10 drops UAV 11.. silently).
+  q.resource_limits().max_instances = c.instances;
+  q.resource_limits().max_samples_per_instance = c.depth;
+  q.resource_limits().max_samples = c.instances * c.depth;
+  q.resource_limits().allocated_samples = std::min(c.instances * c.depth, 256);
+  if (c.liveliness) {
+    // Writer AND reader MANUAL_BY_TOPIC: in Fast DDS 2.9.1 a reader of kind AUTOMATIC (or
+    // MANUAL_BY_PARTICIPANT) renews EVERY writer it tracks whenever any participant's
+    // liveliness message or any data arrives, so a SIGKILLed writer is never declared dead
+    // while another process is alive (fixed upstream in 2.6.8 / 2.10.4 / 2.13.4 / 2.14.1,
+    // eProsima/Fast-DDS#4501; never in 2.9). MANUAL_BY_TOPIC entries are renewed per writer.
+    q.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = Duration_t(kLivelinessLeaseS);
+    q.liveliness().announcement_period = Duration_t(kLivelinessAnnouncementS);
+  }
+}
+
+std::once_flag g_type_objects_once;
+
+template <class PubSubType>
+void register_one(fdds::DomainParticipant& p, const char* expected_name) {
+  if (p.find_type(expected_name).get() != nullptr) return;
+  fdds::TypeSupport ts(new PubSubType());
+  if (ts.get_type_name() != expected_name) {
+    throw std::logic_error(std::string("generated type name '") + ts.get_type_name() +
+                           "' != '" + expected_name + "' (topics.cpp out of date with the IDL)");
+  }
+  // Send the TypeObject/TypeInformation in discovery so remote SQL filters can be built.
+  ts->auto_fill_type_object(true);
+  ts->auto_fill_type_information(true);
+  if (ts.register_type(&p) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error(std::string("could not register DDS type ") + expected_name);
+  }
+}
+
+}  // namespace
+
+const char* topic_name(TopicId id) { return traits(id).name; }
+const char* type_name(TopicId id) { return traits(id).type; }
+
+RunMode parse_run_mode(std::string_view s) {
+  if (s == "lockstep") return RunMode::kLockstep;
+  if (s == "realtime") return RunMode::kRealtime;
+  throw std::invalid_argument("run mode must be 'lockstep' or 'realtime', got '" +
+                              std::string(s) + "'");
+}
+
+std::string_view to_string(RunMode m) {
+  return m == RunMode::kLockstep ? "lockstep" : "realtime";
+}
+
+fdds::TopicQos topic_qos(TopicId id, const QosSizing& sizing) {
+  fdds::TopicQos q = fdds::TOPIC_QOS_DEFAULT;
+  apply_common(q, common(id, sizing));
+  return q;
+}
+
+fdds::DataWriterQos writer_qos(TopicId id, const QosSizing& sizing) {
+  const Common c = common(id, sizing);
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  apply_common(q, c);
+  q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(kHeartbeatPeriodS);
+  // SYNCHRONOUS publishing (the default): write() sends from the calling thread, the
+  // lowest latency for the lockstep round trip.
+  q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  // Writer-side filtering for every agent's ContentFilteredTopic (default max is 32).
+  const auto filters = static_cast<std::size_t>(sizing.num_uavs + std::max(0, sizing.spare_readers));
+  q.writer_resource_limits().reader_filters_allocation =
+      eprosima::fastrtps::ResourceLimitedContainerConfig(0u, std::max<std::size_t>(filters, 32u), 1u);
+  // Keyed types never use data-sharing in 2.9.1; say so instead of relying on AUTO.
+  q.data_sharing().off();
+  return q;
+}
+
+fdds::DataReaderQos reader_qos(TopicId id, const QosSizing& sizing) {
+  const Common c = common(id, sizing);
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  apply_common(q, c);
+  q.data_sharing().off();
+  return q;
+}
+
+void register_types(fdds::DomainParticipant& participant) {
+  std::call_once(g_type_objects_once, [] { registerswarm_msgsTypes(); });
+  register_one<swarm::msgs::ScenarioInfoPubSubType>(participant, type_name(TopicId::kScenarioInfo));
+  register_one<swarm::msgs::TickInfoPubSubType>(participant, type_name(TopicId::kTickInfo));
+  register_one<swarm::msgs::UavStatePubSubType>(participant, type_name(TopicId::kUavState));
+  register_one<swarm::msgs::TargetDistancesPubSubType>(participant,
+                                                       type_name(TopicId::kTargetDistances));
+  register_one<swarm::msgs::PosePubSubType>(participant, type_name(TopicId::kPose));
+  register_one<swarm::msgs::ControlPubSubType>(participant, type_name(TopicId::kControl));
+  register_one<swarm::msgs::AgentStatusPubSubType>(participant, type_name(TopicId::kAgentStatus));
+}
+
+namespace {
+fdds::Topic* find_or_create(fdds::DomainParticipant& participant, const std::string& name,
+                            TopicId id, const QosSizing& sizing) {
+  register_types(participant);
+  if (auto* desc = participant.lookup_topicdescription(name)) {
+    if (auto* topic = dynamic_cast<fdds::Topic*>(desc)) return topic;
+    throw std::runtime_error("'" + name + "' exists but is not a Topic");
+  }
+  auto* topic = participant.create_topic(name, type_name(id), topic_qos(id, sizing));
+  if (topic == nullptr) throw std::runtime_error("could not create topic " + name);
+  return topic;
+}
+}  // namespace
+
+fdds::Topic* get_topic(fdds::DomainParticipant& participant, TopicId id,
+                       const QosSizing& sizing) {
+  return find_or_create(participant, topic_name(id), id, sizing);
+}
+
+// ---- LivelinessKeeper ----------------------------------------------------------------------
+
+struct LivelinessKeeper::Impl {
+  using Clock = std::chrono::steady_clock;
+  std::chrono::nanoseconds period;
+  mutable std::mutex m;
+  std::condition_variable cv;
+  bool stop = false;
+  std::map<fdds::DataWriter*, Clock::time_point> last;  // last write or assertion
+  std::atomic<std::uint64_t> count{0};
+  std::thread thread;
+
+  void run() {
+    std::unique_lock lock(m);
+    while (!stop) {
+      const auto now = Clock::now();
+      auto next = now + period;
+      for (auto& [writer, t] : last) {
+        if (now - t >= period) {
+          writer->assert_liveliness();  // under the lock: remove() cannot race with it
+          t = now;
+          ++count;
+        }
+        next = std::min(next, t + period);
+      }
+      cv.wait_until(lock, next, [this] { return stop; });
+    }
+  }
+};
+
+LivelinessKeeper::LivelinessKeeper(double period_s) : impl_(std::make_unique<Impl>()) {
+  if (!(period_s > 0.0) || period_s >= kLivelinessLeaseS) {
+    throw std::invalid_argument("LivelinessKeeper period must be in (0, lease)");
+  }
+  impl_->period = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(period_s));
+  impl_->thread = std::thread([this] { impl_->run(); });
+}
+
+LivelinessKeeper::~LivelinessKeeper() {
+  {
+    std::lock_guard lock(impl_->m);
+    impl_->stop = true;
+  }
+  impl_->cv.notify_all();
+  impl_->thread.join();
+}
+
+void LivelinessKeeper::add(fdds::DataWriter* writer) {
+  if (writer == nullptr) return;
+  std::lock_guard lock(impl_->m);
+  impl_->last.emplace(writer, Impl::Clock::time_point{});  // assert at once
+  impl_->cv.notify_all();
+}
+
+void LivelinessKeeper::remove(fdds::DataWriter* writer) {
+  std::lock_guard lock(impl_->m);
+  impl_->last.erase(writer);
+}
+
+void LivelinessKeeper::note_write(fdds::DataWriter* writer) {
+  std::lock_guard lock(impl_->m);
+  if (auto it = impl_->last.find(writer); it != impl_->last.end()) {
+    it->second = Impl::Clock::now();
+  }
+}
+
+std::uint64_t LivelinessKeeper::assertions() const { return impl_->count.load(); }
+
+std::string filter_parameter(std::int64_t value) { return std::to_string(value); }
+
+fdds::ContentFilteredTopic* create_uav_state_filter(fdds::DomainParticipant& participant,
+                                                    int uav_id, const QosSizing& sizing) {
+  fdds::Topic* topic = get_topic(participant, TopicId::kUavState, sizing);
+  const std::string name = std::string(kUavStateTopic) + "/uav_" + std::to_string(uav_id);
+  auto* cft = participant.create_contentfilteredtopic(
+      name, topic, kUavStateFilterExpression, {filter_parameter(std::int64_t{uav_id})});
+  if (cft == nullptr) {
+    throw std::runtime_error("could not create ContentFilteredTopic " + name +
+                             " (TypeObject not registered?)");
+  }
+  return cft;
+}
+
+fdds::ContentFilteredTopic* create_pose_filter(fdds::DomainParticipant& participant,
+                                               int recipient_id, const QosSizing& sizing) {
+  fdds::Topic* topic = get_topic(participant, TopicId::kPose, sizing);
+  const std::string name = std::string(kPoseTopic) + "/to_" + std::to_string(recipient_id);
+  auto* cft = participant.create_contentfilteredtopic(
+      name, topic, kPoseFilterExpression, {filter_parameter(std::int64_t{recipient_id})});
+  if (cft == nullptr) {
+    throw std::runtime_error("could not create ContentFilteredTopic " + name +
+                             " (TypeObject not registered?)");
+  }
+  return cft;
+}
+
+}  // namespace swarm::middleware

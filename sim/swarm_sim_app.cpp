@@ -1,0 +1,509 @@
+#include "sim/swarm_sim_app.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <random>
+#include <set>
+#include <thread>
+
+#include "agent/dds_node.hpp"
+#include "agent/swarm_agent.hpp"  // assignment_digest
+#include "common/scenario_yaml.hpp"
+#include "idl/swarm_msgs.h"
+#include "idl/swarm_msgsPubSubTypes.h"
+#include "sim/plant.hpp"
+#include "sim/run_outputs.hpp"
+
+namespace swarm::middleware {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace msgs = swarm::msgs;
+using Clock = std::chrono::steady_clock;
+using eprosima::fastrtps::rtps::GuidPrefix_t;
+
+namespace {
+
+msgs::VehicleStatus to_wire(VehicleStatus s) {
+  switch (s) {
+    case VehicleStatus::kActive: return msgs::ACTIVE;
+    case VehicleStatus::kFaultMinAltitude: return msgs::FAULT_MIN_ALTITUDE;
+    case VehicleStatus::kLost: return msgs::LOST;
+  }
+  return msgs::LOST;
+}
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+}  // namespace
+
+struct SwarmSimApp::Impl {
+  std::mutex m;
+  std::condition_variable cv;
+  std::uint64_t run_id = 0;
+  const Scenario* scenario = nullptr;
+  std::map<int, std::size_t> index_of;  // uav id -> plant index
+  std::size_t num_targets = 0;
+
+  // Agents (guarded by m).
+  struct AgentSeat {
+    bool ready = false;            // a READY agent owns this UAV
+    GuidPrefix_t owner;            // its participant
+    bool lost_pending = false;     // owner vanished; the main loop applies it
+    bool rejoin_pending = false;   // a new owner is READY for a lost vehicle
+    Clock::time_point last_control = Clock::now();
+  };
+  std::vector<AgentSeat> seats;
+  std::map<int, msgs::Control> controls;  // uav id -> Control of the current tick/round
+  std::int64_t current_tick = 0;
+  std::int32_t current_round = 0;
+  std::uint64_t rejected_nonfinite = 0, rejected_unknown_id = 0, rejected_stale = 0,
+                rejected_future = 0, rejected_not_owner = 0, rejected_malformed = 0;
+  std::uint64_t late_controls = 0;
+
+  SampleListener<msgs::Control> control_listener;
+  SampleListener<msgs::AgentStatus> status_listener;
+  std::unique_ptr<DdsNode> node;
+  std::unique_ptr<LivelinessKeeper> keeper;
+
+  void on_status(const msgs::AgentStatus& st, const fdds::SampleInfo& info) {
+    std::lock_guard lock(m);
+    if (st.run_id() != run_id) return;
+    const auto it = index_of.find(st.uav_id());
+    if (it == index_of.end()) {
+      ++rejected_unknown_id;
+      return;
+    }
+    AgentSeat& seat = seats[it->second];
+    const GuidPrefix_t who = writer_participant(info);
+    if (st.state() == msgs::AGENT_READY) {
+      if (!seat.ready) {
+        const bool was_owned = seat.owner != GuidPrefix_t();
+        seat.ready = true;
+        seat.owner = who;
+        seat.rejoin_pending = was_owned;
+        seat.last_control = Clock::now();
+        spdlog::info("[swarm-sim] agent {} ready (pid {})", st.uav_id(), st.pid());
+      } else if (who != seat.owner) {
+        ++rejected_not_owner;  // a second agent claiming a live UAV; it refuses itself too
+      }
+    } else if (st.state() == msgs::AGENT_LEAVING && seat.ready && who == seat.owner) {
+      seat.ready = false;
+      seat.lost_pending = true;
+      spdlog::warn("[swarm-sim] agent {} is leaving", st.uav_id());
+    }
+    cv.notify_all();
+  }
+
+  void on_control_liveliness(const fdds::LivelinessChangedStatus& st) {
+    if (st.not_alive_count_change <= 0) return;
+    const GuidPrefix_t who = handle_participant(st.last_publication_handle);
+    std::lock_guard lock(m);
+    for (std::size_t i = 0; i < seats.size(); ++i) {
+      if (seats[i].ready && seats[i].owner == who) {
+        seats[i].ready = false;
+        seats[i].lost_pending = true;
+        spdlog::warn("[swarm-sim] agent {} lost (liveliness expired)", scenario->uavs[i].id);
+      }
+    }
+    cv.notify_all();
+  }
+
+  void on_control(const msgs::Control& c, const fdds::SampleInfo& info) {
+    std::lock_guard lock(m);
+    if (c.run_id() != run_id) return;
+    const auto it = index_of.find(c.uav_id());
+    if (it == index_of.end()) {
+      ++rejected_unknown_id;
+      return;
+    }
+    AgentSeat& seat = seats[it->second];
+    if (!seat.ready || writer_participant(info) != seat.owner) {
+      ++rejected_not_owner;
+      return;
+    }
+    if (!std::isfinite(c.u1()) || !std::isfinite(c.u2()) || !std::isfinite(c.u3())) {
+      ++rejected_nonfinite;
+      return;
+    }
+    if (c.assigned_target() < -1 || c.assigned_target() >= static_cast<int>(num_targets)) {
+      ++rejected_malformed;
+      return;
+    }
+    seat.last_control = Clock::now();
+    if (c.tick() < current_tick || (c.tick() == current_tick && c.round() < current_round)) {
+      ++late_controls;  // an answer to a tick or round already closed
+      return;
+    }
+    if (c.tick() > current_tick || c.round() > current_round) {
+      ++rejected_future;
+      return;
+    }
+    controls[c.uav_id()] = c;
+    cv.notify_all();
+  }
+};
+
+SwarmSimApp::SwarmSimApp(SimOptions options) : options_(std::move(options)) {}
+SwarmSimApp::~SwarmSimApp() {
+  if (impl_) impl_->keeper.reset();
+}
+
+int SwarmSimApp::run() {
+  Scenario scenario;
+  try {
+    scenario = load_scenario(options_.scenario.empty() ? kDefaultScenario : options_.scenario,
+                             options_.sets);
+  } catch (const ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return kSimBadInput;
+  }
+  impl_ = std::make_unique<Impl>();
+  Impl& s = *impl_;
+  s.scenario = &scenario;
+  s.num_targets = scenario.targets.size();
+  for (std::size_t i = 0; i < scenario.uavs.size(); ++i) s.index_of[scenario.uavs[i].id] = i;
+  s.seats.resize(scenario.uavs.size());
+  s.run_id = std::random_device{}() * 0x100000001ull ^ static_cast<std::uint64_t>(
+                 Clock::now().time_since_epoch().count());
+  const int n = static_cast<int>(scenario.uavs.size());
+  const QosSizing sizing{n, options_.mode, 8};
+  const std::filesystem::path out = options_.out_dir.empty()
+                                        ? std::filesystem::path("out") / scenario.name
+                                        : std::filesystem::path(options_.out_dir);
+
+  fdds::DataWriter *scenario_writer = nullptr, *tick_writer = nullptr, *state_writer = nullptr;
+  try {
+    s.node = std::make_unique<DdsNode>("swarm-sim", options_.transport);
+    s.status_listener.on_sample = [&s](const msgs::AgentStatus& st, const fdds::SampleInfo& i) {
+      s.on_status(st, i);
+    };
+    s.control_listener.on_sample = [&s](const msgs::Control& c, const fdds::SampleInfo& i) {
+      s.on_control(c, i);
+    };
+    s.control_listener.on_liveliness = [&s](const fdds::LivelinessChangedStatus& st) {
+      s.on_control_liveliness(st);
+    };
+    scenario_writer = s.node->make_writer(TopicId::kScenarioInfo, QosSizing{1, options_.mode, 8});
+    tick_writer = s.node->make_writer(TopicId::kTickInfo, sizing);
+    state_writer = s.node->make_writer(TopicId::kUavState, sizing);
+    s.node->make_reader(TopicId::kAgentStatus, sizing, &s.status_listener);
+    s.node->make_reader(TopicId::kControl, sizing, &s.control_listener);
+  } catch (const std::exception& e) {
+    spdlog::error("[swarm-sim] cannot start DDS: {}", e.what());
+    return kSimFailure;
+  }
+  s.keeper = std::make_unique<LivelinessKeeper>();
+  s.keeper->add(tick_writer);
+
+  std::unique_ptr<RunRecorder> recorder;
+  try {
+    recorder = std::make_unique<RunRecorder>(scenario, out, options_.every);
+  } catch (const std::exception& e) {
+    spdlog::error("[swarm-sim] {}", e.what());
+    return kSimFailure;
+  }
+
+  msgs::ScenarioInfo info;
+  info.run_id(s.run_id);
+  info.name(scenario.name);
+  info.scenario_yaml(scenario_to_yaml(scenario));
+  info.mode(std::string(to_string(options_.mode)));
+  info.num_uavs(n);
+  scenario_writer->write(&info);
+  spdlog::info("[swarm-sim] run {:x}: scenario {} ({} UAVs), {} mode, domain {} ({})", s.run_id,
+               scenario.name, n, to_string(options_.mode), options_.transport.domain_id,
+               describe(options_.transport));
+
+  // Every agent must join before tick 0.
+  const auto join_start = Clock::now();
+  {
+    std::unique_lock lock(s.m);
+    const auto deadline = join_start + std::chrono::duration<double>(options_.join_timeout_s);
+    auto all_ready = [&] {
+      return std::all_of(s.seats.begin(), s.seats.end(), [](const auto& a) { return a.ready; });
+    };
+    while (!all_ready() && !stop_.load() && Clock::now() < deadline) {
+      s.cv.wait_for(lock, std::chrono::milliseconds(50));
+    }
+    if (stop_.load()) return kSimInterrupted;
+    if (!all_ready()) {
+      std::string missing;
+      for (std::size_t i = 0; i < s.seats.size(); ++i) {
+        if (!s.seats[i].ready) missing += " " + std::to_string(scenario.uavs[i].id);
+      }
+      spdlog::error("[swarm-sim] agents{} did not join within {} s", missing,
+                    options_.join_timeout_s);
+      return kSimFailure;
+    }
+  }
+  const double join_s = seconds_since(join_start);
+  spdlog::info("[swarm-sim] all {} agents joined in {:.2f} s", n, join_s);
+
+  Plant plant(scenario);
+  const std::int64_t steps = scenario.params.num_steps();
+  const GuidanceConfig config = GuidanceConfig::from_scenario(scenario);
+  std::vector<InputVector> held(scenario.uavs.size(), InputVector::Zero());
+  std::vector<int> held_target(scenario.uavs.size(), kCentroid);
+  std::vector<std::uint64_t> missed(scenario.uavs.size(), 0);
+  TickRecord record;
+  nlohmann::json losses = nlohmann::json::array();
+  std::uint64_t digest_mismatch_ticks = 0, rounds_repeated = 0;
+  const auto run_start = Clock::now();
+  auto last_progress = run_start;
+  std::vector<double> tick_latency_ms;
+  tick_latency_ms.reserve(static_cast<std::size_t>(std::min<std::int64_t>(steps + 1, 1 << 22)));
+
+  auto publish_tick = [&](std::int64_t k, std::int32_t round, const std::vector<int>& roster,
+                          bool finished) {
+    msgs::TickInfo t;
+    t.run_id(s.run_id);
+    t.tick(k);
+    t.t(static_cast<double>(k) * scenario.params.dt);
+    t.round(round);
+    t.roster(roster);
+    t.finished(finished);
+    tick_writer->write(&t);
+    s.keeper->note_write(tick_writer);
+  };
+
+  try {
+    for (std::int64_t k = 0; k <= steps; ++k) {
+      if (stop_.load()) {
+        spdlog::warn("[swarm-sim] interrupted at tick {}: no outputs written", k);
+        return kSimInterrupted;
+      }
+      const auto tick_start = Clock::now();
+      // Apply losses and rejoins noticed since the last tick.
+      std::vector<int> roster;
+      {
+        std::lock_guard lock(s.m);
+        s.current_tick = k;
+        s.current_round = 0;
+        s.controls.clear();
+        for (std::size_t i = 0; i < s.seats.size(); ++i) {
+          PlantVehicle& v = plant.vehicles()[i];
+          if (s.seats[i].lost_pending) {
+            s.seats[i].lost_pending = false;
+            if (v.status == VehicleStatus::kActive) {
+              v.status = VehicleStatus::kLost;
+              losses.push_back({{"uav", v.id}, {"tick", k}, {"t", plant.time()},
+                                {"silent_s", seconds_since(s.seats[i].last_control)}});
+            }
+          }
+          if (s.seats[i].rejoin_pending && s.seats[i].ready) {
+            s.seats[i].rejoin_pending = false;
+            if (v.status == VehicleStatus::kLost) {
+              v.status = VehicleStatus::kActive;
+              spdlog::info("[swarm-sim] agent {} rejoined at tick {}", v.id, k);
+            }
+          }
+          if (v.status == VehicleStatus::kActive && s.seats[i].ready) roster.push_back(v.id);
+        }
+      }
+      std::int32_t round = 0;
+      publish_tick(k, round, roster, false);
+      for (const PlantVehicle& v : plant.vehicles()) {
+        msgs::UavState st;
+        st.uav_id(v.id);
+        st.run_id(s.run_id);
+        st.tick(k);
+        st.t(plant.time());
+        st.rx(v.x[kRx]);
+        st.ry(v.x[kRy]);
+        st.theta(v.x[kTheta]);
+        st.v(v.x[kV]);
+        st.omega(v.x[kOmega]);
+        st.rz(v.x[kRz]);
+        st.vz(v.x[kVz]);
+        st.status(to_wire(v.status));
+        state_writer->write(&st);
+      }
+
+      // Collect the controls of tick k.
+      std::map<int, msgs::Control> got;
+      {
+        std::unique_lock lock(s.m);
+        if (options_.mode == RunMode::kLockstep) {
+          auto last_change = Clock::now();
+          while (true) {
+            if (stop_.load()) break;
+            // An agent lost during the tick: shrink the roster and run the tick again.
+            bool shrunk = false;
+            for (std::size_t i = 0; i < s.seats.size(); ++i) {
+              PlantVehicle& v = plant.vehicles()[i];
+              if (s.seats[i].lost_pending && v.status == VehicleStatus::kActive) {
+                s.seats[i].lost_pending = false;
+                v.status = VehicleStatus::kLost;
+                losses.push_back({{"uav", v.id}, {"tick", k}, {"t", plant.time()},
+                                  {"silent_s", seconds_since(s.seats[i].last_control)}});
+                roster.erase(std::remove(roster.begin(), roster.end(), v.id), roster.end());
+                shrunk = true;
+              }
+            }
+            if (shrunk) {
+              ++round;
+              ++rounds_repeated;
+              s.current_round = round;
+              s.controls.clear();
+              lock.unlock();
+              publish_tick(k, round, roster, false);
+              lock.lock();
+              last_change = Clock::now();
+              continue;
+            }
+            const bool complete = std::all_of(roster.begin(), roster.end(), [&](int id) {
+              return s.controls.count(id) != 0;
+            });
+            if (complete) break;
+            if (seconds_since(last_change) > options_.stall_timeout_s) {
+              std::string waiting;
+              for (int id : roster) {
+                if (!s.controls.count(id)) waiting += " " + std::to_string(id);
+              }
+              throw std::runtime_error("tick " + std::to_string(k) + " stalled for " +
+                                       std::to_string(options_.stall_timeout_s) +
+                                       " s waiting for agents" + waiting);
+            }
+            s.cv.wait_for(lock, std::chrono::milliseconds(20));
+          }
+        } else {
+          // Realtime: the tick closes on the wall clock, whatever has arrived.
+          const auto deadline =
+              run_start + std::chrono::duration<double>(static_cast<double>(k + 1) *
+                                                         scenario.params.dt);
+          while (!stop_.load() && Clock::now() < deadline) {
+            const bool complete = std::all_of(roster.begin(), roster.end(), [&](int id) {
+              return s.controls.count(id) != 0;
+            });
+            if (complete) break;
+            s.cv.wait_until(lock, deadline);
+          }
+        }
+        got = s.controls;
+      }
+      if (stop_.load()) continue;  // handled at the top of the loop
+
+      // The decentralized assignment must equal what the sim computes centrally.
+      std::vector<DistanceReport> table;
+      const TargetField field = evaluate_targets(scenario, plant.time());
+      for (const PlantVehicle& v : plant.vehicles()) {
+        if (std::binary_search(roster.begin(), roster.end(), v.id)) {
+          table.push_back(make_distance_report(v.id, footprint_output(v.x, config.sensor), field));
+        }
+      }
+      const Assignment central = assign(config.assignment, table, config.num_targets);
+      const std::uint64_t central_digest = assignment_digest(central);
+      bool mismatch = false;
+
+      record.k = k;
+      record.t = plant.time();
+      record.uavs.resize(plant.vehicles().size());
+      std::vector<InputVector> controls(plant.vehicles().size(), InputVector::Zero());
+      for (std::size_t i = 0; i < plant.vehicles().size(); ++i) {
+        const PlantVehicle& v = plant.vehicles()[i];
+        UavTickRecord& r = record.uavs[i];
+        r.id = v.id;
+        r.status = v.status;
+        r.x = v.x;
+        r.gamma = footprint_output(v.x, config.sensor);
+        r.u.setZero();
+        if (v.status != VehicleStatus::kActive) continue;
+        if (const auto c = got.find(v.id); c != got.end()) {
+          held[i] = InputVector(c->second.u1(), c->second.u2(), c->second.u3());
+          held_target[i] = c->second.assigned_target();
+          if (c->second.assignment_digest() != central_digest ||
+              c->second.assigned_target() != central.target_of(v.id)) {
+            mismatch = true;
+          }
+        } else {
+          ++missed[i];  // realtime: late or missing, the previous control is held
+        }
+        r.u = held[i];
+        r.target_index = held_target[i];
+        r.ref = reference_for(field, held_target[i], v.altitude_cmd).R;
+        controls[i] = held[i];
+      }
+      digest_mismatch_ticks += mismatch;
+      recorder->record(record);
+      tick_latency_ms.push_back(seconds_since(tick_start) * 1e3);
+      if (k < steps) plant.step(controls);
+
+      if (!options_.quiet && (seconds_since(last_progress) >= 1.0 || k == steps)) {
+        last_progress = Clock::now();
+        const double wall = seconds_since(run_start);
+        std::fprintf(stderr, "[swarm-sim] t = %.2f / %.2f s, tick %lld / %lld, %.0f ticks/s\n",
+                     plant.time(), scenario.params.t_end, static_cast<long long>(k + 1),
+                     static_cast<long long>(steps + 1),
+                     wall > 0 ? static_cast<double>(k + 1) / wall : 0.0);
+      }
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("[swarm-sim] run failed: {}", e.what());
+    publish_tick(plant.tick(), 0, {}, true);
+    return kSimFailure;
+  }
+  if (stop_.load()) return kSimInterrupted;
+  publish_tick(steps + 1, 0, {}, true);
+
+  const double wall = seconds_since(run_start);
+  std::vector<double> lat = tick_latency_ms;
+  std::sort(lat.begin(), lat.end());
+  auto pct = [&](double p) {
+    return lat.empty() ? 0.0 : lat[static_cast<std::size_t>(p * static_cast<double>(lat.size() - 1))];
+  };
+  nlohmann::json missed_json = nlohmann::json::object();
+  std::uint64_t missed_total = 0;
+  for (std::size_t i = 0; i < missed.size(); ++i) {
+    missed_total += missed[i];
+    if (missed[i]) missed_json[std::to_string(scenario.uavs[i].id)] = missed[i];
+  }
+  nlohmann::json extra;
+  {
+    std::lock_guard lock(s.m);
+    extra["mode"] = std::string(to_string(options_.mode));
+    extra["distributed"] = {
+        {"run_id", s.run_id},
+        {"domain", options_.transport.domain_id},
+        {"agents", n},
+        {"join_s", join_s},
+        {"wall_s", wall},
+        {"ticks_per_s", static_cast<double>(steps + 1) / wall},
+        {"tick_latency_ms", {{"p50", pct(0.5)}, {"p99", pct(0.99)}, {"max", lat.empty() ? 0.0 : lat.back()}}},
+        {"losses", losses},
+        {"rounds_repeated", rounds_repeated},
+        {"assignment_mismatch_ticks", digest_mismatch_ticks},
+        {"missed_controls", missed_total},
+        {"missed_controls_by_uav", missed_json},
+        {"missed_fraction", static_cast<double>(missed_total) /
+                                std::max<double>(1.0, static_cast<double>((steps + 1) * n))},
+        {"late_controls", s.late_controls},
+        {"rejected_controls",
+         {{"nonfinite", s.rejected_nonfinite},
+          {"unknown_id", s.rejected_unknown_id},
+          {"not_owner", s.rejected_not_owner},
+          {"future", s.rejected_future},
+          {"malformed", s.rejected_malformed}}}};
+  }
+  try {
+    recorder->finish(extra);
+  } catch (const std::exception& e) {
+    spdlog::error("[swarm-sim] {}", e.what());
+    return kSimFailure;
+  }
+  spdlog::info("[swarm-sim] done: {} ticks in {:.2f} s ({:.0f} ticks/s), outputs in {}",
+               steps + 1, wall, static_cast<double>(steps + 1) / wall, out.string());
+  // Give the agents a moment to read the final TickInfo before the participant goes.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  return kSimOk;
+}
+
+}  // namespace swarm::middleware

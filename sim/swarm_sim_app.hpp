@@ -1,0 +1,49 @@
+#pragma once
+// swarm-sim: the shared plant of a distributed swarm. It publishes the scenario, runs the
+// tick protocol (README "Distributed swarm") with one agent process per UAV, integrates every
+// vehicle with the controls it receives (the same Plant as the in-process simulator) and
+// records trajectory.csv and summary.json exactly as `swarm run --in-process` does.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agent/participant.hpp"
+#include "agent/topics.hpp"
+#include "common/scenario.hpp"
+
+namespace swarm::middleware {
+
+struct SimOptions {
+  std::string scenario;                ///< file or builtin name
+  std::vector<ParamOverride> sets;
+  std::string out_dir;                 ///< empty: out/<scenario name>
+  std::int64_t every = 1;
+  RunMode mode = RunMode::kLockstep;
+  TransportOptions transport;
+  double join_timeout_s = 30.0;        ///< [s] every agent must be READY by then
+  double stall_timeout_s = 30.0;       ///< [s] a lockstep tick with live agents but no progress
+  bool quiet = false;
+};
+
+enum SimExit : int { kSimOk = 0, kSimFailure = 1, kSimBadInput = 2, kSimInterrupted = 130 };
+
+class SwarmSimApp {
+ public:
+  explicit SwarmSimApp(SimOptions options);
+  ~SwarmSimApp();
+  /// Runs the whole scenario; returns a SimExit code. Logs progress to stderr.
+  int run();
+  /// Async-signal-safe request to stop (the run then ends with kSimInterrupted, no outputs).
+  void stop() { stop_.store(true); }
+
+ private:
+  struct Impl;
+  SimOptions options_;
+  std::atomic<bool> stop_{false};
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace swarm::middleware

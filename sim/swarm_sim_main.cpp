@@ -1,0 +1,54 @@
+// swarm-sim: the shared plant of a distributed dds-swarm run. Parses arguments, installs
+// signal handlers and runs SwarmSimApp (sim/swarm_sim_app.hpp).
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+
+#include "sim/swarm_sim_app.hpp"
+
+namespace {
+swarm::middleware::SwarmSimApp* g_app = nullptr;
+extern "C" void on_signal(int) {
+  if (g_app != nullptr) g_app->stop();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  swarm::middleware::SimOptions options;
+  std::vector<std::string> sets;
+  std::string mode = "lockstep";
+  CLI::App app{"swarm-sim: the simulated plant of a distributed dds-swarm run"};
+  app.add_option("scenario", options.scenario, "Scenario file or builtin name (default paper_fig5)");
+  app.add_option("--set", sets, "Override a parameter: --set kappa=3")->take_all();
+  app.add_option("--out", options.out_dir, "Output folder (default out/<scenario name>)");
+  app.add_option("--every", options.every, "Write every K-th tick to trajectory.csv")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--mode", mode, "lockstep | realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
+  swarm::middleware::add_transport_options(app, options.transport);
+  app.add_option("--join-timeout", options.join_timeout_s, "Seconds for every agent to join")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--stall-timeout", options.stall_timeout_s,
+                 "Seconds a lockstep tick may wait for live agents before the run fails")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--quiet,-q", options.quiet, "No progress output");
+  try {
+    app.parse(argc, argv);
+    for (const std::string& s : sets) options.sets.push_back(swarm::parse_override(s));
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : swarm::middleware::kSimBadInput;
+  } catch (const swarm::ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return swarm::middleware::kSimBadInput;
+  }
+  options.mode = swarm::middleware::parse_run_mode(mode);
+  spdlog::set_pattern("%H:%M:%S.%e %^%l%$ %v");
+  swarm::middleware::SwarmSimApp sim(options);
+  g_app = &sim;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const int rc = sim.run();
+  g_app = nullptr;
+  return rc;
+}
