@@ -51,6 +51,9 @@ std::uint64_t assignment_digest(const Assignment& assignment) {
 
 namespace {
 
+// [s] how long the sim's TickInfo liveliness may stay lost before the agent leaves.
+constexpr double kSimGraceS = 1.0;
+
 bool all_finite(std::initializer_list<double> values) {
   return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
 }
@@ -74,7 +77,9 @@ struct SwarmAgent::Impl {
   std::map<int, NeighbourBody> latest_poses;     // realtime: newest pose per peer
   std::map<int, std::int64_t> latest_row_tick, latest_pose_tick;
   bool sim_lost = false;
+  std::optional<Clock::time_point> sim_not_alive_since;  // TickInfo writer's lease expired
   bool duplicate_seen = false;
+  std::map<int, GuidPrefix_t> owners;  // uav id -> participant of its READY agent
   AgentStats stats;
   std::int64_t current_tick = -1;
   Clock::time_point last_sim_activity = Clock::now();
@@ -122,16 +127,24 @@ struct SwarmAgent::Impl {
     }
     return true;
   }
+  // Rows and poses of UAV j count only from the participant that announced itself READY
+  // as j's agent (AgentStatus). Its READY normally arrives long before its first row; should
+  // a row overtake it (different topics are not ordered), the row is accepted.
+  bool owner_ok(int id, const fdds::SampleInfo& info) {
+    const auto it = owners.find(id);
+    if (it != owners.end() && it->second != writer_participant(info)) {
+      ++stats.rejected_not_owner;
+      return false;
+    }
+    return true;
+  }
 
   void on_distances(const msgs::TargetDistances& s, const fdds::SampleInfo& info) {
     std::lock_guard lock(m);
     if (s.run_id() != run_id) return;  // another run on this domain
     if (writer_participant(info) == self) return;  // our own row, kept locally
+    // Content first, then who sent it: every kind of bad sample is counted as what it is.
     if (!id_ok(s.uav_id())) return;
-    if (s.uav_id() == options.uav_id) {  // someone else speaking for this UAV
-      ++stats.rejected_unknown_id;
-      return;
-    }
     if (s.distances().size() != num_targets) {
       ++stats.rejected_malformed;
       return;
@@ -151,6 +164,11 @@ struct SwarmAgent::Impl {
       return;
     }
     if (!tick_ok(s.tick())) return;
+    if (s.uav_id() == options.uav_id) {  // someone else speaking for this UAV
+      ++stats.rejected_not_owner;
+      return;
+    }
+    if (!owner_ok(s.uav_id(), info)) return;
     DistanceRow row{s.uav_id(), s.inside_area(), {s.gamma_x(), s.gamma_y(), s.gamma_z()},
                     s.distances()};
     if (mode == RunMode::kRealtime) {
@@ -178,6 +196,7 @@ struct SwarmAgent::Impl {
       return;
     }
     if (!tick_ok(s.tick())) return;
+    if (!owner_ok(s.uav_id(), info)) return;
     NeighbourBody body{s.uav_id(), {s.rx(), s.ry(), s.rz()}, {s.gamma_x(), s.gamma_y(), s.gamma_z()}};
     if (mode == RunMode::kRealtime) {
       if (s.tick() >= latest_pose_tick[s.uav_id()]) {
@@ -297,6 +316,9 @@ int SwarmAgent::run() {
   // 2. Is an agent with this id already live? (AgentStatus is TRANSIENT_LOCAL with a lease.)
   s.status_listener.on_sample = [&s, id](const msgs::AgentStatus& st, const fdds::SampleInfo& si) {
     std::lock_guard lock(s.m);
+    if (st.run_id() == s.run_id && st.state() == msgs::AGENT_READY) {
+      s.owners[st.uav_id()] = writer_participant(si);  // the latest READY agent of that UAV
+    }
     if (st.uav_id() == id && st.run_id() == s.run_id && writer_participant(si) != s.self &&
         st.state() == msgs::AGENT_READY &&
         si.instance_state == fdds::ALIVE_INSTANCE_STATE) {
@@ -318,12 +340,16 @@ int SwarmAgent::run() {
 
   // 3. Endpoints of the tick protocol.
   s.tick_listener.on_sample = [&s](const msgs::TickInfo& t, const fdds::SampleInfo& i) { s.on_tick(t, i); };
+  // A lease that expires and does not come back within kSimGraceS means the sim is gone.
+  // (A starved but living sim — 25 processes discovering each other on 2 cores — renews it.)
   s.tick_listener.on_liveliness = [&s](const fdds::LivelinessChangedStatus& st) {
-    if (st.not_alive_count_change > 0 && st.alive_count == 0) {
-      std::lock_guard lock(s.m);
-      s.sim_lost = true;
-      s.cv.notify_all();
+    std::lock_guard lock(s.m);
+    if (st.alive_count == 0 && st.not_alive_count_change > 0) {
+      s.sim_not_alive_since = Clock::now();
+    } else if (st.alive_count > 0) {
+      s.sim_not_alive_since.reset();
     }
+    s.cv.notify_all();
   };
   s.state_listener.on_sample = [&s](const msgs::UavState& t, const fdds::SampleInfo& i) { s.on_state(t, i); };
   s.distances_listener.on_sample = [&s](const msgs::TargetDistances& t, const fdds::SampleInfo& i) {
@@ -362,6 +388,10 @@ int SwarmAgent::run() {
     }
     s.status_writer->write(&st);
   };
+  {
+    std::lock_guard lock(s.m);
+    s.last_sim_activity = Clock::now();
+  }
   publish_status(msgs::AGENT_READY);
   spdlog::info("{} joined run {:x}: scenario {} ({} UAVs, {} targets), {}", who, s.run_id,
                scenario.name, scenario.uavs.size(), scenario.targets.size(), info.mode());
@@ -371,9 +401,10 @@ int SwarmAgent::run() {
     const AgentStats st = stats();
     spdlog::info(
         "{} {}: {} ticks, rejected {} (nonfinite {}, unknown id {}, stale tick {}, future tick "
-        "{}, malformed {})",
+        "{}, malformed {}, not owner {})",
         who, why, st.ticks, st.rejected_total(), st.rejected_nonfinite, st.rejected_unknown_id,
-        st.rejected_stale_tick, st.rejected_future_tick, st.rejected_malformed);
+        st.rejected_stale_tick, st.rejected_future_tick, st.rejected_malformed,
+        st.rejected_not_owner);
     s.keeper.reset();
     return code;
   };
@@ -390,6 +421,10 @@ int SwarmAgent::run() {
   std::unique_lock lock(s.m);
   while (true) {
     if (stop_.load()) return lock.unlock(), finish(kAgentStopped, "stopped");
+    if (s.sim_not_alive_since &&
+        Clock::now() - *s.sim_not_alive_since > std::chrono::duration<double>(kSimGraceS)) {
+      s.sim_lost = true;
+    }
     if (s.sim_lost) {
       lock.unlock();
       spdlog::error("{} lost the sim (TickInfo liveliness expired); leaving", who);

@@ -28,7 +28,10 @@ struct AgentOptions {
   int uav_id = 0;
   TransportOptions transport;
   double join_timeout_s = 30.0;     ///< [s] wait this long for a sim's scenario
-  double sim_timeout_s = 10.0;      ///< [s] no tick for this long (or its lease lost): sim gone
+  /// [s] backstop: no TickInfo/UavState for this long means the sim is gone. (A dead sim is
+  /// normally noticed within the TickInfo liveliness lease, 0.5 s; a lockstep tick may
+  /// legitimately wait longer, e.g. for a lost peer to be dropped.)
+  double sim_timeout_s = 60.0;
   double duplicate_check_s = 1.0;   ///< [s] look for a live agent with the same id first
 };
 
@@ -67,9 +70,10 @@ struct AgentStats {
   std::uint64_t rejected_stale_tick = 0;
   std::uint64_t rejected_future_tick = 0;
   std::uint64_t rejected_malformed = 0;  ///< e.g. wrong number of distances
+  std::uint64_t rejected_not_owner = 0;  ///< from a participant that is not that UAV's agent
   std::uint64_t rejected_total() const {
     return rejected_nonfinite + rejected_unknown_id + rejected_stale_tick + rejected_future_tick +
-           rejected_malformed;
+           rejected_malformed + rejected_not_owner;
   }
 };
 

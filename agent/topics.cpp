@@ -63,6 +63,14 @@ Common common(TopicId id, const QosSizing& s) {
       lockstep ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   Common c;
   c.instances = s.num_uavs;
+  // Lockstep topics keep their last samples for readers that match late (TRANSIENT_LOCAL):
+  // endpoints of different processes match one by one during discovery, and a VOLATILE
+  // sample written before its reader matched is lost for good — a lockstep tick then waits
+  // forever. Measured here: 2 of 6 swarms stalled at tick 0 or 1 before this. It also hands
+  // a rejoining agent the rows of the tick it joins in.
+  const auto durable_in_lockstep =
+      lockstep ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  c.durability = durable_in_lockstep;
   switch (id) {
     case TopicId::kScenarioInfo:
       // One keyless sample per run, for late joiners: TRANSIENT_LOCAL + KEEP_LAST 1.

@@ -15,8 +15,10 @@
 //                                                               lease                          agent died
 //   swarm/agent_status       AgentStatus      agent -> sim      RELIABLE, TRANSIENT_LOCAL,     joins, and duplicate ids, even for a late sim
 //                                                               lease
-// Realtime mode: UavState, TargetDistances and Pose are BEST_EFFORT KEEP_LAST 1 (the latest
-// sample is all that matters and a lost one is replaced one tick later).
+// Lockstep: the per-tick topics (TickInfo, UavState, TargetDistances, Pose, Control) are also
+// TRANSIENT_LOCAL, so a sample written before its reader matched is not lost.
+// Realtime mode: UavState, TargetDistances and Pose are BEST_EFFORT KEEP_LAST 1, VOLATILE (the
+// latest sample is all that matters and a lost one is replaced one tick later).
 //
 // Types come from idl/swarm_msgs.idl (generated at build time, #include "idl/swarm_msgs.h").
 

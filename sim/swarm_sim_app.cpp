@@ -59,6 +59,7 @@ struct SwarmSimApp::Impl {
     GuidPrefix_t owner;            // its participant
     bool lost_pending = false;     // owner vanished; the main loop applies it
     bool rejoin_pending = false;   // a new owner is READY for a lost vehicle
+    bool lost_by_lease = false;    // lost because its Control lease expired
     Clock::time_point last_control = Clock::now();
   };
   std::vector<AgentSeat> seats;
@@ -88,6 +89,7 @@ struct SwarmSimApp::Impl {
       if (!seat.ready) {
         const bool was_owned = seat.owner != GuidPrefix_t();
         seat.ready = true;
+        seat.lost_by_lease = false;
         seat.owner = who;
         seat.rejoin_pending = was_owned;
         seat.last_control = Clock::now();
@@ -104,14 +106,24 @@ struct SwarmSimApp::Impl {
   }
 
   void on_control_liveliness(const fdds::LivelinessChangedStatus& st) {
-    if (st.not_alive_count_change <= 0) return;
     const GuidPrefix_t who = handle_participant(st.last_publication_handle);
     std::lock_guard lock(m);
     for (std::size_t i = 0; i < seats.size(); ++i) {
-      if (seats[i].ready && seats[i].owner == who) {
+      if (seats[i].owner != who) continue;
+      if (st.not_alive_count_change > 0 && seats[i].ready) {
         seats[i].ready = false;
         seats[i].lost_pending = true;
+        seats[i].lost_by_lease = true;
         spdlog::warn("[swarm-sim] agent {} lost (liveliness expired)", scenario->uavs[i].id);
+      } else if (st.alive_count_change > 0 && !seats[i].ready && seats[i].lost_by_lease) {
+        // Its lease came back: the agent was starved, not dead. It takes part again from
+        // the next tick, like a rejoining agent.
+        seats[i].ready = true;
+        seats[i].lost_by_lease = false;
+        // Not yet applied by the main loop: as if it never happened. Applied: rejoin.
+        seats[i].rejoin_pending = !seats[i].lost_pending;
+        seats[i].lost_pending = false;
+        spdlog::warn("[swarm-sim] agent {} alive again", scenario->uavs[i].id);
       }
     }
     cv.notify_all();
@@ -120,14 +132,10 @@ struct SwarmSimApp::Impl {
   void on_control(const msgs::Control& c, const fdds::SampleInfo& info) {
     std::lock_guard lock(m);
     if (c.run_id() != run_id) return;
+    // Content first, then who sent it: every kind of bad sample is counted as what it is.
     const auto it = index_of.find(c.uav_id());
     if (it == index_of.end()) {
       ++rejected_unknown_id;
-      return;
-    }
-    AgentSeat& seat = seats[it->second];
-    if (!seat.ready || writer_participant(info) != seat.owner) {
-      ++rejected_not_owner;
       return;
     }
     if (!std::isfinite(c.u1()) || !std::isfinite(c.u2()) || !std::isfinite(c.u3())) {
@@ -138,13 +146,18 @@ struct SwarmSimApp::Impl {
       ++rejected_malformed;
       return;
     }
-    seat.last_control = Clock::now();
-    if (c.tick() < current_tick || (c.tick() == current_tick && c.round() < current_round)) {
-      ++late_controls;  // an answer to a tick or round already closed
+    if (c.tick() > current_tick || (c.tick() == current_tick && c.round() > current_round)) {
+      ++rejected_future;
       return;
     }
-    if (c.tick() > current_tick || c.round() > current_round) {
-      ++rejected_future;
+    AgentSeat& seat = seats[it->second];
+    if (!seat.ready || writer_participant(info) != seat.owner) {
+      ++rejected_not_owner;
+      return;
+    }
+    seat.last_control = Clock::now();
+    if (c.tick() < current_tick || c.round() < current_round) {
+      ++late_controls;  // an answer to a tick or round already closed
       return;
     }
     controls[c.uav_id()] = c;

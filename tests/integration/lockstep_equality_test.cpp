@@ -1,0 +1,57 @@
+// Distributed lockstep == in-process: every shipped scenario flown by one swarm-sim and one
+// swarm-agent process per UAV over Fast DDS (loopback, its own domain) gives the same
+// trajectories to 1e-9, and at every tick all agents agree on the assignment.
+#include "tests/integration/swarm_test_support.hpp"
+
+namespace swarm::testing {
+namespace {
+
+struct EqualityCase {
+  std::string scenario;
+  std::vector<std::string> sets;  // run lengths kept inside the suite's budget
+  int domain;
+};
+
+class LockstepEquality : public ::testing::TestWithParam<EqualityCase> {};
+
+TEST_P(LockstepEquality, TrajectoriesAgreeWithInProcess) {
+  const EqualityCase& c = GetParam();
+  std::vector<std::string> sets = c.sets;
+  if (short_runs()) sets = {"t_end=3"};
+  const Scenario s = load_scenario(c.scenario);
+  LocalSwarm swarm("equality_" + c.scenario, c.domain);
+  swarm.start_sim(c.scenario, sets, {"--quiet"});
+  for (const UavSpec& u : s.uavs) swarm.start_agent(u.id);
+  const auto rc = swarm.wait_all(600s);
+  ASSERT_TRUE(rc.has_value()) << "swarm-sim did not finish";
+  ASSERT_EQ(*rc, 0) << read_file(swarm.dir() / "logs" / "sim.log");
+  for (const UavSpec& u : s.uavs) {
+    EXPECT_TRUE(wait_for_text(swarm.agent_log(u.id), "run finished", 1s)) << "agent " << u.id;
+  }
+
+  const auto ref_dir = swarm.dir() / "in_process";
+  const nlohmann::json ref = run_in_process_reference(c.scenario, sets, ref_dir);
+  EXPECT_TRUE(trajectories_agree(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv", 1e-9));
+  const nlohmann::json dist = swarm.summary();
+  ASSERT_FALSE(dist.is_null());
+  EXPECT_EQ(dist["distributed"]["assignment_mismatch_ticks"], 0);
+  EXPECT_EQ(dist["distributed"]["losses"].size(), 0u);
+  EXPECT_EQ(dist["status"], ref["status"]);
+  EXPECT_EQ(dist["collision"], ref["collision"]);
+  EXPECT_NEAR(dist["min_pair_distance"]["value"].get<double>(),
+              ref["min_pair_distance"]["value"].get<double>(), 1e-9);
+  for (std::size_t i = 0; i < s.uavs.size(); ++i) {
+    EXPECT_EQ(dist["uavs"][i]["final_assignment"], ref["uavs"][i]["final_assignment"]);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ShippedScenarios, LockstepEquality,
+    ::testing::Values(EqualityCase{"paper_fig2", {}, 10}, EqualityCase{"paper_fig3", {}, 11},
+                      EqualityCase{"paper_fig4", {}, 12}, EqualityCase{"paper_fig5", {}, 13},
+                      EqualityCase{"moving_targets", {"t_end=40"}, 14},
+                      EqualityCase{"swarm_24x4", {"t_end=8"}, 15}),
+    [](const auto& info) { return info.param.scenario; });
+
+}  // namespace
+}  // namespace swarm::testing

@@ -1,0 +1,141 @@
+#include "tests/integration/swarm_test_support.hpp"
+
+#include <signal.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "sim/in_process_run.hpp"
+
+namespace swarm::testing {
+
+std::filesystem::path bin_dir() { return SWARM_BIN_DIR; }
+
+bool short_runs() {
+  const char* v = std::getenv("SWARM_TEST_SHORT");
+  return v != nullptr && std::string(v) == "1";
+}
+
+LocalSwarm::LocalSwarm(const std::string& test_name, int domain)
+    : dir_(std::filesystem::path(::testing::TempDir()) / ("swarm_" + test_name)), domain_(domain) {
+  std::filesystem::remove_all(dir_);
+  std::filesystem::create_directories(dir_ / "logs");
+}
+
+LocalSwarm::~LocalSwarm() {
+  for (auto& [id, a] : agents_) a.send(SIGKILL);
+  if (sim_) sim_->send(SIGKILL);
+}
+
+void LocalSwarm::start_sim(const std::string& scenario, const std::vector<std::string>& sets,
+                           const std::vector<std::string>& extra) {
+  std::vector<std::string> argv{(bin_dir() / "swarm-sim").string(), scenario, "--out",
+                                out().string(), "--domain", std::to_string(domain_)};
+  for (const auto& s : sets) {
+    argv.push_back("--set");
+    argv.push_back(s);
+  }
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  sim_.emplace(argv, dir_ / "logs" / "sim.log");
+}
+
+std::filesystem::path LocalSwarm::agent_log(int id, const std::string& suffix) const {
+  return dir_ / "logs" / ("agent_" + std::to_string(id) + suffix + ".log");
+}
+
+void LocalSwarm::start_agent(int id, const std::string& binary, const std::string& log_suffix) {
+  std::vector<std::string> argv{(bin_dir() / binary).string(), "--id", std::to_string(id),
+                                "--domain", std::to_string(domain_)};
+  if (auto it = agents_.find(id); it != agents_.end()) {
+    retired_.push_back(std::move(it->second));
+    agents_.erase(it);
+  }
+  agents_.emplace(id, ChildProcess(argv, agent_log(id, log_suffix)));
+}
+
+std::optional<int> LocalSwarm::wait_all(std::chrono::milliseconds sim_timeout,
+                                        std::chrono::milliseconds agent_timeout) {
+  std::optional<int> rc = sim_ ? sim_->wait_for(sim_timeout) : std::nullopt;
+  for (auto& [id, a] : agents_) {
+    if (!a.wait_for(agent_timeout)) ADD_FAILURE() << "agent " << id << " did not exit in time";
+  }
+  for (auto& a : retired_) a.wait_for(agent_timeout);
+  return rc;
+}
+
+nlohmann::json LocalSwarm::summary() const {
+  std::ifstream in(out() / "summary.json");
+  if (!in) return nullptr;
+  return nlohmann::json::parse(in);
+}
+
+nlohmann::json run_in_process_reference(const std::string& scenario,
+                                        const std::vector<std::string>& sets,
+                                        const std::filesystem::path& out) {
+  std::vector<ParamOverride> overrides;
+  for (const auto& s : sets) overrides.push_back(parse_override(s));
+  const Scenario sc = load_scenario(scenario, overrides);
+  RunRecorder recorder(sc, out, 1);
+  run_in_process(sc, recorder);
+  return recorder.finish({{"mode", "in-process"}});
+}
+
+namespace {
+std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+}  // namespace
+
+::testing::AssertionResult trajectories_agree(const std::filesystem::path& a,
+                                              const std::filesystem::path& b, double tol) {
+  const auto ra = read_csv(a), rb = read_csv(b);
+  if (ra.empty()) return ::testing::AssertionFailure() << a << " is empty or missing";
+  if (ra.size() != rb.size()) {
+    return ::testing::AssertionFailure() << "row counts differ: " << ra.size() << " vs " << rb.size();
+  }
+  double worst = 0.0;
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    if (ra[i].size() != rb[i].size()) return ::testing::AssertionFailure() << "row " << i << " width";
+    for (std::size_t j = 0; j < ra[i].size(); ++j) {
+      if (i == 0) {
+        if (ra[i][j] != rb[i][j]) return ::testing::AssertionFailure() << "header differs";
+        continue;
+      }
+      const double x = std::stod(ra[i][j]), y = std::stod(rb[i][j]);
+      const double d = std::abs(x - y);
+      worst = std::max(worst, d);
+      if (d > tol * std::max(1.0, std::abs(x))) {
+        return ::testing::AssertionFailure() << "row " << i << " column " << rb[0][j] << ": " << x
+                                             << " vs " << y;
+      }
+    }
+  }
+  return ::testing::AssertionSuccess() << "max difference " << worst;
+}
+
+std::map<std::string, long> agent_rejections(const std::filesystem::path& log) {
+  std::map<std::string, long> out;
+  const std::string text = read_file(log);
+  const std::regex line(R"(rejected (\d+) \(nonfinite (\d+), unknown id (\d+), stale tick (\d+), future tick (\d+), malformed (\d+), not owner (\d+)\))");
+  std::smatch m;
+  if (std::regex_search(text, m, line)) {
+    const char* names[] = {"total", "nonfinite", "unknown_id", "stale", "future", "malformed", "not_owner"};
+    for (int i = 0; i < 7; ++i) out[names[i]] = std::stol(m[i + 1]);
+  }
+  return out;
+}
+
+}  // namespace swarm::testing

@@ -1,0 +1,73 @@
+#pragma once
+// Support for the multi-process tests: a swarm of real swarm-sim / swarm-agent processes on
+// a test's own DDS domain (loopback only), the in-process reference run, and comparisons.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/scenario.hpp"
+#include "tests/integration/child_process.hpp"
+
+namespace swarm::testing {
+
+using namespace std::chrono_literals;
+using swarm::Scenario;
+using swarm::UavSpec;
+using swarm::load_scenario;
+
+/// Folder of the swarm binaries (set by CMake).
+std::filesystem::path bin_dir();
+
+/// A scale for run lengths: 1 normally, smaller under sanitizers (SWARM_TEST_SHORT=1).
+bool short_runs();
+
+class LocalSwarm {
+ public:
+  LocalSwarm(const std::string& test_name, int domain);
+  ~LocalSwarm();  // kills and reaps whatever still runs
+
+  const std::filesystem::path& dir() const { return dir_; }
+  std::filesystem::path out() const { return dir_ / "out"; }
+  int domain() const { return domain_; }
+
+  void start_sim(const std::string& scenario, const std::vector<std::string>& sets = {},
+                 const std::vector<std::string>& extra = {});
+  void start_agent(int id, const std::string& binary = "swarm-agent",
+                   const std::string& log_suffix = "");
+  ChildProcess& sim() { return *sim_; }
+  ChildProcess& agent(int id) { return agents_.at(id); }
+  std::filesystem::path agent_log(int id, const std::string& suffix = "") const;
+
+  /// Waits for the sim and then every agent (bounded); returns the sim's exit status.
+  std::optional<int> wait_all(std::chrono::milliseconds sim_timeout,
+                              std::chrono::milliseconds agent_timeout = 15s);
+  nlohmann::json summary() const;
+
+ private:
+  std::filesystem::path dir_;
+  int domain_;
+  std::optional<ChildProcess> sim_;
+  std::map<int, ChildProcess> agents_;
+  std::vector<ChildProcess> retired_;  // replaced agents, still reaped
+};
+
+/// Runs the scenario in-process (library path) into `out`; returns its summary.
+nlohmann::json run_in_process_reference(const std::string& scenario,
+                                        const std::vector<std::string>& sets,
+                                        const std::filesystem::path& out);
+
+/// Compares two trajectory.csv files cell by cell; numbers within `tol` (abs and rel).
+::testing::AssertionResult trajectories_agree(const std::filesystem::path& a,
+                                              const std::filesystem::path& b, double tol);
+
+/// Parses an agent's final "rejected N (...)" line into {reason: count}.
+std::map<std::string, long> agent_rejections(const std::filesystem::path& log);
+
+}  // namespace swarm::testing
