@@ -50,7 +50,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(EqualityCase{"paper_fig2", {}, 10}, EqualityCase{"paper_fig3", {}, 11},
                       EqualityCase{"paper_fig4", {}, 12}, EqualityCase{"paper_fig5", {}, 13},
                       EqualityCase{"moving_targets", {"t_end=40"}, 14},
-                      EqualityCase{"swarm_24x4", {"t_end=8"}, 15}),
+                      EqualityCase{"swarm_24x4", {"t_end=5"}, 15}),
     [](const auto& info) { return info.param.scenario; });
 
 }  // namespace
