@@ -19,7 +19,7 @@ GuidPrefix_t handle_participant(const fdds::InstanceHandle_t& handle) {
 }
 
 DdsNode::DdsNode(const std::string& name, const TransportOptions& transport)
-    : participant_(create_participant(name, transport)) {
+    : participant_((register_type_objects(), create_participant(name, transport))) {
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {

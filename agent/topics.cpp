@@ -213,8 +213,12 @@ fdds::DataReaderQos reader_qos(TopicId id, const QosSizing& sizing) {
   return q;
 }
 
-void register_types(fdds::DomainParticipant& participant) {
+void register_type_objects() {
   std::call_once(g_type_objects_once, [] { registerswarm_msgsTypes(); });
+}
+
+void register_types(fdds::DomainParticipant& participant) {
+  register_type_objects();
   register_one<swarm::msgs::ScenarioInfoPubSubType>(participant, type_name(TopicId::kScenarioInfo));
   register_one<swarm::msgs::TickInfoPubSubType>(participant, type_name(TopicId::kTickInfo));
   register_one<swarm::msgs::UavStatePubSubType>(participant, type_name(TopicId::kUavState));

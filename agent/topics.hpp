@@ -110,6 +110,12 @@ eprosima::fastdds::dds::TopicQos topic_qos(TopicId id, const QosSizing& sizing);
 eprosima::fastdds::dds::DataWriterQos writer_qos(TopicId id, const QosSizing& sizing);
 eprosima::fastdds::dds::DataReaderQos reader_qos(TopicId id, const QosSizing& sizing);
 
+/// Registers the TypeObjects of swarm_msgs.idl with the process-wide factory, once. Must run
+/// BEFORE the first participant is created: Fast DDS's receive thread reads the type
+/// registry while handling discovery, and registering concurrently crashed swarm-agent at
+/// start-up (SIGSEGV in about 3 of 28 runs) before this was done first. DdsNode does it.
+void register_type_objects();
+
 /// Registers the TypeObjects (registerswarm_msgsTypes(), once per process; needed by
 /// ContentFilteredTopic's SQL filter on BOTH writer and reader side) and every TypeSupport
 /// of swarm_msgs.idl with `participant`. Idempotent. Throws std::runtime_error on failure.
