@@ -54,3 +54,6 @@ if(SWARM_BUILD_TESTS)
   include(GoogleTest)
   add_subdirectory(tests)
 endif()
+
+# Libraries, headers, IDL and the CMake package (find_package(dds_swarm)): see the file.
+include(SwarmInstall)

@@ -17,3 +17,8 @@ swarm_warnings(swarm-agent)
 set_target_properties(swarm-agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS swarm-agent RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+
+# An agent with its own allocator and controller, built on the public SwarmAgent library;
+# also buildable out of tree against the installed package (agent/examples/CMakeLists.txt).
+# The executable lands next to swarm-agent: ${PROJECT_BINARY_DIR}/custom_agent.
+add_subdirectory(examples)

@@ -19,7 +19,7 @@ GuidPrefix_t handle_participant(const fdds::InstanceHandle_t& handle) {
 }
 
 DdsNode::DdsNode(const std::string& name, const TransportOptions& transport)
-    : participant_((register_type_objects(), create_participant(name, transport))) {
+    : participant_(create_participant(name, transport)) {
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
@@ -31,8 +31,8 @@ DdsNode::~DdsNode() = default;  // ParticipantDeleter: delete_contained_entities
 
 GuidPrefix_t DdsNode::guid_prefix() const { return participant_->guid().guidPrefix; }
 
-fdds::DataWriter* DdsNode::make_writer(TopicId id, const QosSizing& sizing) {
-  fdds::Topic* topic = get_topic(*participant_, id, sizing);
+fdds::DataWriter* DdsNode::make_writer(TopicId id, const QosSizing& sizing, fdds::Topic* topic) {
+  if (topic == nullptr) topic = get_topic(*participant_, id, sizing);
   fdds::DataWriter* w = publisher_->create_datawriter(topic, writer_qos(id, sizing));
   if (w == nullptr) throw std::runtime_error(std::string("could not create writer for ") + topic_name(id));
   return w;

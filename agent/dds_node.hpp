@@ -58,9 +58,11 @@ class DdsNode {
   eprosima::fastdds::dds::DomainParticipant& participant() { return *participant_; }
   eprosima::fastrtps::rtps::GuidPrefix_t guid_prefix() const;
 
-  /// Creates a writer of topic `id` with writer_qos(id, sizing). Throws on failure.
-  eprosima::fastdds::dds::DataWriter* make_writer(TopicId id, const QosSizing& sizing);
-  /// Creates a reader of `topic` (the topic of `id`, or a ContentFilteredTopic on it) with
+  /// Creates a writer of `topic` (default: the topic of `id`) with writer_qos(id, sizing).
+  /// Throws on failure.
+  eprosima::fastdds::dds::DataWriter* make_writer(TopicId id, const QosSizing& sizing,
+                                                  eprosima::fastdds::dds::Topic* topic = nullptr);
+  /// Creates a reader of `topic` (default: the topic of `id`) with
   /// reader_qos(id, sizing) and `listener` (which must outlive this node). Throws on failure.
   eprosima::fastdds::dds::DataReader* make_reader(
       TopicId id, const QosSizing& sizing, eprosima::fastdds::dds::DataReaderListener* listener,

@@ -33,7 +33,9 @@ namespace {
 // unicast) / + 11 + 2 * id (user unicast). Participant ids >= 120 land on the port block of
 // domain + 1 and their initial-peer probes reach that domain's participants.
 constexpr std::uint32_t kMaxPeerRange = 120;
-constexpr std::uint32_t kMaxDomainId = 232;
+// Fast DDS accepts 232, but 7400 + 250 * 232 + 11 + 2 * 119 > 65535: with the full peer range
+// the probed ports of domain 232 do not exist.
+constexpr std::uint32_t kMaxDomainId = 231;
 
 bool is_ipv4(const std::string& s) {
   in_addr a{};
@@ -130,6 +132,13 @@ void validate_options(const TransportOptions& o) {
   if (o.domain_id > kMaxDomainId) {
     throw TransportError("DDS domain id " + std::to_string(o.domain_id) + " out of range 0.." +
                          std::to_string(kMaxDomainId));
+  }
+  // The highest user-unicast port probed, 7400 + 250 d + 11 + 2 (range - 1), must be a port.
+  if (7400u + 250u * o.domain_id + 11u + 2u * (o.max_participants_per_host - 1u) > 65535u &&
+      o.max_participants_per_host >= 1) {
+    throw TransportError("DDS domain " + std::to_string(o.domain_id) + " with " +
+                         std::to_string(o.max_participants_per_host) +
+                         " participants per host exceeds UDP port 65535; use a lower domain id");
   }
   if (o.max_participants_per_host < 1 || o.max_participants_per_host > kMaxPeerRange) {
     throw TransportError(
@@ -385,7 +394,7 @@ ParticipantPtr create_participant(std::string_view name, const TransportOptions&
 }
 
 void add_transport_options(CLI::App& app, TransportOptions& options) {
-  app.add_option("--domain", options.domain_id, "DDS domain id (0..232)")
+  app.add_option("--domain", options.domain_id, "DDS domain id (0..231)")
       ->check(CLI::Range(0u, kMaxDomainId));
   auto* iface = app.add_option_function<std::string>(
       "--dds-interface",

@@ -14,8 +14,16 @@
 // Modes
 //   kLoopback  (default) UDPv4 whitelisted to 127.0.0.1, metatraffic + user-data unicast
 //              locators on 127.0.0.1, unicast initial peers 127.0.0.1 over
-//              max_participants_per_host participant ids, no multicast at all. Optionally
-//              + SHM (shared_memory; off by default: see agent/README.md for the measurement).
+//              max_participants_per_host participant ids, no multicast at all (a datagram to
+//              127.0.0.1 cannot leave the host, whatever else is misconfigured). Optionally
+//              + SHM (shared_memory; off by default: measured here it changed neither
+//              discovery time nor idle cost, and it leaves fastrtps_port* files in /dev/shm,
+//              even after clean exits, that `fastdds shm clean` did not remove).
+//
+// Measured on the 2-vCPU dev machine (loaded), under netsandbox, one participant per
+// process started back to back: all matched N = 10 in 0.7-1.5 s, N = 30 in 3.5-5.2 s,
+// N = 60 in 31 s from the first fork. Beyond ~30 participants per host use a discovery
+// server (XML mode).
 //   kInterface UDPv4 whitelisted to exactly interface_address (one real NIC, IPv4). Discovery
 //              by multicast on that interface, or unicast to `peers` if given.
 //   kXmlProfile loads profile_file (must exist and parse) and uses profile_name (or the
@@ -50,7 +58,7 @@ enum class TransportMode { kLoopback, kInterface, kXmlProfile };
 std::string_view to_string(TransportMode mode);
 
 struct TransportOptions {
-  std::uint32_t domain_id = 0;  ///< DDS domain id, 0..232 (ports 7400 + 250 * domain + ...)
+  std::uint32_t domain_id = 0;  ///< DDS domain id, 0..231 (ports 7400 + 250 * domain + ...)
   TransportMode mode = TransportMode::kLoopback;
   /// kInterface: IPv4 address (dotted quad) of the one interface to use.
   std::string interface_address;

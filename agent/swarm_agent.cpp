@@ -186,8 +186,8 @@ struct SwarmAgent::Impl {
     std::lock_guard lock(m);
     if (s.run_id() != run_id || writer_participant(info) == self) return;
     if (!id_ok(s.uav_id())) return;
-    if (s.recipient_id() != options.uav_id || s.uav_id() == options.uav_id) {
-      ++stats.rejected_malformed;
+    if (s.uav_id() == options.uav_id) {  // someone else speaking for this UAV
+      ++stats.rejected_not_owner;
       return;
     }
     if (!all_finite({s.rx(), s.ry(), s.rz(), s.theta(), s.v(), s.vz(), s.gamma_x(), s.gamma_y(),
@@ -363,10 +363,9 @@ int SwarmAgent::run() {
     s.status_writer = s.node->make_writer(TopicId::kAgentStatus, sizing);
     s.node->make_reader(TopicId::kTickInfo, sizing, &s.tick_listener);
     s.node->make_reader(TopicId::kUavState, sizing, &s.state_listener,
-                        create_uav_state_filter(s.node->participant(), id, sizing));
+                        get_uav_state_topic(s.node->participant(), id, sizing));
     s.node->make_reader(TopicId::kTargetDistances, sizing, &s.distances_listener);
-    s.node->make_reader(TopicId::kPose, sizing, &s.pose_listener,
-                        create_pose_filter(s.node->participant(), id, sizing));
+    s.node->make_reader(TopicId::kPose, sizing, &s.pose_listener);
   } catch (const std::exception& e) {
     spdlog::error("{} cannot create its DDS endpoints: {}", who, e.what());
     return kAgentError;
@@ -413,7 +412,7 @@ int SwarmAgent::run() {
   std::int64_t k = -1;           // tick being worked on
   std::int32_t done_round = -1;  // round of k whose Control was published
   bool row_sent = false;
-  std::set<int> poses_sent;
+  bool pose_sent = false;
   std::optional<DistanceRow> own_row;
   std::optional<msgs::UavState> own_state;
   const auto sim_timeout = std::chrono::duration<double>(options_.sim_timeout_s);
@@ -445,7 +444,7 @@ int SwarmAgent::run() {
       s.current_tick = k;
       done_round = -1;
       row_sent = false;
-      poses_sent.clear();
+      pose_sent = false;
       own_row.reset();
       own_state.reset();
       // Forget what is older than this tick.
@@ -528,11 +527,9 @@ int SwarmAgent::run() {
       continue;
     }
     const std::vector<int> peers = core.pose_peers(table, own_row->gamma);
-    std::vector<int> to_send;
-    for (int p : peers) {
-      if (poses_sent.insert(p).second) to_send.push_back(p);
-    }
-    if (!to_send.empty()) {
+    // Peers are symmetric: whoever needs this pose is a peer of this UAV, so an agent with
+    // no peers publishes none.
+    if (!peers.empty() && !pose_sent) {
       msgs::Pose pose;
       pose.uav_id(id);
       pose.run_id(s.run_id);
@@ -546,11 +543,9 @@ int SwarmAgent::run() {
       pose.gamma_x(own_row->gamma.x());
       pose.gamma_y(own_row->gamma.y());
       pose.gamma_z(own_row->gamma.z());
+      pose_sent = true;
       lock.unlock();
-      for (int p : to_send) {
-        pose.recipient_id(p);
-        s.pose_writer->write(&pose);
-      }
+      s.pose_writer->write(&pose);
       lock.lock();
       continue;
     }

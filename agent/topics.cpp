@@ -14,7 +14,6 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "idl/swarm_msgsPubSubTypes.h"
-#include "idl/swarm_msgsTypeObject.h"
 
 namespace swarm::middleware {
 
@@ -86,8 +85,9 @@ Common common(TopicId id, const QosSizing& s) {
       c.instances = 1;
       break;
     case TopicId::kUavState:
-      // No lease: Fast DDS 2.9.1 silently disables writer-side content filtering on a
-      // writer whose liveliness lease is finite (DataWriterImpl::enable).
+      // One topic per UAV (one instance each in use; sized to the swarm all the same, so
+      // a single shared UavState topic, e.g. for a monitor, also holds every UAV).
+      // Sim death shows on TickInfo.
       c.reliability = best_effort_in_realtime;
       c.depth = lockstep ? kPerUavDepth : 1;
       c.liveliness = false;
@@ -100,11 +100,9 @@ Common common(TopicId id, const QosSizing& s) {
       c.liveliness = false;
       break;
     case TopicId::kPose:
-      // Keyed by (uav_id, recipient_id): up to N^2 instances in the worst case (all UAVs
-      // in one cut-off), each reader sees only its own N. Writer-side filter: no lease.
+      // Keyed by uav_id; written only by agents that have pose peers this tick.
       c.reliability = best_effort_in_realtime;
       c.depth = lockstep ? kPerUavDepth : 1;
-      c.instances = s.num_uavs * s.num_uavs;
       c.liveliness = false;
       break;
     case TopicId::kControl:
@@ -148,7 +146,6 @@ void apply_common(Qos& q, const Common& c) {
   }
 }
 
-std::once_flag g_type_objects_once;
 
 template <class PubSubType>
 void register_one(fdds::DomainParticipant& p, const char* expected_name) {
@@ -158,9 +155,10 @@ void register_one(fdds::DomainParticipant& p, const char* expected_name) {
     throw std::logic_error(std::string("generated type name '") + ts.get_type_name() +
                            "' != '" + expected_name + "' (topics.cpp out of date with the IDL)");
   }
-  // Send the TypeObject/TypeInformation in discovery so remote SQL filters can be built.
-  ts->auto_fill_type_object(true);
-  ts->auto_fill_type_information(true);
+  // No TypeObjects in discovery: nothing needs them without content filters, and building
+  // remote ones crashed about 1 agent start in 130 in Fast DDS 2.9.1.
+  ts->auto_fill_type_object(false);
+  ts->auto_fill_type_information(false);
   if (ts.register_type(&p) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error(std::string("could not register DDS type ") + expected_name);
   }
@@ -196,10 +194,6 @@ fdds::DataWriterQos writer_qos(TopicId id, const QosSizing& sizing) {
   // SYNCHRONOUS publishing (the default): write() sends from the calling thread, the
   // lowest latency for the lockstep round trip.
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
-  // Writer-side filtering for every agent's ContentFilteredTopic (default max is 32).
-  const auto filters = static_cast<std::size_t>(sizing.num_uavs + std::max(0, sizing.spare_readers));
-  q.writer_resource_limits().reader_filters_allocation =
-      eprosima::fastrtps::ResourceLimitedContainerConfig(0u, std::max<std::size_t>(filters, 32u), 1u);
   // Keyed types never use data-sharing in 2.9.1; say so instead of relying on AUTO.
   q.data_sharing().off();
   return q;
@@ -213,12 +207,7 @@ fdds::DataReaderQos reader_qos(TopicId id, const QosSizing& sizing) {
   return q;
 }
 
-void register_type_objects() {
-  std::call_once(g_type_objects_once, [] { registerswarm_msgsTypes(); });
-}
-
 void register_types(fdds::DomainParticipant& participant) {
-  register_type_objects();
   register_one<swarm::msgs::ScenarioInfoPubSubType>(participant, type_name(TopicId::kScenarioInfo));
   register_one<swarm::msgs::TickInfoPubSubType>(participant, type_name(TopicId::kTickInfo));
   register_one<swarm::msgs::UavStatePubSubType>(participant, type_name(TopicId::kUavState));
@@ -246,6 +235,15 @@ fdds::Topic* find_or_create(fdds::DomainParticipant& participant, const std::str
 fdds::Topic* get_topic(fdds::DomainParticipant& participant, TopicId id,
                        const QosSizing& sizing) {
   return find_or_create(participant, topic_name(id), id, sizing);
+}
+
+std::string uav_state_topic_name(int uav_id) {
+  return std::string(kUavStateTopic) + "/" + std::to_string(uav_id);
+}
+
+fdds::Topic* get_uav_state_topic(fdds::DomainParticipant& participant, int uav_id,
+                                 const QosSizing& sizing) {
+  return find_or_create(participant, uav_state_topic_name(uav_id), TopicId::kUavState, sizing);
 }
 
 // ---- LivelinessKeeper ----------------------------------------------------------------------
@@ -316,33 +314,5 @@ void LivelinessKeeper::note_write(fdds::DataWriter* writer) {
 }
 
 std::uint64_t LivelinessKeeper::assertions() const { return impl_->count.load(); }
-
-std::string filter_parameter(std::int64_t value) { return std::to_string(value); }
-
-fdds::ContentFilteredTopic* create_uav_state_filter(fdds::DomainParticipant& participant,
-                                                    int uav_id, const QosSizing& sizing) {
-  fdds::Topic* topic = get_topic(participant, TopicId::kUavState, sizing);
-  const std::string name = std::string(kUavStateTopic) + "/uav_" + std::to_string(uav_id);
-  auto* cft = participant.create_contentfilteredtopic(
-      name, topic, kUavStateFilterExpression, {filter_parameter(std::int64_t{uav_id})});
-  if (cft == nullptr) {
-    throw std::runtime_error("could not create ContentFilteredTopic " + name +
-                             " (TypeObject not registered?)");
-  }
-  return cft;
-}
-
-fdds::ContentFilteredTopic* create_pose_filter(fdds::DomainParticipant& participant,
-                                               int recipient_id, const QosSizing& sizing) {
-  fdds::Topic* topic = get_topic(participant, TopicId::kPose, sizing);
-  const std::string name = std::string(kPoseTopic) + "/to_" + std::to_string(recipient_id);
-  auto* cft = participant.create_contentfilteredtopic(
-      name, topic, kPoseFilterExpression, {filter_parameter(std::int64_t{recipient_id})});
-  if (cft == nullptr) {
-    throw std::runtime_error("could not create ContentFilteredTopic " + name +
-                             " (TypeObject not registered?)");
-  }
-  return cft;
-}
 
 }  // namespace swarm::middleware

@@ -6,11 +6,10 @@
 //   topic                    type             from -> to        QoS (lockstep)                 why
 //   swarm/scenario_info      ScenarioInfo     sim -> all        RELIABLE, TRANSIENT_LOCAL, 1   late joiners get the run
 //   swarm/tick_info          TickInfo         sim -> all        RELIABLE, KEEP_LAST 4, lease   every round counts; its lease tells agents the sim died
-//   swarm/uav_state          UavState         sim -> agent i    RELIABLE, KEEP_LAST 2/UAV,     each agent gets only its own state (writer-side
-//                                                               filter uav_id = i, no lease    filter; a finite lease disables it in 2.9.1)
+//   swarm/uav_state/<id>     UavState         sim -> agent id   RELIABLE, KEEP_LAST 2          one topic per UAV: each agent gets only its own state
 //   swarm/target_distances   TargetDistances  agent -> all      RELIABLE, KEEP_LAST 2/UAV      the table: every row of tick k is needed (N^2)
-//   swarm/pose               Pose             agent -> peer j   RELIABLE, KEEP_LAST 2/pair,    only pose peers get it (writer-side filter
-//                                                               filter recipient_id = j        recipient_id = j): N*k deliveries
+//   swarm/pose               Pose             agent -> all      RELIABLE, KEEP_LAST 2/UAV      written only by agents with pose peers (N^2 when all
+//                                                                                              have peers; see "Why no content filters")
 //   swarm/control            Control          agent -> sim      RELIABLE, KEEP_LAST 2/UAV,     never lose one; its lease tells the sim an
 //                                                               lease                          agent died
 //   swarm/agent_status       AgentStatus      agent -> sim      RELIABLE, TRANSIENT_LOCAL,     joins, and duplicate ids, even for a late sim
@@ -19,6 +18,12 @@
 // TRANSIENT_LOCAL, so a sample written before its reader matched is not lost.
 // Realtime mode: UavState, TargetDistances and Pose are BEST_EFFORT KEEP_LAST 1, VOLATILE (the
 // latest sample is all that matters and a lost one is replaced one tick later).
+//
+// Why no content filters: writer-side ContentFilteredTopic filtering ("uav_id = %0",
+// "recipient_id = %0") crashed the writing process (SIGSEGV in the filter evaluation called
+// from write()) when filtered readers came and went — an agent killed and restarted — in
+// 4 of 4 churn runs with Fast DDS 2.9.1; per-UAV topics survived 4 of 4 and cost ~10x fewer
+// datagrams per state. So UavState has one topic per UAV, and Pose goes to every agent.
 //
 // Types come from idl/swarm_msgs.idl (generated at build time, #include "idl/swarm_msgs.h").
 
@@ -56,7 +61,7 @@ inline constexpr TopicId kAllTopics[] = {TopicId::kScenarioInfo, TopicId::kTickI
 /// DDS topic names.
 inline constexpr const char* kScenarioInfoTopic = "swarm/scenario_info";
 inline constexpr const char* kTickInfoTopic = "swarm/tick_info";
-inline constexpr const char* kUavStateTopic = "swarm/uav_state";
+inline constexpr const char* kUavStateTopic = "swarm/uav_state";  ///< prefix: swarm/uav_state/<id>
 inline constexpr const char* kTargetDistancesTopic = "swarm/target_distances";
 inline constexpr const char* kPoseTopic = "swarm/pose";
 inline constexpr const char* kControlTopic = "swarm/control";
@@ -110,15 +115,8 @@ eprosima::fastdds::dds::TopicQos topic_qos(TopicId id, const QosSizing& sizing);
 eprosima::fastdds::dds::DataWriterQos writer_qos(TopicId id, const QosSizing& sizing);
 eprosima::fastdds::dds::DataReaderQos reader_qos(TopicId id, const QosSizing& sizing);
 
-/// Registers the TypeObjects of swarm_msgs.idl with the process-wide factory, once. Must run
-/// BEFORE the first participant is created: Fast DDS's receive thread reads the type
-/// registry while handling discovery, and registering concurrently crashed swarm-agent at
-/// start-up (SIGSEGV in about 3 of 28 runs) before this was done first. DdsNode does it.
-void register_type_objects();
-
-/// Registers the TypeObjects (registerswarm_msgsTypes(), once per process; needed by
-/// ContentFilteredTopic's SQL filter on BOTH writer and reader side) and every TypeSupport
-/// of swarm_msgs.idl with `participant`. Idempotent. Throws std::runtime_error on failure.
+/// Registers every TypeSupport of swarm_msgs.idl with `participant`. Idempotent. Throws
+/// std::runtime_error on failure.
 void register_types(eprosima::fastdds::dds::DomainParticipant& participant);
 
 /// register_types, then find or create the Topic `id` with topic_qos(id, sizing).
@@ -149,28 +147,9 @@ class LivelinessKeeper {
   std::unique_ptr<Impl> impl_;
 };
 
-// ---- Content filters ----------------------------------------------------------------------
-
-/// UavState for one agent: the sim's writer evaluates it and sends each agent only its own
-/// state (writer-side filtering over UDP; needs the TypeObject, see register_types).
-inline constexpr const char* kUavStateFilterExpression = "uav_id = %0";
-
-/// Pose for one recipient: each agent's writer sends a pose only to the peer it names.
-inline constexpr const char* kPoseFilterExpression = "recipient_id = %0";
-
-/// Formats an integer parameter as the SQL filter expects it.
-std::string filter_parameter(std::int64_t value);
-
-/// Creates the ContentFilteredTopic "uav_id = <uav_id>" on the UavState topic, named
-/// "swarm/uav_state/uav_<id>" (names are unique per participant). Throws on failure.
-eprosima::fastdds::dds::ContentFilteredTopic* create_uav_state_filter(
-    eprosima::fastdds::dds::DomainParticipant& participant, int uav_id,
-    const QosSizing& sizing);
-
-/// Creates the ContentFilteredTopic "recipient_id = <uav_id>" on the Pose topic, named
-/// "swarm/pose/to_<id>". Throws on failure.
-eprosima::fastdds::dds::ContentFilteredTopic* create_pose_filter(
-    eprosima::fastdds::dds::DomainParticipant& participant, int recipient_id,
-    const QosSizing& sizing);
+/// UavState of one UAV: topic "swarm/uav_state/<id>" (type and QoS of kUavState).
+std::string uav_state_topic_name(int uav_id);
+eprosima::fastdds::dds::Topic* get_uav_state_topic(
+    eprosima::fastdds::dds::DomainParticipant& participant, int uav_id, const QosSizing& sizing);
 
 }  // namespace swarm::middleware

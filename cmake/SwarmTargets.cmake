@@ -1,10 +1,17 @@
 # swarm_add_library(NAME SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
 # One library per header/source pair, with explicit dependencies (Drake style). Headers are
 # included as "<folder>/<file>.hpp" from the source root.
+# Each library is also named dds_swarm::NAME (what find_package(dds_swarm) gives a consumer,
+# so agent/examples/ builds in and out of the tree alike) and is installed and exported by
+# cmake/SwarmInstall.cmake (global property SWARM_LIBRARY_TARGETS).
 function(swarm_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(${name} ${ARG_SOURCES})
   add_library(swarm::${name} ALIAS ${name})
+  add_library(dds_swarm::${name} ALIAS ${name})
+  set_property(GLOBAL APPEND PROPERTY SWARM_LIBRARY_TARGETS ${name})
+  # The headers need C++20 (std::span): consumers of the installed package get it too.
+  target_compile_features(${name} PUBLIC cxx_std_20)
   target_include_directories(${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dds_swarm>)

@@ -2,10 +2,8 @@
 # committed). Output: ${CMAKE_CURRENT_BINARY_DIR}/gen/idl/, so code includes it as
 #   #include "idl/swarm_msgs.h"             // types (swarm::msgs::UavState, ...)
 #   #include "idl/swarm_msgsPubSubTypes.h"  // TopicDataTypes (swarm::msgs::UavStatePubSubType)
-#   #include "idl/swarm_msgsTypeObject.h"   // registerswarm_msgsTypes(); its header has a
-#                                           // global `using namespace ...types`: include it
-#                                           // in .cpp files only (agent/topics.cpp does).
-# -typeobject: the TypeObjects are needed by ContentFilteredTopic's SQL filter.
+# No -typeobject: nothing here uses ContentFilteredTopics (their writer-side filtering
+# crashed the writer on reader churn in Fast DDS 2.9.1; see agent/topics.hpp).
 # -replace: fastddsgen otherwise keeps stale files silently. -d needs an existing dir.
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 
@@ -13,17 +11,15 @@ set(_idl ${CMAKE_CURRENT_SOURCE_DIR}/swarm_msgs.idl)
 set(_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen/idl)
 set(_gen_sources
   ${_gen_dir}/swarm_msgs.cxx
-  ${_gen_dir}/swarm_msgsPubSubTypes.cxx
-  ${_gen_dir}/swarm_msgsTypeObject.cxx)
+  ${_gen_dir}/swarm_msgsPubSubTypes.cxx)
 set(_gen_headers
   ${_gen_dir}/swarm_msgs.h
-  ${_gen_dir}/swarm_msgsPubSubTypes.h
-  ${_gen_dir}/swarm_msgsTypeObject.h)
+  ${_gen_dir}/swarm_msgsPubSubTypes.h)
 
 add_custom_command(
   OUTPUT ${_gen_sources} ${_gen_headers}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen_dir}
-  COMMAND ${FASTDDSGEN_EXECUTABLE} -typeobject -replace -cs -d ${_gen_dir} ${_idl}
+  COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -cs -d ${_gen_dir} ${_idl}
   DEPENDS ${_idl}
   COMMENT "fastddsgen: generating C++ for swarm_msgs.idl"
   VERBATIM)

@@ -193,7 +193,8 @@ int SwarmSimApp::run() {
                                         ? std::filesystem::path("out") / scenario.name
                                         : std::filesystem::path(options_.out_dir);
 
-  fdds::DataWriter *scenario_writer = nullptr, *tick_writer = nullptr, *state_writer = nullptr;
+  fdds::DataWriter *scenario_writer = nullptr, *tick_writer = nullptr;
+  std::vector<fdds::DataWriter*> state_writers;  // one per UAV, on swarm/uav_state/<id>
   try {
     s.node = std::make_unique<DdsNode>("swarm-sim", options_.transport);
     s.status_listener.on_sample = [&s](const msgs::AgentStatus& st, const fdds::SampleInfo& i) {
@@ -207,7 +208,10 @@ int SwarmSimApp::run() {
     };
     scenario_writer = s.node->make_writer(TopicId::kScenarioInfo, QosSizing{1, options_.mode, 8});
     tick_writer = s.node->make_writer(TopicId::kTickInfo, sizing);
-    state_writer = s.node->make_writer(TopicId::kUavState, sizing);
+    for (const UavSpec& u : scenario.uavs) {
+      state_writers.push_back(s.node->make_writer(
+          TopicId::kUavState, sizing, get_uav_state_topic(s.node->participant(), u.id, sizing)));
+    }
     s.node->make_reader(TopicId::kAgentStatus, sizing, &s.status_listener);
     s.node->make_reader(TopicId::kControl, sizing, &s.control_listener);
   } catch (const std::exception& e) {
@@ -324,7 +328,8 @@ int SwarmSimApp::run() {
       }
       std::int32_t round = 0;
       publish_tick(k, round, roster, false);
-      for (const PlantVehicle& v : plant.vehicles()) {
+      for (std::size_t i = 0; i < plant.vehicles().size(); ++i) {
+        const PlantVehicle& v = plant.vehicles()[i];
         msgs::UavState st;
         st.uav_id(v.id);
         st.run_id(s.run_id);
@@ -338,7 +343,7 @@ int SwarmSimApp::run() {
         st.rz(v.x[kRz]);
         st.vz(v.x[kVz]);
         st.status(to_wire(v.status));
-        state_writer->write(&st);
+        state_writers[i]->write(&st);
       }
 
       // Collect the controls of tick k.

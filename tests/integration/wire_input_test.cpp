@@ -84,11 +84,10 @@ TEST(WireInput, BadSamplesAreRejectedCountedAndNeverApplied) {
   td(2, k + 1, 0, {1});                         // malformed: one distance for two targets
   msgs::Pose p;
   p.uav_id(2);
-  p.recipient_id(1);
   p.run_id(rid);
   p.tick(k + 1);
   p.rx(std::numeric_limits<double>::infinity());
-  pose_writer->write(&p);                       // nonfinite, to agent 1 only
+  pose_writer->write(&p);                       // nonfinite
   msgs::Control c;
   c.uav_id(1);
   c.run_id(rid);
@@ -121,7 +120,7 @@ TEST(WireInput, BadSamplesAreRejectedCountedAndNeverApplied) {
     const auto r = agent_rejections(swarm.agent_log(id));
     ASSERT_FALSE(r.empty()) << read_file(swarm.agent_log(id));
     SCOPED_TRACE("agent " + std::to_string(id));
-    EXPECT_GE(r.at("nonfinite"), id == 1 ? 2 : (id == 2 ? 0 : 1));
+    EXPECT_GE(r.at("nonfinite"), id == 2 ? 1 : 2);  // UAV 2's own id: its pose is "not owner"
     EXPECT_GE(r.at("unknown_id"), 1);
     EXPECT_GE(r.at("future"), 1);
     EXPECT_GE(r.at("malformed"), 1);

@@ -1,0 +1,458 @@
+// agent/participant: the transport checks (loopback accepted, every-interface refused, XML
+// profiles loaded or refused, interface mode whitelisting only that address), the argument
+// parsers, and a two-participant pub/sub over the loopback configuration.
+// Run new DDS configurations under /work/shared/tools/netsandbox first (this test is clean).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
+#include "agent/participant.hpp"
+#include "agent/topics.hpp"
+#include "idl/swarm_msgs.h"
+
+namespace swarm::middleware {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace frtps = eprosima::fastdds::rtps;
+using eprosima::fastrtps::Duration_t;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+/// A file in the test's temporary directory, removed at scope exit.
+class TempFile {
+ public:
+  TempFile(const std::string& name, const std::string& text)
+      : path_(std::filesystem::temp_directory_path() /
+              ("swarm_participant_test_" + std::to_string(getpid()) + "_" + name)) {
+    std::ofstream(path_) << text;
+  }
+  ~TempFile() {
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
+  }
+  std::string path() const { return path_.string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+std::string xml_profiles(const std::string& body) {
+  return R"(<?xml version="1.0" encoding="UTF-8" ?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+)" + body + R"(
+  </profiles>
+</dds>
+)";
+}
+
+const frtps::UDPv4TransportDescriptor* only_udpv4(const fdds::DomainParticipantQos& qos) {
+  const auto& t = qos.transport().user_transports;
+  if (t.size() != 1) return nullptr;
+  return dynamic_cast<const frtps::UDPv4TransportDescriptor*>(t.front().get());
+}
+
+bool all_on(const eprosima::fastrtps::rtps::LocatorList_t& list, const std::string& ip) {
+  if (list.empty()) return false;
+  for (const Locator_t& loc : list) {
+    if (loc.kind != LOCATOR_KIND_UDPv4 || IPLocator::toIPv4string(loc) != ip) return false;
+  }
+  return true;
+}
+
+// ---- loopback mode ----------------------------------------------------------------------
+
+TEST(ParticipantQos, LoopbackIsAcceptedAndLoopbackOnly) {
+  const auto qos = make_participant_qos("t", TransportOptions{});
+  EXPECT_EQ(qos.name().to_string(), "t");
+  EXPECT_FALSE(qos.transport().use_builtin_transports);
+  const auto* udp = only_udpv4(qos);
+  ASSERT_NE(udp, nullptr);
+  EXPECT_EQ(udp->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
+  EXPECT_EQ(udp->maxInitialPeersRange, 120u);
+  const auto& b = qos.wire_protocol().builtin;
+  EXPECT_TRUE(all_on(b.metatrafficUnicastLocatorList, "127.0.0.1"));
+  EXPECT_TRUE(b.metatrafficMulticastLocatorList.empty());
+  EXPECT_TRUE(all_on(b.initialPeersList, "127.0.0.1"));
+  EXPECT_TRUE(qos.wire_protocol().default_multicast_locator_list.empty());
+  EXPECT_TRUE(every_interface_problems(qos).empty());
+  EXPECT_TRUE(loopback_problems(qos).empty());
+  EXPECT_NO_THROW(require_not_every_interface(qos));
+}
+
+TEST(ParticipantQos, LoopbackPeerRangeFollowsTheOption) {
+  TransportOptions o;
+  o.max_participants_per_host = 40;
+  const auto* udp = only_udpv4(make_participant_qos("t", o));
+  ASSERT_NE(udp, nullptr);
+  EXPECT_EQ(udp->maxInitialPeersRange, 40u);
+  for (std::uint32_t bad : {0u, 121u}) {
+    o.max_participants_per_host = bad;
+    EXPECT_THROW(make_participant_qos("t", o), TransportError) << bad;
+  }
+}
+
+TEST(ParticipantQos, DomainIdIsChecked) {
+  TransportOptions o;
+  o.domain_id = 232;  // 7400 + 250 * 232 + 11 + 2 * 119 > 65535
+  EXPECT_THROW(make_participant_qos("t", o), TransportError);
+  o.domain_id = 231;
+  EXPECT_NO_THROW(make_participant_qos("t", o));
+}
+
+TEST(ParticipantQos, SharedMemoryAddsOnlyShm) {
+  TransportOptions o;
+  o.shared_memory = true;
+  const auto qos = make_participant_qos("t", o);
+  ASSERT_EQ(qos.transport().user_transports.size(), 2u);
+  EXPECT_NE(dynamic_cast<const frtps::SharedMemTransportDescriptor*>(
+                qos.transport().user_transports[1].get()),
+            nullptr);
+  EXPECT_TRUE(loopback_problems(qos).empty());
+}
+
+// ---- the checks on arbitrary QoS --------------------------------------------------------
+
+TEST(ParticipantQosCheck, LibraryDefaultIsRefused) {
+  const fdds::DomainParticipantQos qos;  // builtin transports: every interface + multicast
+  EXPECT_FALSE(every_interface_problems(qos).empty());
+  EXPECT_FALSE(loopback_problems(qos).empty());
+  try {
+    require_not_every_interface(qos);
+    FAIL() << "library default QoS accepted";
+  } catch (const TransportError& e) {
+    EXPECT_NE(std::string(e.what()).find("builtin transports"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ParticipantQosCheck, SocketTransportWithoutWhitelistIsRefused) {
+  fdds::DomainParticipantQos qos;
+  qos.transport().use_builtin_transports = false;
+  auto udp = std::make_shared<frtps::UDPv4TransportDescriptor>();
+  qos.transport().user_transports.push_back(udp);
+  EXPECT_FALSE(every_interface_problems(qos).empty());
+  udp->interfaceWhiteList = {"0.0.0.0"};
+  EXPECT_FALSE(every_interface_problems(qos).empty());
+  udp->interfaceWhiteList = {"192.0.2.7"};
+  EXPECT_TRUE(every_interface_problems(qos).empty());
+  EXPECT_FALSE(loopback_problems(qos).empty());  // a real interface is not loopback
+}
+
+TEST(ParticipantQosCheck, ShmOnlyIsNotEveryInterface) {
+  fdds::DomainParticipantQos qos;
+  qos.transport().use_builtin_transports = false;
+  qos.transport().user_transports.push_back(
+      std::make_shared<frtps::SharedMemTransportDescriptor>());
+  EXPECT_TRUE(every_interface_problems(qos).empty());
+}
+
+TEST(ParticipantQosCheck, NonLoopbackLocatorsAreReported) {
+  auto qos = make_participant_qos("t", TransportOptions{});
+  Locator_t peer;
+  IPLocator::setIPv4(peer, 192, 0, 2, 1);
+  qos.wire_protocol().builtin.initialPeersList.push_back(peer);
+  EXPECT_TRUE(every_interface_problems(qos).empty());
+  EXPECT_FALSE(loopback_problems(qos).empty());
+  auto no_meta = make_participant_qos("t", TransportOptions{});
+  no_meta.wire_protocol().builtin.metatrafficUnicastLocatorList.clear();
+  EXPECT_FALSE(loopback_problems(no_meta).empty());  // would announce by multicast
+}
+
+// ---- interface mode -----------------------------------------------------------------------
+
+TEST(ParticipantQos, InterfaceModeWhitelistsOnlyThatAddress) {
+  TransportOptions o;
+  o.mode = TransportMode::kInterface;
+  o.interface_address = "192.0.2.10";
+  o.peers = {"192.0.2.11"};
+  const auto qos = make_participant_qos("t", o);
+  EXPECT_FALSE(qos.transport().use_builtin_transports);
+  const auto* udp = only_udpv4(qos);
+  ASSERT_NE(udp, nullptr);
+  EXPECT_EQ(udp->interfaceWhiteList, std::vector<std::string>{"192.0.2.10"});
+  EXPECT_TRUE(all_on(qos.wire_protocol().builtin.initialPeersList, "192.0.2.11"));
+  EXPECT_TRUE(every_interface_problems(qos).empty());
+  EXPECT_FALSE(loopback_problems(qos).empty());
+}
+
+TEST(ParticipantQos, InterfaceModeNeedsOneIpv4Address) {
+  TransportOptions o;
+  o.mode = TransportMode::kInterface;
+  for (const char* bad : {"", "0.0.0.0", "eth0", "::1", "10.0.0"}) {
+    o.interface_address = bad;
+    EXPECT_THROW(make_participant_qos("t", o), TransportError) << bad;
+  }
+  o.interface_address = "192.0.2.10";
+  o.peers = {"not-an-ip"};
+  EXPECT_THROW(make_participant_qos("t", o), TransportError);
+}
+
+// ---- XML profile mode ---------------------------------------------------------------------
+
+TEST(ParticipantXml, MissingProfileFileIsRefused) {
+  TransportOptions o;
+  o.mode = TransportMode::kXmlProfile;
+  o.profile_file = "/nonexistent/swarm_profiles.xml";
+  try {
+    create_participant("t", o);
+    FAIL() << "missing profile accepted";
+  } catch (const TransportError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ParticipantXml, UnparsableProfileFileIsRefused) {
+  const TempFile f("garbage.xml", "<dds><profiles><participant profile_name=");
+  TransportOptions o;
+  o.mode = TransportMode::kXmlProfile;
+  o.profile_file = f.path();
+  try {
+    make_participant_qos("t", o);
+    FAIL() << "unparsable profile accepted";
+  } catch (const TransportError& e) {
+    EXPECT_NE(std::string(e.what()).find("could not be parsed"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ParticipantXml, ProfileWithBuiltinTransportsIsRefused) {
+  // A profile that looks right but leaves the builtin transports on.
+  const TempFile f("builtin.xml", xml_profiles(R"(
+    <participant profile_name="swarm_test_builtin">
+      <rtps><name>looks_fine</name></rtps>
+    </participant>)"));
+  TransportOptions o;
+  o.mode = TransportMode::kXmlProfile;
+  o.profile_file = f.path();
+  o.profile_name = "swarm_test_builtin";
+  try {
+    create_participant("t", o);
+    FAIL() << "builtin-transport profile accepted";
+  } catch (const TransportError& e) {
+    EXPECT_NE(std::string(e.what()).find("every network interface"), std::string::npos)
+        << e.what();
+  }
+  o.profile_name = "no_such_profile";
+  EXPECT_THROW(make_participant_qos("t", o), TransportError);
+}
+
+TEST(ParticipantXml, LoopbackProfileIsAcceptedAndApplied) {
+  const TempFile f("loopback.xml", xml_profiles(R"(
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>swarm_test_lo_udp</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+        <maxInitialPeersRange>16</maxInitialPeersRange>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="swarm_test_loopback">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>swarm_test_lo_udp</transport_id></userTransports>
+        <builtin>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>)"));
+  TransportOptions o;
+  o.mode = TransportMode::kXmlProfile;
+  o.profile_file = f.path();
+  o.profile_name = "swarm_test_loopback";
+  o.domain_id = 228;
+  const auto qos = make_participant_qos("xml", o);
+  const auto* udp = only_udpv4(qos);
+  ASSERT_NE(udp, nullptr);
+  EXPECT_EQ(udp->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
+  EXPECT_EQ(udp->maxInitialPeersRange, 16u);
+  EXPECT_TRUE(loopback_problems(qos).empty());
+  EXPECT_NO_THROW(create_participant("xml", o));
+}
+
+// ---- argument parsing ---------------------------------------------------------------------
+
+TEST(TransportArgs, ParsesAndLeavesTheRest) {
+  std::vector<std::string> args{"--id",  "3",          "--domain=7", "--dds-max-participants",
+                                "40",    "--dds-shm",  "scenario.yaml"};
+  const auto o = parse_transport_args(args);
+  EXPECT_EQ(o.domain_id, 7u);
+  EXPECT_EQ(o.max_participants_per_host, 40u);
+  EXPECT_TRUE(o.shared_memory);
+  EXPECT_EQ(o.mode, TransportMode::kLoopback);
+  EXPECT_EQ(args, (std::vector<std::string>{"--id", "3", "scenario.yaml"}));
+
+  std::vector<std::string> iface{"--dds-interface", "192.0.2.4", "--dds-peer", "192.0.2.5"};
+  const auto i = parse_transport_args(iface);
+  EXPECT_EQ(i.mode, TransportMode::kInterface);
+  EXPECT_EQ(i.interface_address, "192.0.2.4");
+  EXPECT_EQ(i.peers, std::vector<std::string>{"192.0.2.5"});
+  EXPECT_TRUE(iface.empty());
+}
+
+TEST(TransportArgs, RejectsBadCombinations) {
+  const std::vector<std::vector<std::string>> bad{
+      {"--dds-interface", "192.0.2.4", "--dds-profile", "p.xml"},
+      {"--dds-profile-name", "x"},
+      {"--dds-peer", "192.0.2.5"},
+      {"--domain", "-1"},
+      {"--domain", "seven"},
+      {"--domain"},
+      {"--dds-interface", "eth0"},
+      {"--dds-max-participants", "500"},
+  };
+  for (auto args : bad) {
+    EXPECT_THROW(parse_transport_args(args), TransportError) << args.front();
+  }
+}
+
+TEST(TransportArgs, Cli11Options) {
+  CLI::App app;
+  TransportOptions o;
+  add_transport_options(app, o);
+  std::vector<std::string> argv{"--dds-profile", "p.xml", "--dds-profile-name", "x",
+                                "--domain", "9"};
+  std::reverse(argv.begin(), argv.end());  // CLI11 takes them in reverse
+  app.parse(argv);
+  EXPECT_EQ(o.mode, TransportMode::kXmlProfile);
+  EXPECT_EQ(o.profile_file, "p.xml");
+  EXPECT_EQ(o.profile_name, "x");
+  EXPECT_EQ(o.domain_id, 9u);
+
+  CLI::App app2;
+  TransportOptions o2;
+  add_transport_options(app2, o2);
+  EXPECT_THROW(app2.parse("--dds-interface 192.0.2.1 --dds-profile p.xml", false),
+               CLI::ParseError);
+}
+
+TEST(TransportEnv, NonLoopbackDiscoveryServerIsRefused) {
+  const char* old = std::getenv("ROS_DISCOVERY_SERVER");
+  const std::string saved = old ? old : "";
+  setenv("ROS_DISCOVERY_SERVER", "192.0.2.9:11811", 1);
+  EXPECT_THROW(make_participant_qos("t", TransportOptions{}), TransportError);
+  setenv("ROS_DISCOVERY_SERVER", "127.0.0.1:11811;localhost:11812", 1);
+  EXPECT_NO_THROW(make_participant_qos("t", TransportOptions{}));
+  if (old) {
+    setenv("ROS_DISCOVERY_SERVER", saved.c_str(), 1);
+  } else {
+    unsetenv("ROS_DISCOVERY_SERVER");
+  }
+}
+
+// ---- two participants in one process over the loopback configuration ----------------------
+
+template <class Pred>
+bool wait_until(Pred pred, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return pred();
+}
+
+TEST(ParticipantPubSub, TwoParticipantsOnLoopback) {
+  // Same process: without this Fast DDS delivers in-process and never touches the transport.
+  eprosima::fastrtps::LibrarySettingsAttributes lib;
+  lib.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
+  TransportOptions o;
+  o.domain_id = 229;  // this test's own domain
+  const QosSizing sizing{20, RunMode::kLockstep, 8};
+
+  auto pub_p = create_participant("test_pub", o);
+  EXPECT_TRUE(loopback_problems(pub_p->get_qos()).empty());
+  auto* pub = pub_p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  ASSERT_NE(pub, nullptr);
+
+  // ScenarioInfo (TRANSIENT_LOCAL, > 64 KiB: fragmented) written before the reader exists.
+  auto* info_writer = pub->create_datawriter(
+      get_topic(*pub_p, TopicId::kScenarioInfo, sizing), writer_qos(TopicId::kScenarioInfo, sizing));
+  ASSERT_NE(info_writer, nullptr);
+  swarm::msgs::ScenarioInfo info;
+  info.run_id(0x1234567890abcdefULL);
+  info.name("pubsub");
+  info.scenario_yaml(std::string(100000, 'y'));
+  info.mode("lockstep");
+  info.num_uavs(20);
+  ASSERT_EQ(info_writer->write(&info), true);
+
+  // UavState: 20 keyed instances (more than the Fast DDS default max_instances of 10).
+  auto* state_writer = pub->create_datawriter(get_topic(*pub_p, TopicId::kUavState, sizing),
+                                              writer_qos(TopicId::kUavState, sizing));
+  ASSERT_NE(state_writer, nullptr);
+
+  auto sub_p = create_participant("test_sub", o);
+  auto* sub = sub_p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  ASSERT_NE(sub, nullptr);
+  auto* info_reader = sub->create_datareader(get_topic(*sub_p, TopicId::kScenarioInfo, sizing),
+                                             reader_qos(TopicId::kScenarioInfo, sizing));
+  auto* all_reader = sub->create_datareader(get_topic(*sub_p, TopicId::kUavState, sizing),
+                                            reader_qos(TopicId::kUavState, sizing));
+  ASSERT_NE(info_reader, nullptr);
+  ASSERT_NE(all_reader, nullptr);
+
+  // The late joiner gets the durable scenario.
+  swarm::msgs::ScenarioInfo got;
+  fdds::SampleInfo si;
+  ASSERT_TRUE(wait_until(
+      [&] { return info_reader->take_next_sample(&got, &si) == ReturnCode_t::RETCODE_OK; }, 10.0));
+  EXPECT_EQ(got.run_id(), info.run_id());
+  EXPECT_EQ(got.scenario_yaml().size(), 100000u);
+  EXPECT_EQ(got.num_uavs(), 20);
+
+  ASSERT_TRUE(wait_until(
+      [&] {
+        fdds::PublicationMatchedStatus ps;
+        state_writer->get_publication_matched_status(ps);
+        return ps.current_count == 1;
+      },
+      10.0));
+  for (int id = 0; id < 20; ++id) {
+    swarm::msgs::UavState s;
+    s.uav_id(id);
+    s.tick(0);
+    s.rx(1.5 * id);
+    ASSERT_EQ(state_writer->write(&s), true);
+  }
+  std::set<int> seen;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        swarm::msgs::UavState s;
+        while (all_reader->take_next_sample(&s, &si) == ReturnCode_t::RETCODE_OK) {
+          if (si.valid_data) seen.insert(s.uav_id());
+        }
+        return seen.size() == 20u;
+      },
+      10.0));
+  EXPECT_EQ(seen.size(), 20u);
+}
+
+}  // namespace
+}  // namespace swarm::middleware
