@@ -82,6 +82,7 @@ struct SwarmAgent::Impl {
   std::map<int, GuidPrefix_t> owners;  // uav id -> participant of its READY agent
   AgentStats stats;
   std::int64_t current_tick = -1;
+  std::int64_t announced_tick = -1;  // newest tick the sim has announced (TickInfo)
   Clock::time_point last_sim_activity = Clock::now();
 
   // ---- run constants (set once the scenario is known, before endpoints exist) ----
@@ -113,7 +114,10 @@ struct SwarmAgent::Impl {
       ++stats.rejected_stale_tick;
       return false;
     }
-    if (tick > current_tick + 1) {
+    // Future: beyond what the sim has announced (+1: a peer may already be one tick on).
+    // Measured from the announcement, not from our own tick: a rejoining agent catching up
+    // must still accept the rows of the tick the swarm is at.
+    if (tick > std::max(current_tick, announced_tick) + 1) {
       ++stats.rejected_future_tick;
       return false;
     }
@@ -229,6 +233,7 @@ struct SwarmAgent::Impl {
     std::lock_guard lock(m);
     if (s.run_id() != run_id) return;
     last_sim_activity = Clock::now();
+    if (!s.finished()) announced_tick = std::max(announced_tick, s.tick());
     auto it = ticks.find(s.tick());
     if (it == ticks.end() || s.round() > it->second.round() || s.finished()) ticks[s.tick()] = s;
     cv.notify_all();

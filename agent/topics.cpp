@@ -61,7 +61,9 @@ Common common(TopicId id, const QosSizing& s) {
   const auto best_effort_in_realtime =
       lockstep ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   Common c;
-  c.instances = s.num_uavs;
+  // Room for a few instances beyond the swarm: a sample with an unknown uav id must reach
+  // the application to be counted as rejected, not vanish in the reader's resource limits.
+  c.instances = s.num_uavs + std::max(0, s.spare_readers);
   // Lockstep topics keep their last samples for readers that match late (TRANSIENT_LOCAL):
   // endpoints of different processes match one by one during discovery, and a VOLATILE
   // sample written before its reader matched is lost for good — a lockstep tick then waits

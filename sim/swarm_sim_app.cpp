@@ -298,6 +298,12 @@ int SwarmSimApp::run() {
         spdlog::warn("[swarm-sim] interrupted at tick {}: no outputs written", k);
         return kSimInterrupted;
       }
+      if (options_.mode == RunMode::kRealtime) {
+        // Realtime: tick k starts at wall time k dt after the start, whatever the agents do.
+        std::this_thread::sleep_until(
+            run_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                            static_cast<double>(k) * scenario.params.dt)));
+      }
       const auto tick_start = Clock::now();
       // Apply losses and rejoins noticed since the last tick.
       std::vector<int> roster;

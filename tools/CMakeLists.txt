@@ -1,5 +1,5 @@
 # The `swarm` command and the plotting script.
-add_executable(swarm swarm/main.cpp swarm/commands.cpp)
+add_executable(swarm swarm/main.cpp swarm/commands.cpp swarm/launcher.cpp)
 target_include_directories(swarm PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm PRIVATE swarm_in_process_run swarm_scenario CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(swarm PRIVATE
@@ -9,3 +9,16 @@ swarm_warnings(swarm)
 set_target_properties(swarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS swarm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES plot_run.py DESTINATION ${CMAKE_INSTALL_DATADIR}/dds_swarm)
+
+# `swarm run` (the launcher) starts swarm-sim and swarm-agent from its own folder, so building
+# `swarm` builds them too, if they exist (not with -DSWARM_BUILD_DDS=OFF). They are defined in
+# directories added after this one, hence the check deferred to the end of the top-level
+# CMakeLists.txt.
+function(swarm_depend_on_processes)
+  foreach(process swarm-sim swarm-agent)
+    if(TARGET ${process})
+      add_dependencies(swarm ${process})
+    endif()
+  endforeach()
+endfunction()
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL swarm_depend_on_processes)

@@ -26,3 +26,11 @@ add_test(NAME swarm_cli
   COMMAND ${SWARM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/swarm_cli_test.sh $<TARGET_FILE:swarm>
           ${CMAKE_CURRENT_BINARY_DIR}/swarm_cli)
 set_tests_properties(swarm_cli PROPERTIES LABELS tools TIMEOUT 120)
+
+# The local launcher of `swarm run` (no --in-process), against fake swarm-sim / swarm-agent
+# scripts (SWARM_BIN_DIR): logs, forwarding, agent deaths, sim death, SIGTERM/SIGINT/SIGKILL
+# of the launcher, no process left behind. Takes about 30 s (5 s grace periods).
+add_test(NAME swarm_launcher
+  COMMAND ${SWARM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/launcher_test.sh $<TARGET_FILE:swarm>
+          ${CMAKE_CURRENT_BINARY_DIR}/launcher)
+set_tests_properties(swarm_launcher PROPERTIES LABELS "tools;integration" TIMEOUT 240)

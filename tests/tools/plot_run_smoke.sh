@@ -18,7 +18,7 @@ case $mode in
   smoke)
     swarm=$3 out=$4
     rm -rf "$out"
-    "$swarm" run paper_fig5 --out "$out" -q --every 10 --plot
+    "$swarm" run paper_fig5 --out "$out" -q --every 10 --plot --in-process
     rc=$?
     [[ $rc -eq 0 ]] || fail "swarm run --plot exited with $rc"
     for f in "${plots[@]}"; do

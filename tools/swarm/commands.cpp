@@ -10,6 +10,7 @@
 
 #include "common/scenario.hpp"
 #include "sim/in_process_run.hpp"
+#include "tools/swarm/launcher.hpp"
 
 namespace swarm::cli {
 namespace {
@@ -20,29 +21,6 @@ std::vector<ParamOverride> parse_sets(const std::vector<std::string>& sets) {
   return out;
 }
 
-void print_summary(const nlohmann::json& s, const std::filesystem::path& out) {
-  std::cout << "scenario " << s["scenario"].get<std::string>() << ": " << s["status"].get<std::string>()
-            << ", t = " << s["t_end"].get<double>() << " s, " << s["ticks"].get<long long>()
-            << " ticks\n";
-  for (const auto& u : s["uavs"]) {
-    std::cout << "  uav " << u["id"] << ": " << u["status"].get<std::string>() << ", assigned "
-              << (u["final_assignment"].get<int>() < 0 ? std::string("centroid")
-                                                        : "target " + u["final_assignment"].dump())
-              << ", final xy error " << u["final_error_xy"].get<double>() << " m, converged at "
-              << (u["convergence_time"].is_null() ? std::string("never")
-                                                  : u["convergence_time"].dump() + " s")
-              << "\n";
-  }
-  if (!s["min_pair_distance"].is_null()) {
-    const auto& m = s["min_pair_distance"];
-    std::cout << "  min pair distance " << m["value"].get<double>() << " m at t = " << m["t"]
-              << " s (uavs " << m["pair"][0] << ", " << m["pair"][1] << ")\n";
-  }
-  std::cout << "  collision (< " << s["collision_radius"] << " m): "
-            << (s["collision"].get<bool>() ? "YES " + s["collision_pairs"].dump() : "no") << "\n";
-  std::cout << "outputs in " << out.string() << "\n";
-}
-
 std::filesystem::path plot_script() {
   for (const char* candidate : {SWARM_PLOT_SCRIPT_SOURCE, SWARM_PLOT_SCRIPT_INSTALLED}) {
     if (std::filesystem::exists(candidate)) return candidate;
@@ -51,6 +29,27 @@ std::filesystem::path plot_script() {
 }
 
 }  // namespace
+
+void print_summary(const nlohmann::json& s, const std::filesystem::path& out) {
+  std::cout << "scenario " << s.at("scenario").get<std::string>() << ": "
+            << s.at("status").get<std::string>() << ", t = " << s.at("t_end").get<double>() << " s, "
+            << s.at("ticks").get<long long>() << " ticks\n";
+  for (const auto& u : s.at("uavs")) {
+    const int assigned = u.at("final_assignment").get<int>();
+    const auto& converged = u.at("convergence_time");
+    std::cout << "  uav " << u.at("id") << ": " << u.at("status").get<std::string>() << ", assigned "
+              << (assigned < 0 ? std::string("centroid") : "target " + std::to_string(assigned))
+              << ", final xy error " << u.at("final_error_xy").get<double>() << " m, converged at "
+              << (converged.is_null() ? std::string("never") : converged.dump() + " s") << "\n";
+  }
+  if (const auto& m = s.at("min_pair_distance"); !m.is_null()) {
+    std::cout << "  min pair distance " << m.at("value").get<double>() << " m at t = " << m.at("t")
+              << " s (uavs " << m.at("pair").at(0) << ", " << m.at("pair").at(1) << ")\n";
+  }
+  std::cout << "  collision (< " << s.at("collision_radius") << " m): "
+            << (s.at("collision").get<bool>() ? "YES " + s.at("collision_pairs").dump() : "no") << "\n";
+  std::cout << "outputs in " << out.string() << "\n";
+}
 
 int validate_command(const std::string& scenario_arg, const std::vector<std::string>& sets) {
   try {
@@ -90,18 +89,28 @@ int plot_command(const std::string& out_dir) {
   return kExitOk;
 }
 
-int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
-  Scenario scenario;
-  try {
-    scenario = load_scenario(options.scenario.empty() ? kDefaultScenario : options.scenario,
-                             parse_sets(options.sets));
-  } catch (const ScenarioError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  const std::filesystem::path out =
-      options.out_dir.empty() ? std::filesystem::path("out") / scenario.name
-                              : std::filesystem::path(options.out_dir);
+namespace {
+
+int run_distributed(const RunOptions& options, const Scenario& scenario,
+                    const std::filesystem::path& out, const std::atomic<bool>& stop) {
+  LaunchOptions launch;
+  launch.scenario = options.scenario.empty() ? std::string(kDefaultScenario) : options.scenario;
+  launch.sets = options.sets;
+  launch.out_dir = out.string();
+  launch.every = options.every;
+  launch.mode = options.mode;
+  launch.domain = options.domain;
+  if (!options.dds_interface.empty()) launch.transport_args = {"--dds-interface", options.dds_interface};
+  if (!options.dds_profile.empty()) launch.transport_args = {"--dds-profile", options.dds_profile};
+  launch.quiet = options.quiet;
+  launch.join_timeout_s = options.join_timeout_s;
+  std::vector<int> ids;
+  for (const UavSpec& u : scenario.uavs) ids.push_back(u.id);
+  return launch_swarm(launch, stop, std::move(ids));
+}
+
+int run_here(const RunOptions& options, const Scenario& scenario, const std::filesystem::path& out,
+             const std::atomic<bool>& stop) {
   try {
     RunRecorder recorder(scenario, out, options.every);
     const auto start = std::chrono::steady_clock::now();
@@ -127,6 +136,34 @@ int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitFailure;
   }
+  return kExitOk;
+}
+
+}  // namespace
+
+int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
+  if (options.in_process && options.mode != "lockstep") {
+    std::cerr << "error: --mode " << options.mode << " needs the swarm of processes (drop --in-process)\n";
+    return kExitBadInput;
+  }
+  if (!options.dds_interface.empty() && !options.dds_profile.empty()) {
+    std::cerr << "error: --dds-interface and --dds-profile exclude each other\n";
+    return kExitBadInput;
+  }
+  Scenario scenario;
+  try {
+    scenario = load_scenario(options.scenario.empty() ? kDefaultScenario : options.scenario,
+                             parse_sets(options.sets));
+  } catch (const ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const std::filesystem::path out =
+      options.out_dir.empty() ? std::filesystem::path("out") / scenario.name
+                              : std::filesystem::path(options.out_dir);
+  const int rc = options.in_process ? run_here(options, scenario, out, stop)
+                                    : run_distributed(options, scenario, out, stop);
+  if (rc != kExitOk) return rc;
   if (options.plot) return plot_command(out.string());
   return kExitOk;
 }

@@ -4,6 +4,8 @@
 
 #include <atomic>
 #include <cstdint>
+#include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -21,12 +23,24 @@ struct RunOptions {
   std::int64_t every = 1;           ///< trajectory every K-th tick
   bool plot = false;
   bool quiet = false;
-  bool in_process = true;
+  bool in_process = false;          ///< true: run_in_process; false: the launcher (launcher.hpp)
+  // Distributed run only (rejected with --in-process):
+  std::string mode = "lockstep";    ///< lockstep | realtime
+  int domain = 0;                   ///< DDS domain id, 0..232
+  std::string dds_interface;        ///< --dds-interface IP (excludes dds_profile)
+  std::string dds_profile;          ///< --dds-profile FILE
+  double join_timeout_s = 0.0;      ///< > 0: --join-timeout for every process
 };
 
+/// Validates the scenario (exit 2 on bad input, before anything runs or is spawned), runs it
+/// in this process or as a swarm of processes, then plots if asked.
 int run_command(const RunOptions& options, const std::atomic<bool>& stop);
 int validate_command(const std::string& scenario, const std::vector<std::string>& sets);
 int list_command();
+
+/// Prints the end-of-run summary of a summary.json (README "Outputs") to stdout. Throws
+/// nlohmann::json::exception if a key it shows is missing or has the wrong type.
+void print_summary(const nlohmann::json& summary, const std::filesystem::path& out);
 
 /// Draws the PNG plots of a finished run with tools/plot_run.py (python3-matplotlib).
 int plot_command(const std::string& out_dir);

@@ -1,5 +1,6 @@
 // `swarm`: run, validate and plot dds-swarm scenarios. Parses arguments, installs signal
-// handlers, and hands over to the subcommands in commands.cpp.
+// handlers, and hands over to the subcommands in commands.cpp (`swarm run` without
+// --in-process spawns and supervises the swarm of processes: launcher.cpp).
 
 #include <CLI/CLI.hpp>
 #include <atomic>
@@ -28,7 +29,22 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   run_cmd->add_flag("--plot", run.plot, "Draw PNG plots of the run (python3-matplotlib)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress or summary output");
-  run_cmd->add_flag("--in-process", run.in_process, "Compute the whole swarm in this process");
+  auto* in_process = run_cmd->add_flag(
+      "--in-process", run.in_process, "Compute the whole swarm in this process (default: one swarm-sim + one swarm-agent per UAV)");
+  run_cmd->add_option("--mode", run.mode, "Distributed timing: lockstep (default) or realtime")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  auto* domain = run_cmd->add_option("--domain", run.domain, "DDS domain id, 0..231 (default 0)")
+                     ->check(CLI::Range(0, 231));
+  auto* iface = run_cmd->add_option("--dds-interface", run.dds_interface,
+                                    "IPv4 address of the one network interface DDS may use (default loopback)")
+                    ->check(CLI::ValidIPV4);
+  auto* profile = run_cmd->add_option("--dds-profile", run.dds_profile, "Fast DDS XML profiles file")
+                      ->check(CLI::ExistingFile)
+                      ->excludes(iface);
+  auto* join = run_cmd->add_option("--join-timeout", run.join_timeout_s,
+                                   "Seconds the processes wait for each other to join")
+                   ->check(CLI::PositiveNumber);
+  for (auto* distributed_only : {domain, iface, profile, join}) in_process->excludes(distributed_only);
 
   std::string validate_scenario;
   std::vector<std::string> validate_sets;
