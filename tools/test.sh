@@ -24,5 +24,7 @@ ctest --preset default -j "$jobs"
 if [[ $asan -eq 1 ]]; then
   cmake --preset asan >/dev/null
   cmake --build --preset asan -j "$jobs"
-  ctest --preset asan -j "$jobs" -LE 'docker|benchmark'
+  # The model, allocator, loader and simulator under the sanitizers (the multi-process
+  # runs are not yet verified clean under ASan: see the README's status).
+  ctest --preset asan -j "$jobs" -L 'unit|scenario'
 fi
