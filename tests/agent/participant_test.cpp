@@ -105,7 +105,8 @@ TEST(ParticipantQos, LoopbackIsAcceptedAndLoopbackOnly) {
 TEST(ParticipantQos, LoopbackPeerRangeFollowsTheOption) {
   TransportOptions o;
   o.max_participants_per_host = 40;
-  const auto* udp = only_udpv4(make_participant_qos("t", o));
+  const auto qos = make_participant_qos("t", o);  // udp points into it: keep it alive
+  const auto* udp = only_udpv4(qos);
   ASSERT_NE(udp, nullptr);
   EXPECT_EQ(udp->maxInitialPeersRange, 40u);
   for (std::uint32_t bad : {0u, 121u}) {
