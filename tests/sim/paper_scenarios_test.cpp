@@ -12,7 +12,10 @@ namespace {
 
 nlohmann::json run_builtin(const std::string& name, std::vector<ParamOverride> sets = {}) {
   const Scenario s = load_scenario(name, sets);
-  const auto dir = std::filesystem::path(testing::TempDir()) / ("paper_" + name);
+  // One folder per test and scenario: CTest runs the test cases in parallel processes.
+  const auto dir = std::filesystem::path(testing::TempDir()) /
+                   (std::string(testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                    "_" + name);
   RunRecorder recorder(s, dir, 100);
   run_in_process(s, recorder);
   return recorder.finish();
