@@ -7,9 +7,11 @@ swarm_add_library(swarm_dds_node SOURCES dds_node.cpp DEPS swarm_participant swa
 # The stock agent's decision, without DDS.
 swarm_add_library(swarm_agent_core SOURCES agent_core.cpp
   DEPS swarm_guidance swarm_neighbour_candidates swarm_assignment swarm_scenario)
+# To whom an agent's Pose goes (pose peers with hysteresis), without DDS.
+swarm_add_library(swarm_pose_recipients SOURCES pose_recipients.cpp)
 # SwarmAgent: joining, the tick protocol, validation, liveliness; a Policy decides.
 swarm_add_library(swarm_agent SOURCES swarm_agent.cpp
-  DEPS swarm_agent_core swarm_dds_node swarm_participant spdlog::spdlog)
+  DEPS swarm_agent_core swarm_pose_recipients swarm_dds_node swarm_participant spdlog::spdlog)
 
 add_executable(swarm-agent main.cpp)
 target_link_libraries(swarm-agent PRIVATE swarm_agent CLI11::CLI11 spdlog::spdlog)

@@ -1,6 +1,8 @@
 #include "agent/dds_node.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <stdexcept>
 
 namespace swarm::middleware {
@@ -46,6 +48,57 @@ fdds::DataReader* DdsNode::make_reader(TopicId id, const QosSizing& sizing,
                                                        fdds::StatusMask::all());
   if (r == nullptr) throw std::runtime_error(std::string("could not create reader for ") + topic_name(id));
   return r;
+}
+
+namespace {
+fdds::PartitionQosPolicy partition_policy(const std::vector<std::string>& partitions) {
+  fdds::PartitionQosPolicy policy;
+  for (const std::string& name : partitions) policy.push_back(name.c_str());
+  return policy;
+}
+}  // namespace
+
+fdds::DataWriter* DdsNode::make_partitioned_writer(TopicId id, const QosSizing& sizing,
+                                                   const std::vector<std::string>& partitions,
+                                                   fdds::Topic* topic) {
+  fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+  qos.partition(partition_policy(partitions));
+  fdds::Publisher* publisher = participant_->create_publisher(qos);
+  if (publisher == nullptr) throw std::runtime_error("could not create a partitioned publisher");
+  if (topic == nullptr) topic = get_topic(*participant_, id, sizing);
+  fdds::DataWriter* w = publisher->create_datawriter(topic, writer_qos(id, sizing));
+  if (w == nullptr) throw std::runtime_error(std::string("could not create writer for ") + topic_name(id));
+  partitioned_publishers_[w] = publisher;
+  return w;
+}
+
+fdds::DataReader* DdsNode::make_partitioned_reader(TopicId id, const QosSizing& sizing,
+                                                   fdds::DataReaderListener* listener,
+                                                   const std::vector<std::string>& partitions,
+                                                   fdds::TopicDescription* topic) {
+  fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  qos.partition(partition_policy(partitions));
+  fdds::Subscriber* subscriber = participant_->create_subscriber(qos);
+  if (subscriber == nullptr) throw std::runtime_error("could not create a partitioned subscriber");
+  if (topic == nullptr) topic = get_topic(*participant_, id, sizing);
+  fdds::DataReader* r = subscriber->create_datareader(topic, reader_qos(id, sizing), listener,
+                                                      fdds::StatusMask::all());
+  if (r == nullptr) throw std::runtime_error(std::string("could not create reader for ") + topic_name(id));
+  return r;
+}
+
+void DdsNode::set_partitions(fdds::DataWriter& writer, const std::vector<std::string>& partitions) {
+  const auto it = partitioned_publishers_.find(&writer);
+  if (it == partitioned_publishers_.end()) {
+    throw std::logic_error("set_partitions: not a writer of make_partitioned_writer");
+  }
+  fdds::Publisher* publisher = it->second;
+  fdds::PublisherQos qos = publisher->get_qos();
+  qos.partition(partition_policy(partitions));
+  if (publisher->set_qos(qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("could not change the partitions of a " +
+                             writer.get_topic()->get_name() + " writer");
+  }
 }
 
 }  // namespace swarm::middleware

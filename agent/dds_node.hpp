@@ -12,7 +12,9 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/rtps/common/Guid.h>
 #include <functional>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "agent/participant.hpp"
 #include "agent/topics.hpp"
@@ -68,10 +70,28 @@ class DdsNode {
       TopicId id, const QosSizing& sizing, eprosima::fastdds::dds::DataReaderListener* listener,
       eprosima::fastdds::dds::TopicDescription* topic = nullptr);
 
+  /// Like make_writer, but in a publisher of its own whose Partition QoS is `partitions`
+  /// (empty = the default partition): it matches only readers whose subscriber shares one.
+  eprosima::fastdds::dds::DataWriter* make_partitioned_writer(
+      TopicId id, const QosSizing& sizing, const std::vector<std::string>& partitions,
+      eprosima::fastdds::dds::Topic* topic = nullptr);
+  /// Like make_reader, but in a subscriber of its own whose Partition QoS is `partitions`.
+  eprosima::fastdds::dds::DataReader* make_partitioned_reader(
+      TopicId id, const QosSizing& sizing, eprosima::fastdds::dds::DataReaderListener* listener,
+      const std::vector<std::string>& partitions,
+      eprosima::fastdds::dds::TopicDescription* topic = nullptr);
+  /// Replaces the partitions of `writer`'s publisher (a make_partitioned_writer writer): the
+  /// writer is re-announced and matches/unmatches readers asynchronously. Throws on failure.
+  void set_partitions(eprosima::fastdds::dds::DataWriter& writer,
+                      const std::vector<std::string>& partitions);
+
  private:
   ParticipantPtr participant_;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  // Publisher of each make_partitioned_writer writer (DataWriter::get_publisher is const).
+  std::map<const eprosima::fastdds::dds::DataWriter*, eprosima::fastdds::dds::Publisher*>
+      partitioned_publishers_;
 };
 
 }  // namespace swarm::middleware

@@ -13,6 +13,7 @@
 #include <set>
 
 #include "agent/dds_node.hpp"
+#include "agent/pose_recipients.hpp"
 #include "idl/swarm_msgs.h"
 #include "idl/swarm_msgsPubSubTypes.h"
 
@@ -173,6 +174,7 @@ struct SwarmAgent::Impl {
       return;
     }
     if (!owner_ok(s.uav_id(), info)) return;
+    ++stats.rows_received;
     DistanceRow row{s.uav_id(), s.inside_area(), {s.gamma_x(), s.gamma_y(), s.gamma_z()},
                     s.distances()};
     if (mode == RunMode::kRealtime) {
@@ -199,8 +201,18 @@ struct SwarmAgent::Impl {
       ++stats.rejected_nonfinite;
       return;
     }
+    // A lockstep Pose writer is TRANSIENT_LOCAL: when this agent becomes one of its
+    // recipients (a partition change) it is sent the writer's history, whose older ticks are
+    // a replay, not an error.
+    const auto owner = owners.find(s.uav_id());
+    if (mode == RunMode::kLockstep && current_tick >= 0 && s.tick() < current_tick &&
+        owner != owners.end() && owner->second == writer_participant(info)) {
+      ++stats.poses_replayed;
+      return;
+    }
     if (!tick_ok(s.tick())) return;
     if (!owner_ok(s.uav_id(), info)) return;
+    ++stats.poses_received;
     NeighbourBody body{s.uav_id(), {s.rx(), s.ry(), s.rz()}, {s.gamma_x(), s.gamma_y(), s.gamma_z()}};
     if (mode == RunMode::kRealtime) {
       if (s.tick() >= latest_pose_tick[s.uav_id()]) {
@@ -310,6 +322,7 @@ int SwarmAgent::run() {
     return kAgentError;
   }
   AgentCore core(scenario, id);  // own row and pose peers: protocol, not policy
+  PoseRecipients recipients;
   {
     std::lock_guard lock(s.m);
     s.run_id = info.run_id();
@@ -363,14 +376,16 @@ int SwarmAgent::run() {
   s.pose_listener.on_sample = [&s](const msgs::Pose& t, const fdds::SampleInfo& i) { s.on_pose(t, i); };
   try {
     s.distances_writer = s.node->make_writer(TopicId::kTargetDistances, sizing);
-    s.pose_writer = s.node->make_writer(TopicId::kPose, sizing);
+    // No recipients yet: the default partition, where no agent's Pose reader is.
+    s.pose_writer = s.node->make_partitioned_writer(TopicId::kPose, sizing, {});
     s.control_writer = s.node->make_writer(TopicId::kControl, sizing);
     s.status_writer = s.node->make_writer(TopicId::kAgentStatus, sizing);
     s.node->make_reader(TopicId::kTickInfo, sizing, &s.tick_listener);
     s.node->make_reader(TopicId::kUavState, sizing, &s.state_listener,
                         get_uav_state_topic(s.node->participant(), id, sizing));
     s.node->make_reader(TopicId::kTargetDistances, sizing, &s.distances_listener);
-    s.node->make_reader(TopicId::kPose, sizing, &s.pose_listener);
+    s.node->make_partitioned_reader(TopicId::kPose, sizing, &s.pose_listener,
+                                    {pose_partition(id)});
   } catch (const std::exception& e) {
     spdlog::error("{} cannot create its DDS endpoints: {}", who, e.what());
     return kAgentError;
@@ -409,6 +424,9 @@ int SwarmAgent::run() {
         who, why, st.ticks, st.rejected_total(), st.rejected_nonfinite, st.rejected_unknown_id,
         st.rejected_stale_tick, st.rejected_future_tick, st.rejected_malformed,
         st.rejected_not_owner);
+    spdlog::info("{} received: rows {}, poses {} (+{} replayed), pose recipient changes {}", who,
+                 st.rows_received, st.poses_received, st.poses_replayed,
+                 st.pose_recipient_changes);
     s.keeper.reset();
     return code;
   };
@@ -532,9 +550,24 @@ int SwarmAgent::run() {
       continue;
     }
     const std::vector<int> peers = core.pose_peers(table, own_row->gamma);
-    // Peers are symmetric: whoever needs this pose is a peer of this UAV, so an agent with
-    // no peers publishes none.
+    // Peers are symmetric: whoever needs this pose is a peer of this UAV, so the pose goes
+    // to this UAV's peers (and recent peers, see PoseRecipients), and an agent with no peers
+    // publishes none.
     if (!peers.empty() && !pose_sent) {
+      if (auto changed = recipients.update(k, peers)) {
+        std::vector<std::string> partitions;
+        partitions.reserve(changed->size());
+        for (int r : *changed) partitions.push_back(pose_partition(r));
+        lock.unlock();
+        try {
+          s.node->set_partitions(*s.pose_writer, partitions);
+        } catch (const std::exception& e) {
+          spdlog::error("{} cannot address its pose at tick {}: {}", who, k, e.what());
+          return finish(kAgentError, "DDS failure");
+        }
+        lock.lock();
+        ++s.stats.pose_recipient_changes;
+      }
       msgs::Pose pose;
       pose.uav_id(id);
       pose.run_id(s.run_id);

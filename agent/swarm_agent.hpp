@@ -71,6 +71,10 @@ struct AgentStats {
   std::uint64_t rejected_future_tick = 0;
   std::uint64_t rejected_malformed = 0;  ///< e.g. wrong number of distances
   std::uint64_t rejected_not_owner = 0;  ///< from a participant that is not that UAV's agent
+  std::uint64_t rows_received = 0;       ///< TargetDistances rows of other UAVs accepted
+  std::uint64_t poses_received = 0;      ///< Pose samples of other UAVs accepted
+  std::uint64_t poses_replayed = 0;      ///< older-tick poses resent on a new match (ignored)
+  std::uint64_t pose_recipient_changes = 0;  ///< partition changes of this agent's Pose writer
   std::uint64_t rejected_total() const {
     return rejected_nonfinite + rejected_unknown_id + rejected_stale_tick + rejected_future_tick +
            rejected_malformed + rejected_not_owner;

@@ -102,7 +102,8 @@ Common common(TopicId id, const QosSizing& s) {
       c.liveliness = false;
       break;
     case TopicId::kPose:
-      // Keyed by uav_id; written only by agents that have pose peers this tick.
+      // Keyed by uav_id; written only by agents that have pose peers this tick, and only to
+      // them (partitions).
       c.reliability = best_effort_in_realtime;
       c.depth = lockstep ? kPerUavDepth : 1;
       c.liveliness = false;
@@ -241,6 +242,10 @@ fdds::Topic* get_topic(fdds::DomainParticipant& participant, TopicId id,
 
 std::string uav_state_topic_name(int uav_id) {
   return std::string(kUavStateTopic) + "/" + std::to_string(uav_id);
+}
+
+std::string pose_partition(int recipient_id) {
+  return std::string(kPoseTopic) + "/to/" + std::to_string(recipient_id);
 }
 
 fdds::Topic* get_uav_state_topic(fdds::DomainParticipant& participant, int uav_id,

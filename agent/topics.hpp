@@ -8,8 +8,8 @@
 //   swarm/tick_info          TickInfo         sim -> all        RELIABLE, KEEP_LAST 4, lease   every round counts; its lease tells agents the sim died
 //   swarm/uav_state/<id>     UavState         sim -> agent id   RELIABLE, KEEP_LAST 2          one topic per UAV: each agent gets only its own state
 //   swarm/target_distances   TargetDistances  agent -> all      RELIABLE, KEEP_LAST 2/UAV      the table: every row of tick k is needed (N^2)
-//   swarm/pose               Pose             agent -> all      RELIABLE, KEEP_LAST 2/UAV      written only by agents with pose peers (N^2 when all
-//                                                                                              have peers; see "Why no content filters")
+//   swarm/pose               Pose             agent -> peers    RELIABLE, KEEP_LAST 2/UAV,     only to the agents that need it: one DDS partition
+//                                                               partitions                     per recipient (pose_partition), N k not N^2
 //   swarm/control            Control          agent -> sim      RELIABLE, KEEP_LAST 2/UAV,     never lose one; its lease tells the sim an
 //                                                               lease                          agent died
 //   swarm/agent_status       AgentStatus      agent -> sim      RELIABLE, TRANSIENT_LOCAL,     joins, and duplicate ids, even for a late sim
@@ -23,7 +23,12 @@
 // "recipient_id = %0") crashed the writing process (SIGSEGV in the filter evaluation called
 // from write()) when filtered readers came and went — an agent killed and restarted — in
 // 4 of 4 churn runs with Fast DDS 2.9.1; per-UAV topics survived 4 of 4 and cost ~10x fewer
-// datagrams per state. So UavState has one topic per UAV, and Pose goes to every agent.
+// datagrams per state. So UavState has one topic per UAV, and Pose is steered by partitions:
+// agent j's Pose reader sits in a subscriber of the one partition pose_partition(j); agent
+// i's Pose writer sits in a publisher whose partitions are those of its current recipients
+// (its pose peers, agent/pose_recipients.hpp), changed with Publisher::set_qos — a matching
+// change, not a filter evaluated on write. A recipient that matches after the pose of its
+// tick was written still gets it: the lockstep Pose writer is TRANSIENT_LOCAL.
 //
 // Types come from idl/swarm_msgs.idl (generated at build time, #include "idl/swarm_msgs.h").
 
@@ -146,6 +151,10 @@ class LivelinessKeeper {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The partition of UAV `recipient_id`'s Pose reader: "swarm/pose/to/<id>". A Pose writer
+/// reaches exactly the agents whose partitions its publisher lists.
+std::string pose_partition(int recipient_id);
 
 /// UavState of one UAV: topic "swarm/uav_state/<id>" (type and QoS of kUavState).
 std::string uav_state_topic_name(int uav_id);

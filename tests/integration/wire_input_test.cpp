@@ -45,7 +45,10 @@ TEST(WireInput, BadSamplesAreRejectedCountedAndNeverApplied) {
                    &scenario_listener);
   node.make_reader(mw::TopicId::kTickInfo, sizing, &tick_listener);
   auto* td_writer = node.make_writer(mw::TopicId::kTargetDistances, sizing);
-  auto* pose_writer = node.make_writer(mw::TopicId::kPose, sizing);
+  // Poses reach an agent only through its partition: write into every agent's.
+  auto* pose_writer = node.make_partitioned_writer(
+      mw::TopicId::kPose, sizing,
+      {mw::pose_partition(1), mw::pose_partition(2), mw::pose_partition(3)});
   auto* control_writer = node.make_writer(mw::TopicId::kControl, sizing);
 
   const auto deadline = std::chrono::steady_clock::now() + 60s;
