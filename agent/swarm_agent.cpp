@@ -108,18 +108,42 @@ struct SwarmAgent::Impl {
   fdds::DataWriter* control_writer = nullptr;
   fdds::DataWriter* status_writer = nullptr;
 
+  // What is being validated, for the log line of a rejection.
+  const char* sample_topic = "";
+  int sample_uav = 0;
+  std::int64_t sample_tick = 0;
+  std::uint64_t rejections_logged = 0;
+  static constexpr std::uint64_t kMaxRejectionsLogged = 20;
+
+  void validating(const char* topic, int uav, std::int64_t tick) {
+    sample_topic = topic;
+    sample_uav = uav;
+    sample_tick = tick;
+  }
+  // Counts a rejection and logs the first kMaxRejectionsLogged of them (what and from where).
+  void reject(std::uint64_t& counter, const char* why) {
+    ++counter;
+    if (rejections_logged < kMaxRejectionsLogged) {
+      ++rejections_logged;
+      spdlog::warn("[agent {}] rejected a {} sample (uav_id {}, tick {}): {}{}", options.uav_id,
+                   sample_topic, sample_uav, sample_tick, why,
+                   rejections_logged == kMaxRejectionsLogged ? " (further rejections only counted)"
+                                                             : "");
+    }
+  }
+
   // Tick-range rule for per-tick samples: the current tick and the next one are fine.
   bool tick_ok(std::int64_t tick) {
     if (current_tick < 0) return tick >= 0;
     if (tick < current_tick && mode == RunMode::kLockstep) {
-      ++stats.rejected_stale_tick;
+      reject(stats.rejected_stale_tick, "stale tick");
       return false;
     }
     // Future: beyond what the sim has announced (+1: a peer may already be one tick on).
     // Measured from the announcement, not from our own tick: a rejoining agent catching up
     // must still accept the rows of the tick the swarm is at.
     if (tick > std::max(current_tick, announced_tick) + 1) {
-      ++stats.rejected_future_tick;
+      reject(stats.rejected_future_tick, "future tick");
       return false;
     }
     // Realtime: an older sample is not an error (the newest one per UAV is kept).
@@ -127,7 +151,7 @@ struct SwarmAgent::Impl {
   }
   bool id_ok(int id) {
     if (known_ids.count(id) == 0) {
-      ++stats.rejected_unknown_id;
+      reject(stats.rejected_unknown_id, "unknown uav id");
       return false;
     }
     return true;
@@ -138,7 +162,7 @@ struct SwarmAgent::Impl {
   bool owner_ok(int id, const fdds::SampleInfo& info) {
     const auto it = owners.find(id);
     if (it != owners.end() && it->second != writer_participant(info)) {
-      ++stats.rejected_not_owner;
+      reject(stats.rejected_not_owner, "not from the owner of that uav id");
       return false;
     }
     return true;
@@ -148,10 +172,11 @@ struct SwarmAgent::Impl {
     std::lock_guard lock(m);
     if (s.run_id() != run_id) return;  // another run on this domain
     if (writer_participant(info) == self) return;  // our own row, kept locally
+    validating("TargetDistances", s.uav_id(), s.tick());
     // Content first, then who sent it: every kind of bad sample is counted as what it is.
     if (!id_ok(s.uav_id())) return;
     if (s.distances().size() != num_targets) {
-      ++stats.rejected_malformed;
+      reject(stats.rejected_malformed, "wrong number of distances");
       return;
     }
     bool finite = all_finite({s.gamma_x(), s.gamma_y(), s.gamma_z()});
@@ -161,16 +186,16 @@ struct SwarmAgent::Impl {
       negative = negative || d < 0.0;
     }
     if (!finite) {
-      ++stats.rejected_nonfinite;
+      reject(stats.rejected_nonfinite, "non-finite value");
       return;
     }
     if (negative) {
-      ++stats.rejected_malformed;
+      reject(stats.rejected_malformed, "negative distance");
       return;
     }
     if (!tick_ok(s.tick())) return;
     if (s.uav_id() == options.uav_id) {  // someone else speaking for this UAV
-      ++stats.rejected_not_owner;
+      reject(stats.rejected_not_owner, "not from the owner of that uav id");
       return;
     }
     if (!owner_ok(s.uav_id(), info)) return;
@@ -191,14 +216,15 @@ struct SwarmAgent::Impl {
   void on_pose(const msgs::Pose& s, const fdds::SampleInfo& info) {
     std::lock_guard lock(m);
     if (s.run_id() != run_id || writer_participant(info) == self) return;
+    validating("Pose", s.uav_id(), s.tick());
     if (!id_ok(s.uav_id())) return;
     if (s.uav_id() == options.uav_id) {  // someone else speaking for this UAV
-      ++stats.rejected_not_owner;
+      reject(stats.rejected_not_owner, "not from the owner of that uav id");
       return;
     }
     if (!all_finite({s.rx(), s.ry(), s.rz(), s.theta(), s.v(), s.vz(), s.gamma_x(), s.gamma_y(),
                      s.gamma_z()})) {
-      ++stats.rejected_nonfinite;
+      reject(stats.rejected_nonfinite, "non-finite value");
       return;
     }
     // A lockstep Pose writer is TRANSIENT_LOCAL: when this agent becomes one of its
@@ -228,15 +254,17 @@ struct SwarmAgent::Impl {
   void on_state(const msgs::UavState& s, const fdds::SampleInfo&) {
     std::lock_guard lock(m);
     if (s.run_id() != run_id) return;
+    validating("UavState", s.uav_id(), s.tick());
     if (s.uav_id() != options.uav_id) {
-      ++stats.rejected_malformed;
+      reject(stats.rejected_malformed, "another UAV's state on this agent's topic");
       return;
     }
     if (!all_finite({s.t(), s.rx(), s.ry(), s.theta(), s.v(), s.omega(), s.rz(), s.vz()})) {
-      ++stats.rejected_nonfinite;
+      reject(stats.rejected_nonfinite, "non-finite value");
       return;
     }
     last_sim_activity = Clock::now();
+    ++stats.states_received;
     states[s.tick()] = s;
     cv.notify_all();
   }
@@ -245,6 +273,7 @@ struct SwarmAgent::Impl {
     std::lock_guard lock(m);
     if (s.run_id() != run_id) return;
     last_sim_activity = Clock::now();
+    ++stats.tick_infos_received;
     if (!s.finished()) announced_tick = std::max(announced_tick, s.tick());
     auto it = ticks.find(s.tick());
     if (it == ticks.end() || s.round() > it->second.round() || s.finished()) ticks[s.tick()] = s;
@@ -424,9 +453,11 @@ int SwarmAgent::run() {
         who, why, st.ticks, st.rejected_total(), st.rejected_nonfinite, st.rejected_unknown_id,
         st.rejected_stale_tick, st.rejected_future_tick, st.rejected_malformed,
         st.rejected_not_owner);
-    spdlog::info("{} received: rows {}, poses {} (+{} replayed), pose recipient changes {}", who,
-                 st.rows_received, st.poses_received, st.poses_replayed,
-                 st.pose_recipient_changes);
+    spdlog::info(
+        "{} received: tick infos {}, states {}, rows {}, poses {} (+{} replayed); poses needed "
+        "{}; pose recipient changes {}",
+        who, st.tick_infos_received, st.states_received, st.rows_received, st.poses_received,
+        st.poses_replayed, st.poses_needed, st.pose_recipient_changes);
     s.keeper.reset();
     return code;
   };
@@ -554,6 +585,7 @@ int SwarmAgent::run() {
     // to this UAV's peers (and recent peers, see PoseRecipients), and an agent with no peers
     // publishes none.
     if (!peers.empty() && !pose_sent) {
+      s.stats.poses_needed += peers.size();
       if (auto changed = recipients.update(k, peers)) {
         std::vector<std::string> partitions;
         partitions.reserve(changed->size());

@@ -71,9 +71,12 @@ struct AgentStats {
   std::uint64_t rejected_future_tick = 0;
   std::uint64_t rejected_malformed = 0;  ///< e.g. wrong number of distances
   std::uint64_t rejected_not_owner = 0;  ///< from a participant that is not that UAV's agent
+  std::uint64_t tick_infos_received = 0;  ///< TickInfo samples of this run
+  std::uint64_t states_received = 0;     ///< own UavState samples accepted
   std::uint64_t rows_received = 0;       ///< TargetDistances rows of other UAVs accepted
   std::uint64_t poses_received = 0;      ///< Pose samples of other UAVs accepted
   std::uint64_t poses_replayed = 0;      ///< older-tick poses resent on a new match (ignored)
+  std::uint64_t poses_needed = 0;         ///< sum over ticks of this agent's pose peers
   std::uint64_t pose_recipient_changes = 0;  ///< partition changes of this agent's Pose writer
   std::uint64_t rejected_total() const {
     return rejected_nonfinite + rejected_unknown_id + rejected_stale_tick + rejected_future_tick +

@@ -39,13 +39,26 @@ enum class VehicleStatus {
   kActive,            ///< controlled and integrated
   kFaultMinAltitude,  ///< reached rz <= rz_min: frozen where it faulted, out of the swarm
   kLost,              ///< (distributed) its agent vanished: frozen until an agent rejoins
+  kFaultDiverged,     ///< its state left the sound numeric range (kDivergenceLimit): frozen
+                      ///< at its last sound state, out of the swarm
 };
+
+/// [SI units] A vehicle whose next state has a component that is not finite or whose
+/// magnitude exceeds this is faulted (kFaultDiverged) instead of integrated on. Why: the
+/// paper's linear feedback with a large tracking error (a target 1 km away, k2 = 1) commands
+/// ~1000 m/s^2, and under the zero-order hold at dt = 0.01 s the heading/speed dynamics can
+/// then run away without bound (measured: |v| 1e43 m/s within 0.33 s, 1e166 by 0.35 s). Long
+/// before anything overflows to Inf the numbers mean nothing; beyond 1e100 the squares in
+/// distances and repulsion exponents would overflow (1e200 < DBL_MAX ~ 1.8e308), so at this
+/// limit every derived quantity is still finite and no NaN reaches the outputs or the wire.
+inline constexpr double kDivergenceLimit = 1e100;
 
 inline const char* to_string(VehicleStatus s) {
   switch (s) {
     case VehicleStatus::kActive: return "active";
     case VehicleStatus::kFaultMinAltitude: return "fault_min_altitude";
     case VehicleStatus::kLost: return "lost";
+    case VehicleStatus::kFaultDiverged: return "fault_diverged";
   }
   return "unknown";
 }

@@ -29,10 +29,9 @@ void Plant::step(std::span<const InputVector> controls) {
     PlantVehicle& v = vehicles_[i];
     if (v.status != VehicleStatus::kActive) continue;
     const StateVector next = rk4_step(v.x, controls[i], dt_, params_);
-    // A non-finite state can only come from a non-finite control, which the controller
-    // never produces; treat it as the altitude fault rather than propagating NaN.
-    if (!next.allFinite()) {
-      v.status = VehicleStatus::kFaultMinAltitude;
+    // Runaway dynamics (see kDivergenceLimit): keep the last sound state, fault the vehicle.
+    if (!next.allFinite() || next.cwiseAbs().maxCoeff() > kDivergenceLimit) {
+      v.status = VehicleStatus::kFaultDiverged;
       continue;
     }
     v.x = next;

@@ -35,6 +35,7 @@ msgs::VehicleStatus to_wire(VehicleStatus s) {
     case VehicleStatus::kActive: return msgs::ACTIVE;
     case VehicleStatus::kFaultMinAltitude: return msgs::FAULT_MIN_ALTITUDE;
     case VehicleStatus::kLost: return msgs::LOST;
+    case VehicleStatus::kFaultDiverged: return msgs::FAULT_DIVERGED;
   }
   return msgs::LOST;
 }

@@ -24,7 +24,9 @@ ctest --preset default -j "$jobs"
 if [[ $asan -eq 1 ]]; then
   cmake --preset asan >/dev/null
   cmake --build --preset asan -j "$jobs"
-  # The model, allocator, loader and simulator under the sanitizers (the multi-process
-  # runs are not yet verified clean under ASan: see the README's status).
-  ctest --preset asan -j "$jobs" -L 'unit|scenario'
+  # Everything but the out-of-tree install build, under the sanitizers: the unit and
+  # scenario suites, the CLI, and the multi-process runs (every sim and agent process is
+  # an ASan/UBSan build; the harness fails a test on any sanitizer report in a child's log).
+  # The preset sets SWARM_TEST_SHORT=1: the swarm runs are shortened, not skipped.
+  ctest --preset asan -j "$jobs" -L 'unit|scenario|tools|integration|network'
 fi

@@ -28,6 +28,21 @@ LocalSwarm::LocalSwarm(const std::string& test_name, int domain)
 LocalSwarm::~LocalSwarm() {
   for (auto& [id, a] : agents_) a.send(SIGKILL);
   if (sim_) sim_->send(SIGKILL);
+  // ChildProcess reaps on destruction; the members go after this body. Sanitizer reports
+  // of children (ASan/LSan/UBSan builds print them to the child's stderr = its log) fail
+  // the test: a child that exits 0 after a leak report is still a finding.
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir_ / "logs", ec)) {
+    const std::string text = read_file(entry.path());
+    for (const char* marker : {"ERROR: AddressSanitizer", "ERROR: LeakSanitizer", "runtime error:"}) {
+      const auto at = text.find(marker);
+      if (at != std::string::npos) {
+        ADD_FAILURE() << entry.path().filename().string() << ": sanitizer report:\n"
+                      << text.substr(at > 200 ? at - 200 : 0, 4000);
+        break;
+      }
+    }
+  }
 }
 
 void LocalSwarm::start_sim(const std::string& scenario, const std::vector<std::string>& sets,

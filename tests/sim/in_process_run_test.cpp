@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "common/rk4.hpp"
@@ -151,6 +152,50 @@ TEST(InProcessRun, AltitudeFloorFaultIsReportedAndVehicleFrozen) {
   EXPECT_TRUE(frozen_seen);
   // The healthy UAV still converges on the target.
   EXPECT_LT(ticks.back().uavs[0].x.head<2>().norm(), 60.0);
+}
+
+// The paper's linear law asked to reverse towards a target 940 m behind: ~940 m/s^2 under
+// the zero-order hold, and the speed/heading run away (|v| ~ 1e43 m/s by t = 0.33 s). The
+// vehicle is faulted at kDivergenceLimit, frozen, and nothing non-finite is recorded.
+TEST(InProcessRun, RunawayDynamicsAreFaultedNotPropagated) {
+  const Scenario s = parse_scenario(R"(
+name: runaway
+params: {t_end: 1.0, repulsion: none, D: {l: 4000, w: 4000}}
+uavs:
+  - {id: 1, x: -60, y: -15, z: 20, theta_deg: 0, v: 10}
+targets:
+  - {id: 1, x: -1000, y: 0}
+)", "runaway.yaml");
+  const auto dir = temp_dir("runaway");
+  RunRecorder recorder(s, dir, 1);
+  std::vector<TickRecord> ticks;
+  run_in_process(s, recorder, nullptr, {}, [&](const TickRecord& r) { ticks.push_back(r); });
+  const auto summary = recorder.finish();
+  EXPECT_EQ(summary["status"], "completed_with_faults");
+  ASSERT_EQ(summary["events"].size(), 1u);
+  EXPECT_EQ(summary["events"][0]["event"], "fault_diverged");
+  EXPECT_EQ(summary["uavs"][0]["status"], "fault_diverged");
+  std::size_t faulted_at = 0;
+  for (std::size_t k = 0; k < ticks.size(); ++k) {
+    const auto& v = ticks[k].uavs[0];
+    ASSERT_TRUE(v.x.allFinite()) << "tick " << k;
+    ASSERT_TRUE(v.u.allFinite()) << "tick " << k;
+    EXPECT_LE(v.x.cwiseAbs().maxCoeff(), kDivergenceLimit) << "tick " << k;
+    if (v.status == VehicleStatus::kFaultDiverged && faulted_at == 0) faulted_at = k;
+    if (faulted_at != 0 && k > faulted_at) {
+      EXPECT_EQ(v.status, VehicleStatus::kFaultDiverged);
+      EXPECT_EQ(v.x, ticks[faulted_at].uavs[0].x) << "tick " << k;
+    }
+  }
+  ASSERT_GT(faulted_at, 0u);
+  EXPECT_LT(faulted_at, ticks.size() - 1);
+  // The trajectory file holds only finite numbers.
+  const std::string csv = [&] {
+    std::ifstream in(dir / "trajectory.csv");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  EXPECT_EQ(csv.find("inf"), std::string::npos);
 }
 
 }  // namespace
