@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   CLI::App app{"swarm-agent: one UAV of a dds-swarm run (loopback-only DDS unless told otherwise)"};
   app.add_option("--id", options.uav_id, "UAV id of the scenario")->required();
   swarm::middleware::add_transport_options(app, options.transport);
-  app.add_option("--join-timeout", options.join_timeout_s, "Seconds to wait for a sim's scenario")
+  app.add_option("--join-timeout", options.join_timeout_s, "Seconds to wait for a sim's scenario (and at least this long for its first tick)")
       ->check(CLI::PositiveNumber);
   app.add_option("--sim-timeout", options.sim_timeout_s, "Seconds of sim silence before leaving")
       ->check(CLI::PositiveNumber);

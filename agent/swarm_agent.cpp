@@ -470,6 +470,7 @@ int SwarmAgent::run() {
   std::optional<DistanceRow> own_row;
   std::optional<msgs::UavState> own_state;
   const auto sim_timeout = std::chrono::duration<double>(options_.sim_timeout_s);
+  const auto join_timeout = std::chrono::duration<double>(options_.join_timeout_s);
 
   std::unique_lock lock(s.m);
   while (true) {
@@ -483,9 +484,13 @@ int SwarmAgent::run() {
       spdlog::error("{} lost the sim (TickInfo liveliness expired); leaving", who);
       return finish(kAgentError, "sim lost");
     }
-    if (Clock::now() - s.last_sim_activity > sim_timeout) {
+    // Before tick 0 the sim is silent while it waits for every agent to join (up to its
+    // --join-timeout, which the launcher gives the agents too): wait at least that long.
+    const auto silence_limit = k < 0 ? std::max(sim_timeout, join_timeout) : sim_timeout;
+    if (Clock::now() - s.last_sim_activity > silence_limit) {
       lock.unlock();
-      spdlog::error("{} heard nothing from the sim for {} s; leaving", who, options_.sim_timeout_s);
+      spdlog::error("{} heard nothing from the sim for {} s; leaving", who,
+                    std::chrono::duration<double>(silence_limit).count());
       return finish(kAgentError, "sim silent");
     }
     // Move on to the newest tick the sim has announced (lockstep: the next one; realtime:

@@ -27,7 +27,9 @@ namespace swarm::middleware {
 struct AgentOptions {
   int uav_id = 0;
   TransportOptions transport;
-  double join_timeout_s = 30.0;     ///< [s] wait this long for a sim's scenario
+  /// [s] wait this long for a sim's scenario, and (at least) this long for its first tick
+  /// (the sim waits up to its own join timeout for every agent before tick 0)
+  double join_timeout_s = 30.0;
   /// [s] backstop: no TickInfo/UavState for this long means the sim is gone. (A dead sim is
   /// normally noticed within the TickInfo liveliness lease, 0.5 s; a lockstep tick may
   /// legitimately wait longer, e.g. for a lost peer to be dropped.)

@@ -12,6 +12,9 @@ struct EqualityCase {
   int domain;
 };
 
+// CTest names and failure messages show the scenario, not the struct's bytes.
+void PrintTo(const EqualityCase& c, std::ostream* os) { *os << c.scenario; }
+
 class LockstepEquality : public ::testing::TestWithParam<EqualityCase> {};
 
 TEST_P(LockstepEquality, TrajectoriesAgreeWithInProcess) {
