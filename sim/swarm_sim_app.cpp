@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <set>
 #include <thread>
@@ -44,6 +45,14 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// [s] An agent whose Control liveliness lease expired is lost only if the lease has not come
+// back this long after. Why: on a starved host (measured at load average 20-50 on 2 cores)
+// the sim's timer noticed expiries 20-320 ms before its receive thread got to the pending
+// assertions ("lost", then "alive again"), and each such false loss changes the run. A dead
+// agent is then lost kLivelinessLeaseS + kLossConfirmS = 0.8 s after its last assertion at
+// most (0.65 s at least), inside the 1 s bound for reassigning its target.
+constexpr double kLossConfirmS = 0.3;
+
 }  // namespace
 
 struct SwarmSimApp::Impl {
@@ -61,6 +70,9 @@ struct SwarmSimApp::Impl {
     bool lost_pending = false;     // owner vanished; the main loop applies it
     bool rejoin_pending = false;   // a new owner is READY for a lost vehicle
     bool lost_by_lease = false;    // lost because its Control lease expired
+    // Its Control lease expired at this time and has not come back: lost once this is
+    // kLossConfirmS old (confirm_lease_losses).
+    std::optional<Clock::time_point> lease_expired_at;
     Clock::time_point last_control = Clock::now();
   };
   std::vector<AgentSeat> seats;
@@ -70,6 +82,7 @@ struct SwarmSimApp::Impl {
   std::uint64_t rejected_nonfinite = 0, rejected_unknown_id = 0, rejected_stale = 0,
                 rejected_future = 0, rejected_not_owner = 0, rejected_malformed = 0;
   std::uint64_t late_controls = 0;
+  std::uint64_t lease_flaps = 0;  // lease expiries that came back within kLossConfirmS
 
   SampleListener<msgs::Control> control_listener;
   SampleListener<msgs::AgentStatus> status_listener;
@@ -91,6 +104,7 @@ struct SwarmSimApp::Impl {
         const bool was_owned = seat.owner != GuidPrefix_t();
         seat.ready = true;
         seat.lost_by_lease = false;
+        seat.lease_expired_at.reset();
         seat.owner = who;
         seat.rejoin_pending = was_owned;
         seat.last_control = Clock::now();
@@ -112,10 +126,13 @@ struct SwarmSimApp::Impl {
     for (std::size_t i = 0; i < seats.size(); ++i) {
       if (seats[i].owner != who) continue;
       if (st.not_alive_count_change > 0 && seats[i].ready) {
-        seats[i].ready = false;
-        seats[i].lost_pending = true;
-        seats[i].lost_by_lease = true;
-        spdlog::warn("[swarm-sim] agent {} lost (liveliness expired)", scenario->uavs[i].id);
+        if (!seats[i].lease_expired_at) seats[i].lease_expired_at = Clock::now();
+      } else if (st.alive_count_change > 0 && seats[i].lease_expired_at) {
+        // Back before the loss was confirmed: a starved process, not a dead one.
+        seats[i].lease_expired_at.reset();
+        ++lease_flaps;
+        spdlog::info("[swarm-sim] agent {}: liveliness lease expired and came back within {} s",
+                     scenario->uavs[i].id, kLossConfirmS);
       } else if (st.alive_count_change > 0 && !seats[i].ready && seats[i].lost_by_lease) {
         // Its lease came back: the agent was starved, not dead. It takes part again from
         // the next tick, like a rejoining agent.
@@ -128,6 +145,22 @@ struct SwarmSimApp::Impl {
       }
     }
     cv.notify_all();
+  }
+
+  // Turns Control lease expiries older than kLossConfirmS into losses. Caller holds m.
+  void confirm_lease_losses() {
+    for (std::size_t i = 0; i < seats.size(); ++i) {
+      AgentSeat& seat = seats[i];
+      if (!seat.lease_expired_at || seconds_since(*seat.lease_expired_at) < kLossConfirmS) {
+        continue;
+      }
+      seat.lease_expired_at.reset();
+      if (!seat.ready) continue;
+      seat.ready = false;
+      seat.lost_pending = true;
+      seat.lost_by_lease = true;
+      spdlog::warn("[swarm-sim] agent {} lost (liveliness expired)", scenario->uavs[i].id);
+    }
   }
 
   void on_control(const msgs::Control& c, const fdds::SampleInfo& info) {
@@ -313,6 +346,7 @@ int SwarmSimApp::run() {
         s.current_tick = k;
         s.current_round = 0;
         s.controls.clear();
+        s.confirm_lease_losses();
         for (std::size_t i = 0; i < s.seats.size(); ++i) {
           PlantVehicle& v = plant.vehicles()[i];
           if (s.seats[i].lost_pending) {
@@ -362,6 +396,7 @@ int SwarmSimApp::run() {
           while (true) {
             if (stop_.load()) break;
             // An agent lost during the tick: shrink the roster and run the tick again.
+            s.confirm_lease_losses();
             bool shrunk = false;
             for (std::size_t i = 0; i < s.seats.size(); ++i) {
               PlantVehicle& v = plant.vehicles()[i];
@@ -511,6 +546,7 @@ int SwarmSimApp::run() {
         {"missed_fraction", static_cast<double>(missed_total) /
                                 std::max<double>(1.0, static_cast<double>((steps + 1) * n))},
         {"late_controls", s.late_controls},
+        {"lease_flaps", s.lease_flaps},
         {"rejected_controls",
          {{"nonfinite", s.rejected_nonfinite},
           {"unknown_id", s.rejected_unknown_id},
