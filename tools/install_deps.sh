@@ -1,21 +1,28 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages dds-swarm needs that are not installed yet.
 #   tools/install_deps.sh            build, run and test dependencies
-#   tools/install_deps.sh --docker   also docker.io, docker-compose and mmdebstrap
+#   tools/install_deps.sh --docker   also docker.io, docker-compose, mmdebstrap and uidmap
+#   tools/install_deps.sh --build    only what building swarm, swarm-sim and swarm-agent
+#                                    needs (the image's builder stage, docker/Dockerfile)
 # Runs apt-get as root (through sudo when not root). Does nothing when all are present.
 set -euo pipefail
 
-packages=(
+build_packages=(
   build-essential cmake ninja-build pkg-config
-  libeigen3-dev libspdlog-dev libgtest-dev libgmock-dev libyaml-cpp-dev libcli11-dev
-  nlohmann-json3-dev libbenchmark-dev
-  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libfastrtps-dev libfastcdr-dev fastddsgen
+)
+test_packages=(
+  libgtest-dev libgmock-dev libbenchmark-dev fastdds-tools
   python3 python3-matplotlib
   iproute2 tcpdump util-linux procps
 )
-if [[ "${1:-}" == "--docker" ]]; then
-  packages+=(docker.io docker-compose mmdebstrap uidmap)
-fi
+case "${1:-}" in
+  "") packages=("${build_packages[@]}" "${test_packages[@]}") ;;
+  --docker) packages=("${build_packages[@]}" "${test_packages[@]}" docker.io docker-compose mmdebstrap uidmap) ;;
+  --build) packages=("${build_packages[@]}") ;;
+  *) echo "usage: tools/install_deps.sh [--docker | --build]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do
