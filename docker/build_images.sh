@@ -5,11 +5,12 @@
 #
 # 1. The base images `debian:bookworm` (builder stage) and `debian:bookworm-slim` (runtime
 #    stage) are used as they are when the daemon already has them. Otherwise they are made
-#    here with mmdebstrap from the Debian mirror this host's apt uses (/etc/apt/sources.list
-#    and /etc/apt/sources.list.d/*; --mirror overrides) and loaded with `docker import`:
-#    `bookworm` is a minbase system, `bookworm-slim` the same without manuals, docs (except
-#    copyright files) and translations, like Docker's official slim image (with an empty
-#    /usr/share/man/man1, which OpenJDK's postinst needs).
+#    here: `bookworm` with mmdebstrap (variant minbase) from the Debian mirror this host's
+#    apt uses (/etc/apt/sources.list and /etc/apt/sources.list.d/*; --mirror overrides),
+#    loaded with `docker import`; `bookworm-slim` from it without manuals, docs (except
+#    copyright files) and translations, now and for later installs (dpkg path-exclude), like
+#    Docker's official slim image, flattened with docker export | docker import. Both keep
+#    an empty /usr/share/man/man1, which OpenJDK's postinst (fastddsgen) needs.
 #    --pull tries `docker pull` first (a registry is never contacted without it).
 #    --rebuild-base makes the base images anew even if they exist.
 # 2. The project image (default dds-swarm:latest) is built from docker/Dockerfile with
@@ -138,57 +139,89 @@ fi
 # --- the base images ---------------------------------------------------------------------
 have_image() { "$docker_cli" image inspect "$1" >/dev/null 2>&1; }
 
-make_base() {  # make_base TAG slim|full
-  local tag=$1 kind=$2
+make_full() {  # make_full TAG: minbase bookworm from the mirror
+  local tag=$1
   command -v mmdebstrap >/dev/null || die "$tag is missing and mmdebstrap is not installed (apt-get install mmdebstrap uidmap)"
   local opts=(--variant=minbase --format=tar --skip=output/mknod)
   [[ $quiet -eq 1 ]] && opts+=(--quiet)
-  # Like Docker's images: apt keeps no .deb files and no package lists in the image.
+  # Like Docker's images: no package lists or apt caches in the image; /usr/share/man/man1
+  # exists (OpenJDK's postinst, pulled in by fastddsgen, fails without it).
   opts+=(--customize-hook='rm -rf "$1"/var/lib/apt/lists/* "$1"/var/cache/apt/*.bin')
-  if [[ $kind == slim ]]; then
-    local f
-    for f in '/usr/share/doc/*' '/usr/share/man/*' '/usr/share/info/*' '/usr/share/locale/*' \
-             '/usr/share/lintian/*' '/usr/share/linda/*' '/usr/share/groff/*'; do
-      opts+=("--dpkgopt=path-exclude=$f")
-    done
-    opts+=("--dpkgopt=path-include=/usr/share/doc/*/copyright")
-    # OpenJDK's postinst (fastddsgen) fails without this folder.
-    opts+=(--customize-hook='mkdir -p "$1"/usr/share/man/man1')
-  else
-    opts+=(--customize-hook='mkdir -p "$1"/usr/share/man/man1')
-  fi
+  opts+=(--customize-hook='mkdir -p "$1"/usr/share/man/man1')
+  local mirrors=() line
+  while IFS= read -r line; do mirrors+=("$line"); done <"$sources_file"
   log "making $tag with mmdebstrap from $(awk '{print $2}' "$sources_file" | sort -u | paste -sd' ')"
   local start=$SECONDS
-  # mmdebstrap prints the sources it was given as MIRROR arguments; one argument per line.
-  local mirrors=()
-  while IFS= read -r line; do mirrors+=("$line"); done <"$sources_file"
-  mmdebstrap "${opts[@]}" bookworm "$tmp/$kind.tar" "${mirrors[@]}" \
+  mmdebstrap "${opts[@]}" bookworm "$tmp/bookworm.tar" "${mirrors[@]}" \
     || die "mmdebstrap failed for $tag (is the Debian mirror reachable? see above)"
   "$docker_cli" import \
     --change 'CMD ["bash"]' \
     --change 'ENV LANG=C.UTF-8' \
-    --change "LABEL org.dds-swarm.base=mmdebstrap org.dds-swarm.variant=$kind" \
-    "$tmp/$kind.tar" "$tag" >/dev/null || die "docker import of $tag failed"
-  rm -f "$tmp/$kind.tar"
+    --change 'LABEL org.dds-swarm.base=mmdebstrap' \
+    "$tmp/bookworm.tar" "$tag" >/dev/null || die "docker import of $tag failed"
+  rm -f "$tmp/bookworm.tar"
   log "$tag made in $((SECONDS - start)) s"
 }
 
-ensure_base() {  # ensure_base TAG slim|full
-  local tag=$1 kind=$2
-  if [[ $rebuild_base -eq 0 ]] && have_image "$tag"; then
-    [[ $quiet -eq 1 ]] || log "$tag: present, reused"
-    return
-  fi
-  if [[ $pull -eq 1 ]] && [[ $rebuild_base -eq 0 ]]; then
-    log "$tag: trying docker pull"
-    if timeout 300 "$docker_cli" pull "$tag" >&2; then return; fi
-    log "$tag: cannot be pulled; making it locally"
-  fi
-  make_base "$tag" "$kind"
+make_slim() {  # make_slim TAG FROM: FROM without manuals, docs (but copyright) and translations
+  local tag=$1 from=$2
+  log "making $tag from $from (docs, manuals and translations removed, flattened)"
+  local start=$SECONDS name="dds-swarm-slim-$$"
+  # What Docker's official slim images do: dpkg keeps these paths out of every later
+  # install, and the files already there are removed. Run in a container with no network,
+  # then exported (one flat layer, so the removed files take no space).
+  local script='set -e
+cat >/etc/dpkg/dpkg.cfg.d/docker-slim <<EOF
+path-exclude /usr/share/doc/*
+path-include /usr/share/doc/*/copyright
+path-exclude /usr/share/man/*
+path-exclude /usr/share/info/*
+path-exclude /usr/share/locale/*
+path-exclude /usr/share/lintian/*
+path-exclude /usr/share/linda/*
+path-exclude /usr/share/groff/*
+EOF
+find /usr/share/doc -mindepth 1 ! -type d ! -name copyright -delete
+find /usr/share/doc -mindepth 1 -type d -empty -delete
+rm -rf /usr/share/man/* /usr/share/info/* /usr/share/locale/* /usr/share/lintian/* /usr/share/linda/* /usr/share/groff/*
+mkdir -p /usr/share/man/man1
+rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin'
+  "$docker_cli" rm -f "$name" >/dev/null 2>&1 || true
+  "$docker_cli" run --name "$name" --network none --user 0 "$from" sh -c "$script" >&2 \
+    || { "$docker_cli" rm -f "$name" >/dev/null 2>&1; die "slimming $from failed"; }
+  "$docker_cli" export "$name" | "$docker_cli" import \
+    --change 'CMD ["bash"]' \
+    --change 'ENV LANG=C.UTF-8' \
+    --change 'LABEL org.dds-swarm.base=mmdebstrap-slim' \
+    - "$tag" >/dev/null
+  local rc=$?
+  "$docker_cli" rm -f "$name" >/dev/null 2>&1 || true
+  [[ $rc -eq 0 ]] || die "docker export | docker import of $tag failed"
+  log "$tag made in $((SECONDS - start)) s"
 }
 
-ensure_base debian:bookworm full
-ensure_base debian:bookworm-slim slim
+try_pull() {  # try_pull TAG: 0 if pulled
+  [[ $pull -eq 1 ]] || return 1
+  log "$1: trying docker pull"
+  if timeout 300 "$docker_cli" pull "$1" >&2; then return 0; fi
+  log "$1: cannot be pulled; making it locally"
+  return 1
+}
+
+full=debian:bookworm
+slim=debian:bookworm-slim
+made_full=0
+if [[ $rebuild_base -eq 1 ]] || ! have_image "$full"; then
+  try_pull "$full" || { make_full "$full"; made_full=1; }
+else
+  [[ $quiet -eq 1 ]] || log "$full: present, reused"
+fi
+# A slim image made from an older bookworm is made anew with it.
+if [[ $rebuild_base -eq 1 || $made_full -eq 1 ]] || ! have_image "$slim"; then
+  try_pull "$slim" || make_slim "$slim" "$full"
+else
+  [[ $quiet -eq 1 ]] || log "$slim: present, reused"
+fi
 
 # --- the project image -------------------------------------------------------------------
 build_opts=(--network host -f docker/Dockerfile -t "$image")

@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Quick start, command 2: install what is missing, build, and run the whole test suite.
-#   tools/test.sh            the suite (unit, scenario, integration, tools; docker if a daemon runs)
+#   tools/test.sh            the suite (unit, scenario, integration, tools), then the docker
+#                            tests (label `docker`), which skip loudly when no daemon runs
 #   tools/test.sh --asan     also the suite again under AddressSanitizer + UBSan
-#   tools/test.sh --docker   also install docker and start a daemon for the docker tests
+#   tools/test.sh --docker   also install docker.io, docker-compose and mmdebstrap, and start
+#                            a Docker daemon for the docker tests when none answers (root
+#                            only; its log is build/dockerd.log; it is stopped again at the end)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 asan=0
@@ -19,7 +22,57 @@ jobs=$(nproc)
 
 cmake --preset default >/dev/null
 cmake --build --preset default -j "$jobs"
-ctest --preset default -j "$jobs"
+ctest --preset default -j "$jobs" -LE docker
+
+# --- docker: a daemon of our own when none answers -------------------------------------------
+docker_cli=/usr/bin/docker
+[[ -x $docker_cli ]] || docker_cli=$(command -v docker || echo docker)
+dockerd_pid=""
+stop_dockerd() {
+  [[ -n "$dockerd_pid" ]] || return 0
+  echo "test.sh: stopping the Docker daemon started here (pid $dockerd_pid)"
+  kill -TERM "$dockerd_pid" 2>/dev/null || true
+  for _ in $(seq 1 30); do kill -0 "$dockerd_pid" 2>/dev/null || break; sleep 1; done
+  kill -KILL "$dockerd_pid" 2>/dev/null || true
+  wait "$dockerd_pid" 2>/dev/null || true
+  dockerd_pid=""
+}
+docker_warn() {
+  echo "======================================================================" >&2
+  echo "test.sh: WARNING: $*" >&2
+  echo "test.sh: the docker tests will be SKIPPED: the compose swarm is NOT tested." >&2
+  echo "======================================================================" >&2
+}
+if [[ $docker -eq 1 ]] && ! timeout 20 "$docker_cli" info >/dev/null 2>&1; then
+  if [[ $(id -u) -ne 0 ]]; then
+    docker_warn "no Docker daemon answers and only root can start one"
+  elif ! command -v dockerd >/dev/null; then
+    docker_warn "no Docker daemon answers and dockerd is not installed"
+  else
+    mkdir -p build
+    echo "test.sh: starting dockerd (log: build/dockerd.log)"
+    dockerd >build/dockerd.log 2>&1 &
+    dockerd_pid=$!
+    trap stop_dockerd EXIT
+    up=0
+    for _ in $(seq 1 60); do
+      if timeout 10 "$docker_cli" info >/dev/null 2>&1; then up=1; break; fi
+      kill -0 "$dockerd_pid" 2>/dev/null || break
+      sleep 1
+    done
+    if [[ $up -eq 1 ]]; then
+      echo "test.sh: dockerd (pid $dockerd_pid) is up"
+    else
+      docker_warn "dockerd did not start within 60 s; the end of build/dockerd.log:"
+      tail -20 build/dockerd.log >&2 || true
+      stop_dockerd
+    fi
+  fi
+fi
+docker_start=$SECONDS
+ctest --preset default -L docker
+echo "test.sh: docker tests took $((SECONDS - docker_start)) s"
+stop_dockerd
 
 if [[ $asan -eq 1 ]]; then
   cmake --preset asan >/dev/null

@@ -34,3 +34,10 @@ add_test(NAME swarm_launcher
   COMMAND ${SWARM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/launcher_test.sh $<TARGET_FILE:swarm>
           ${CMAKE_CURRENT_BINARY_DIR}/launcher)
 set_tests_properties(swarm_launcher PROPERTIES LABELS "tools;integration" TIMEOUT 240)
+
+# `swarm compose`: the generated Docker Compose file parsed back with yaml-cpp (N = 1..60
+# services on an internal network, unique addresses, static peers), and the command's
+# errors and exit codes. Needs no Docker.
+swarm_add_test(compose_test SOURCES compose_test.cpp DEPS swarm_compose yaml-cpp LABELS "unit;tools")
+target_compile_definitions(compose_test PRIVATE SWARM_EXECUTABLE="$<TARGET_FILE:swarm>")
+add_dependencies(compose_test swarm)

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "tools/swarm/commands.hpp"
+#include "tools/swarm/compose.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -54,6 +55,33 @@ int main(int argc, char** argv) {
 
   auto* list_cmd = app.add_subcommand("list", "List the builtin scenarios");
 
+  swarm::cli::ComposeOptions compose;
+  std::string compose_output;
+  auto* compose_cmd = app.add_subcommand(
+      "compose", "Print a Docker Compose file: a sim and one agent container per UAV (README \"Compose swarm\")");
+  compose_cmd->add_option("scenario", compose.scenario, "Scenario file or builtin name (default paper_fig5)");
+  compose_cmd->add_option("--set", compose.sets, "Override a parameter (forwarded to the sim)")->take_all();
+  compose_cmd->add_option("--out", compose.out_dir,
+                          "Host folder bind-mounted as the sim's output folder (default out/<scenario name>)");
+  compose_cmd->add_option("--every", compose.every, "Write every K-th tick to trajectory.csv")
+      ->check(CLI::PositiveNumber);
+  compose_cmd->add_option("--mode", compose.mode, "lockstep (default) or realtime")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  compose_cmd->add_option("--domain", compose.domain, "DDS domain id, 0..231 (default 0)")
+      ->check(CLI::Range(0, 231));
+  compose_cmd->add_option("--image", compose.image, "Image of every service (default dds-swarm:latest)");
+  compose_cmd->add_option("--subnet", compose.subnet,
+                          "IPv4 subnet of the internal compose network (default 10.210.0.0/24)");
+  compose_cmd->add_option("--join-timeout", compose.join_timeout_s,
+                          "Seconds the processes wait for each other to join")
+      ->check(CLI::PositiveNumber);
+  compose_cmd->add_option("--user", compose.user,
+                          "UID[:GID] the sim runs as (default: yours unless root, else the image's user)");
+  compose_cmd->add_option("--external-network", compose.external_network,
+                          "Attach to this EXISTING Docker network instead of an internal one (explicit "
+                          "real-network use only; addresses still from --subnet)");
+  compose_cmd->add_option("--output,-o", compose_output, "Write the file here instead of stdout");
+
   std::string plot_dir;
   auto* plot_cmd = app.add_subcommand("plot", "Draw the PNG plots of a finished run");
   plot_cmd->add_option("out_dir", plot_dir, "Output folder of a run")->required()->check(CLI::ExistingDirectory);
@@ -71,5 +99,6 @@ int main(int argc, char** argv) {
   if (*validate_cmd) return swarm::cli::validate_command(validate_scenario, validate_sets);
   if (*list_cmd) return swarm::cli::list_command();
   if (*plot_cmd) return swarm::cli::plot_command(plot_dir);
+  if (*compose_cmd) return swarm::cli::compose_command(compose, compose_output);
   return swarm::cli::kExitBadInput;
 }

@@ -1,0 +1,22 @@
+# The compose swarm on a real Docker daemon (label `docker`): tests/docker/compose_swarm_test.sh.
+# docker_images builds the base images (mmdebstrap, no registry) and dds-swarm:latest or
+# reuses them; the compose tests need it (fixture). Each test skips (77, loudly) only when no
+# Docker daemon answers; tools/test.sh --docker starts one. RUN_SERIAL: a lockstep swarm of
+# containers beside other multi-process tests on 2 cores would starve its liveliness.
+find_program(SWARM_BASH bash REQUIRED)
+set(_compose_test ${CMAKE_CURRENT_SOURCE_DIR}/compose_swarm_test.sh)
+
+add_test(NAME docker_images
+  COMMAND ${SWARM_BASH} ${_compose_test} images ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/images)
+set_tests_properties(docker_images PROPERTIES
+  LABELS docker TIMEOUT 1800 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+  FIXTURES_SETUP dds_swarm_image)
+
+foreach(mode fig5 fault stop)
+  add_test(NAME docker_compose_${mode}
+    COMMAND ${SWARM_BASH} ${_compose_test} ${mode} $<TARGET_FILE:swarm>
+            ${CMAKE_CURRENT_BINARY_DIR}/${mode} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docker_compose_${mode} PROPERTIES
+    LABELS docker TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+    FIXTURES_REQUIRED dds_swarm_image)
+endforeach()

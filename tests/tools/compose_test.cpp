@@ -1,0 +1,334 @@
+// `swarm compose`: the generated Docker Compose file, parsed back with yaml-cpp. For every
+// N = 1..60 it holds the sim and N agent services, each on the internal network with a
+// unique address in the subnet, each process whitelisted to its own address with every
+// other container as a unicast peer; bad scenarios and options are refused with a clear
+// error, a non-zero exit and nothing written.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <arpa/inet.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/scenario.hpp"
+#include "tools/swarm/compose.hpp"
+
+namespace swarm::cli {
+namespace {
+namespace fs = std::filesystem;
+
+/// A valid scenario with `n` UAVs (ids 10, 20, ... so ids and addresses differ) and 2 targets.
+std::string scenario_text(int n) {
+  std::ostringstream s;
+  s << "name: swarm_n" << n << "\nparams: {dt: 0.01, t_end: 1}\nuavs:\n";
+  for (int i = 0; i < n; ++i) {
+    s << "  - {id: " << 10 * (i + 1) << ", x: " << 5 * i << ", y: 0, z: 20}\n";
+  }
+  s << "targets:\n  - {id: 1, x: 40, y: 0}\n  - {id: 2, x: -40, y: 0}\n";
+  return s.str();
+}
+
+std::uint32_t ip(const std::string& s) {
+  in_addr a{};
+  EXPECT_EQ(inet_pton(AF_INET, s.c_str(), &a), 1) << s;
+  return ntohl(a.s_addr);
+}
+
+std::vector<std::string> command_of(const YAML::Node& service) {
+  std::vector<std::string> argv;
+  for (const auto& a : service["command"]) argv.push_back(a.as<std::string>());
+  return argv;
+}
+
+/// Values of every occurrence of `flag` in argv.
+std::vector<std::string> values(const std::vector<std::string>& argv, const std::string& flag) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i + 1 < argv.size(); ++i) {
+    if (argv[i] == flag) out.push_back(argv[i + 1]);
+  }
+  return out;
+}
+
+YAML::Node generate(const Scenario& scenario, const ComposeOptions& o, const std::string& file = "") {
+  const std::string text = render_compose(plan_compose(scenario, o, file), o);
+  return YAML::Load(text);
+}
+
+TEST(Compose, EveryNFrom1To60GivesOneServicePerUavOnAnInternalNetwork) {
+  ComposeOptions o;
+  o.out_dir = "/tmp/compose_test_out";
+  o.domain = 7;
+  for (int n = 1; n <= 60; ++n) {
+    SCOPED_TRACE("N = " + std::to_string(n));
+    const Scenario sc = parse_scenario(scenario_text(n), "gen.yaml");
+    const YAML::Node doc = generate(sc, o);
+    EXPECT_FALSE(doc["version"]) << "no version key: the Compose Specification";
+    const YAML::Node services = doc["services"];
+    ASSERT_TRUE(services.IsMap());
+    ASSERT_EQ(services.size(), static_cast<std::size_t>(n) + 1);
+
+    // The network: internal, with the subnet and gateway.
+    const YAML::Node net = doc["networks"]["swarm"];
+    ASSERT_TRUE(net.IsMap());
+    EXPECT_TRUE(net["internal"].as<bool>());
+    EXPECT_FALSE(net["external"]);
+    EXPECT_EQ(net["driver"].as<std::string>(), "bridge");
+    ASSERT_EQ(net["ipam"]["config"].size(), 1u);
+    EXPECT_EQ(net["ipam"]["config"][0]["subnet"].as<std::string>(), "10.210.0.0/24");
+    EXPECT_EQ(net["ipam"]["config"][0]["gateway"].as<std::string>(), "10.210.0.1");
+
+    std::map<std::string, std::string> address_of;  // service -> address
+    std::set<std::string> addresses;
+    for (const auto& kv : services) {
+      const std::string name = kv.first.as<std::string>();
+      const YAML::Node svc = kv.second;
+      EXPECT_EQ(svc["image"].as<std::string>(), "dds-swarm:latest") << name;
+      EXPECT_TRUE(svc["init"].as<bool>()) << name;
+      ASSERT_EQ(svc["networks"].size(), 1u) << name;
+      const std::string a = svc["networks"]["swarm"]["ipv4_address"].as<std::string>();
+      EXPECT_EQ(ip(a) & 0xffffff00u, ip("10.210.0.0")) << name << " " << a << " outside the subnet";
+      EXPECT_NE(a, "10.210.0.1") << name << " has the gateway's address";
+      EXPECT_NE(a, "10.210.0.255") << name << " has the broadcast address";
+      EXPECT_TRUE(addresses.insert(a).second) << name << ": address " << a << " used twice";
+      address_of[name] = a;
+    }
+    ASSERT_TRUE(address_of.count("sim"));
+    for (const UavSpec& u : sc.uavs) {
+      EXPECT_TRUE(address_of.count("uav-" + std::to_string(u.id))) << "no service for UAV " << u.id;
+    }
+
+    // Every process: its own interface, every other container as a peer, one participant,
+    // the domain.
+    for (const auto& kv : services) {
+      const std::string name = kv.first.as<std::string>();
+      const auto argv = command_of(kv.second);
+      ASSERT_FALSE(argv.empty());
+      EXPECT_EQ(values(argv, "--dds-interface"), std::vector<std::string>{address_of[name]}) << name;
+      const auto peers = values(argv, "--dds-peer");
+      std::set<std::string> want(addresses);
+      want.erase(address_of[name]);
+      EXPECT_EQ(std::set<std::string>(peers.begin(), peers.end()), want) << name;
+      EXPECT_EQ(peers.size(), static_cast<std::size_t>(n)) << name << ": a peer listed twice";
+      EXPECT_EQ(values(argv, "--dds-max-participants"), std::vector<std::string>{"1"}) << name;
+      EXPECT_EQ(values(argv, "--domain"), std::vector<std::string>{"7"}) << name;
+      EXPECT_TRUE(values(argv, "--dds-profile").empty()) << name;
+      if (name == "sim") {
+        EXPECT_EQ(argv[0], "swarm-sim");
+        EXPECT_EQ(argv[1], "swarm_n" + std::to_string(n));
+        EXPECT_EQ(values(argv, "--out"), std::vector<std::string>{"/out"});
+        EXPECT_EQ(values(argv, "--mode"), std::vector<std::string>{"lockstep"});
+      } else {
+        EXPECT_EQ(argv[0], "swarm-agent");
+        EXPECT_EQ("uav-" + values(argv, "--id").at(0), name);
+        EXPECT_FALSE(kv.second["volumes"]) << name << ": agents write nothing";
+      }
+    }
+    // Outputs: the sim's /out is a bind mount of the (absolute) output folder.
+    const YAML::Node vols = services["sim"]["volumes"];
+    ASSERT_EQ(vols.size(), 1u);
+    EXPECT_EQ(vols[0]["type"].as<std::string>(), "bind");
+    EXPECT_EQ(vols[0]["source"].as<std::string>(), "/tmp/compose_test_out");
+    EXPECT_EQ(vols[0]["target"].as<std::string>(), "/out");
+  }
+}
+
+TEST(Compose, OptionsReachTheServices) {
+  const Scenario sc = load_scenario("paper_fig5");
+  ComposeOptions o;
+  o.out_dir = "relative/out";
+  o.image = "registry.example/dds-swarm:1.2";
+  o.subnet = "192.168.77.0/28";
+  o.mode = "realtime";
+  o.every = 10;
+  o.join_timeout_s = 45;
+  o.user = "1234:5678";
+  o.sets = {"kappa=3", "t_end=5"};
+  const YAML::Node doc = generate(sc, o);
+  const YAML::Node sim = doc["services"]["sim"];
+  EXPECT_EQ(sim["image"].as<std::string>(), o.image);
+  EXPECT_EQ(sim["user"].as<std::string>(), "1234:5678");
+  EXPECT_FALSE(doc["services"]["uav-1"]["user"]) << "agents run as the image's user";
+  const auto argv = command_of(sim);
+  EXPECT_EQ(values(argv, "--set"), (std::vector<std::string>{"kappa=3", "t_end=5"}));
+  EXPECT_EQ(values(argv, "--mode"), std::vector<std::string>{"realtime"});
+  EXPECT_EQ(values(argv, "--every"), std::vector<std::string>{"10"});
+  EXPECT_EQ(values(argv, "--join-timeout"), std::vector<std::string>{"45"});
+  EXPECT_EQ(values(command_of(doc["services"]["uav-2"]), "--join-timeout"),
+            std::vector<std::string>{"45"});
+  EXPECT_EQ(sim["networks"]["swarm"]["ipv4_address"].as<std::string>(), "192.168.77.2");
+  EXPECT_EQ(doc["services"]["uav-3"]["networks"]["swarm"]["ipv4_address"].as<std::string>(),
+            "192.168.77.5");
+  EXPECT_EQ(sim["volumes"][0]["source"].as<std::string>(),
+            (fs::current_path() / "relative/out").lexically_normal().string());
+  // Deterministic: the same input gives the same bytes.
+  EXPECT_EQ(render_compose(plan_compose(sc, o, ""), o), render_compose(plan_compose(sc, o, ""), o));
+}
+
+TEST(Compose, ScenarioFileIsMountedReadOnlyIntoTheSim) {
+  const fs::path dir = fs::temp_directory_path() / ("compose_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / "my scenario.yaml";
+  std::ofstream(file) << scenario_text(4);
+  const Scenario sc = load_scenario(file.string());
+  ComposeOptions o;
+  const YAML::Node doc = generate(sc, o, file.string());
+  const YAML::Node sim = doc["services"]["sim"];
+  EXPECT_EQ(command_of(sim)[1], "/scenario/my scenario.yaml");
+  ASSERT_EQ(sim["volumes"].size(), 2u);
+  EXPECT_EQ(sim["volumes"][1]["source"].as<std::string>(), file.string());
+  EXPECT_EQ(sim["volumes"][1]["target"].as<std::string>(), "/scenario/my scenario.yaml");
+  EXPECT_TRUE(sim["volumes"][1]["read_only"].as<bool>());
+  // Default output folder: out/<scenario name>, absolute.
+  EXPECT_EQ(sim["volumes"][0]["source"].as<std::string>(), (fs::current_path() / "out/swarm_n4").string());
+  fs::remove_all(dir);
+}
+
+TEST(Compose, ExternalNetworkOnlyWhenAskedAndNeverInternalThen) {
+  const Scenario sc = load_scenario("paper_fig5");
+  ComposeOptions o;
+  o.external_network = "lab_macvlan";
+  o.subnet = "10.20.30.0/24";
+  const YAML::Node net = generate(sc, o)["networks"]["swarm"];
+  EXPECT_TRUE(net["external"].as<bool>());
+  EXPECT_EQ(net["name"].as<std::string>(), "lab_macvlan");
+  EXPECT_FALSE(net["internal"]);
+  EXPECT_FALSE(net["ipam"]);
+}
+
+TEST(Compose, BadOptionsAreRefusedNamingTheOption) {
+  const Scenario sc = parse_scenario(scenario_text(6), "gen.yaml");
+  auto error_of = [&](ComposeOptions o) -> std::string {
+    try {
+      plan_compose(sc, o, "");
+    } catch (const ComposeError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  auto with = [](auto change) {
+    ComposeOptions o;
+    change(o);
+    return o;
+  };
+  EXPECT_NE(error_of(with([](auto& o) { o.subnet = "10.210.0.0"; })).find("CIDR"), std::string::npos);
+  EXPECT_NE(error_of(with([](auto& o) { o.subnet = "10.210.0.300/24"; })).find("--subnet"), std::string::npos);
+  EXPECT_NE(error_of(with([](auto& o) { o.subnet = "10.210.0.0/24x"; })).find("--subnet"), std::string::npos);
+  EXPECT_NE(error_of(with([](auto& o) { o.subnet = "10.210.0.5/24"; })).find("did you mean 10.210.0.0/24"),
+            std::string::npos);
+  EXPECT_NE(error_of(with([](auto& o) { o.subnet = "10.0.0.0/30"; })).find("out of range 8..29"),
+            std::string::npos);
+  EXPECT_NE(error_of(with([](auto& o) { o.subnet = "127.0.0.0/24"; })).find("not a unicast"),
+            std::string::npos);
+  EXPECT_NE(error_of(with([](auto& o) { o.subnet = "239.1.0.0/24"; })).find("not a unicast"),
+            std::string::npos);
+  // /29: 6 host addresses; gateway + sim + 6 agents need 8.
+  EXPECT_NE(error_of(with([](auto& o) { o.subnet = "10.1.2.8/29"; })).find("need 8"), std::string::npos);
+  EXPECT_NE(error_of(with([](auto& o) { o.domain = 232; })).find("--domain"), std::string::npos);
+  EXPECT_NE(error_of(with([](auto& o) { o.mode = "fast"; })).find("--mode"), std::string::npos);
+  EXPECT_NE(error_of(with([](auto& o) { o.every = 0; })).find("--every"), std::string::npos);
+  EXPECT_NE(error_of(with([](auto& o) { o.image = "a b"; })).find("--image"), std::string::npos);
+  EXPECT_NE(error_of(with([](auto& o) { o.image = ""; })).find("--image"), std::string::npos);
+  EXPECT_NE(error_of(with([](auto& o) { o.user = "root"; })).find("--user"), std::string::npos);
+  EXPECT_NE(error_of(with([](auto& o) { o.external_network = "-x"; })).find("--external-network"),
+            std::string::npos);
+  EXPECT_NE(error_of(with([](auto& o) { o.out_dir = "/"; })).find("--out"), std::string::npos);
+  // 252 agents fit a /24 exactly (gateway .1, sim .2, agents .3 .. .254).
+  const Scenario big = parse_scenario(scenario_text(252), "big.yaml");
+  EXPECT_NO_THROW(plan_compose(big, ComposeOptions{}, ""));
+  const Scenario too_big = parse_scenario(scenario_text(253), "too_big.yaml");
+  EXPECT_THROW(plan_compose(too_big, ComposeOptions{}, ""), ComposeError);
+}
+
+// ---- the `swarm compose` command itself --------------------------------------------------
+
+struct Result {
+  int rc = -1;
+  std::string out, err;
+};
+
+Result run_swarm(const std::string& args, const fs::path& work) {
+  const fs::path out = work / "stdout.txt", err = work / "stderr.txt";
+  const std::string cmd = "'" SWARM_EXECUTABLE "' " + args + " >'" + out.string() + "' 2>'" +
+                          err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+class ComposeCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    work_ = fs::temp_directory_path() / ("compose_cli_" + std::to_string(::getpid()));
+    fs::remove_all(work_);
+    fs::create_directories(work_);
+  }
+  void TearDown() override { fs::remove_all(work_); }
+  fs::path work_;
+};
+
+TEST_F(ComposeCommand, PrintsAFileThatParses) {
+  const Result r = run_swarm("compose paper_fig5 --out /tmp/x --domain 3", work_);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const YAML::Node doc = YAML::Load(r.out);
+  EXPECT_EQ(doc["services"].size(), 4u);
+  EXPECT_TRUE(doc["networks"]["swarm"]["internal"].as<bool>());
+}
+
+TEST_F(ComposeCommand, BadScenarioIsAClearErrorWithNothingOnStdout) {
+  const fs::path bad = work_ / "bad.yaml";
+  std::ofstream(bad) << "name: bad\nparams: {dt: 0.01, phi_deg: 95}\nuavs:\n  - {id: 1, x: 0, y: 0, z: 20}\n"
+                        "targets:\n  - {id: 1, x: 10, y: 0}\n";
+  Result r = run_swarm("compose '" + bad.string() + "'", work_);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("bad.yaml:2: params.phi_deg"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+
+  r = run_swarm("compose no_such_scenario", work_);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("no_such_scenario"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+
+  r = run_swarm("compose paper_fig5 --set nonsense=1", work_);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("nonsense"), std::string::npos) << r.err;
+
+  r = run_swarm("compose paper_fig5 --subnet 10.0.0.0/29x", work_);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--subnet"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+
+  r = run_swarm("compose paper_fig5 --domain 300", work_);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--domain"), std::string::npos) << r.err;
+}
+
+TEST_F(ComposeCommand, OutputFileIsWrittenOnlyOnSuccess) {
+  const fs::path file = work_ / "compose.yaml";
+  Result r = run_swarm("compose paper_fig5 --subnet 10.9.9.9/24 -o '" + file.string() + "'", work_);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_FALSE(fs::exists(file));
+  r = run_swarm("compose paper_fig5 -o '" + file.string() + "'", work_);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(YAML::LoadFile(file.string())["services"].size(), 4u);
+  EXPECT_FALSE(fs::exists(file.string() + ".tmp"));
+}
+
+}  // namespace
+}  // namespace swarm::cli
