@@ -12,8 +12,9 @@
 #       `docker kill` of UAV 1's container mid-run: lost, its target reassigned in the same
 #       tick, the run completes with the loss in summary.json
 #   compose_swarm_test.sh stop  SWARM WORK_DIR SOURCE_DIR
-#       `docker-compose stop` mid-run: every process leaves on SIGTERM (exit 130), none
-#       needs SIGKILL, well inside the 10 s grace
+#       `docker-compose stop -t 10` mid-run: every process leaves on SIGTERM (the sim with
+#       130, interrupted; no exit 137, so none needed the SIGKILL after the 10 s grace) and
+#       the interrupted run leaves no summary.json
 #
 # Each run uses its own compose project (unique name), subnet and DDS domain, and is torn
 # down with `down -v --remove-orphans` on every path (trap on EXIT, INT, TERM; every wait
@@ -165,8 +166,9 @@ timeout 180 "${compose_cli[@]}" -p "$project" -f "$file" up -d >"$work/up.log" 2
   || { cat "$work/up.log" >&2; fail "'up -d' failed"; }
 log "project $project up in $((SECONDS - t_up)) s (${compose_cli[*]})"
 
-cid() {  # container id of a service
-  timeout 30 "${compose_cli[@]}" -p "$project" -f "$file" ps -q "$1" 2>/dev/null | head -1
+cid() {  # container id of a service (docker itself: a compose call takes seconds under load)
+  docker ps -aq --filter "label=com.docker.compose.project=$project" \
+    --filter "label=com.docker.compose.service=$1" | head -1
 }
 state() { docker inspect -f '{{.State.Status}} {{.State.ExitCode}}' "$1" 2>/dev/null; }
 wait_exited() {  # wait_exited CONTAINER SECONDS -> prints the exit code; 1 on timeout
@@ -178,11 +180,14 @@ wait_exited() {  # wait_exited CONTAINER SECONDS -> prints the exit code; 1 on t
   done
   return 1
 }
+has_log() {  # has_log CONTAINER TEXT (grep reads everything: no SIGPIPE under pipefail)
+  docker logs "$1" 2>&1 | grep -F -- "$2" >/dev/null
+}
 wait_log() {  # wait_log CONTAINER TEXT SECONDS
   local c=$1 text=$2 limit=$3 t0=$SECONDS
   while ((SECONDS - t0 < limit)); do
-    docker logs "$c" 2>&1 | grep -qF -- "$text" && return 0
-    [[ $(state "$c") == exited* ]] && { docker logs "$c" 2>&1 | grep -qF -- "$text"; return; }
+    has_log "$c" "$text" && return 0
+    [[ $(state "$c") == exited* ]] && { has_log "$c" "$text"; return; }
     sleep 0.5
   done
   return 1
@@ -195,19 +200,6 @@ for id in 1 2 3; do
   agent[$id]=$(cid "uav-$id")
   [[ -n "${agent[$id]}" ]] || fail "no container for uav-$id"
 done
-
-# --- the network: internal, the only one of every container -----------------------------------
-nets=$(docker network ls -q --filter "label=com.docker.compose.project=$project")
-[[ $(wc -w <<<"$nets") -eq 1 ]] || fail "expected one network of the project, got: $nets"
-[[ $(docker network inspect -f '{{.Internal}}' $nets) == true ]] || fail "the compose network is not internal"
-net_name=$(docker network inspect -f '{{.Name}}' $nets)
-for c in "$sim" "${agent[@]}"; do
-  attached=$(docker inspect -f '{{range $k, $v := .NetworkSettings.Networks}}{{$k}} {{end}}' "$c")
-  [[ "$attached" == "$net_name " ]] || fail "container $c is on networks '$attached', not only $net_name"
-  shm=$(docker inspect -f '{{.HostConfig.IpcMode}}' "$c")
-  [[ "$shm" != host ]] || fail "container $c shares the host's IPC"
-done
-log "ok: network $net_name is internal and the only network of all 4 containers"
 
 case "$mode" in
   fig5)
@@ -254,9 +246,7 @@ case "$mode" in
     t_stop=$SECONDS
     timeout 60 "${compose_cli[@]}" -p "$project" -f "$file" stop -t 10 >"$work/stop.log" 2>&1 \
       || { cat "$work/stop.log" >&2; fail "'stop' failed"; }
-    took=$((SECONDS - t_stop))
-    log "'stop' took $took s"
-    ((took < 9)) || fail "'stop' took $took s: something needed the 10 s grace and SIGKILL"
+    log "'stop' took $((SECONDS - t_stop)) s (compose's own start-up included)"
     c=$(state "$sim")
     [[ $c == "exited 130" ]] || fail "the sim ended '$c' on SIGTERM, not 'exited 130' (interrupted)"
     for id in 1 2 3; do
@@ -268,6 +258,27 @@ case "$mode" in
     log "ok: every process left on SIGTERM, no outputs of the interrupted run"
     ;;
 esac
+
+# --- the network: internal, the only one of every container (checked once the run is over, so
+# that the checks do not delay the kill of the fault test) -------------------------------------
+nets=$(docker network ls -q --filter "label=com.docker.compose.project=$project")
+[[ $(wc -w <<<"$nets") -eq 1 ]] || fail "expected one network of the project, got: $nets"
+[[ $(docker network inspect -f '{{.Internal}}' $nets) == true ]] || fail "the compose network is not internal"
+net_name=$(docker network inspect -f '{{.Name}}' $nets)
+for c in "$sim" "${agent[@]}"; do
+  attached=$(docker inspect -f '{{range $k, $v := .NetworkSettings.Networks}}{{$k}} {{end}}' "$c")
+  [[ "$attached" == "$net_name " ]] || fail "container $c is on networks '$attached', not only $net_name"
+  shm=$(docker inspect -f '{{.HostConfig.IpcMode}}' "$c")
+  [[ "$shm" != host ]] || fail "container $c shares the host's IPC"
+done
+prefix=${subnet%.0/24}
+[[ $(docker inspect -f '{{range .NetworkSettings.Networks}}{{if .IPAMConfig}}{{.IPAMConfig.IPv4Address}}{{end}}{{end}}' "$sim") == "$prefix.2" ]] \
+  || fail "the sim does not have its planned address $prefix.2"
+for id in 1 2 3; do
+  a=$(docker inspect -f '{{range .NetworkSettings.Networks}}{{if .IPAMConfig}}{{.IPAMConfig.IPv4Address}}{{end}}{{end}}' "${agent[$id]}")
+  [[ $a == "$prefix.$((id + 2))" ]] || fail "uav-$id has address $a, not $prefix.$((id + 2))"
+done
+log "ok: network $net_name is internal, the only network of all 4 containers, fixed addresses"
 
 # --- teardown and nothing left -------------------------------------------------------------------
 teardown "$project" "$file"
