@@ -51,7 +51,9 @@ if [[ $docker -eq 1 ]] && ! timeout 20 "$docker_cli" info >/dev/null 2>&1; then
   else
     mkdir -p build
     echo "test.sh: starting dockerd (log: build/dockerd.log)"
-    dockerd >build/dockerd.log 2>&1 &
+    # --bridge=none: no default bridge (and no NAT for it); the tests use only their own
+    # internal compose networks, and image builds use the host network.
+    dockerd --bridge=none >build/dockerd.log 2>&1 &
     dockerd_pid=$!
     trap stop_dockerd EXIT
     up=0

@@ -55,9 +55,8 @@ def equal(ref_dir, run_dir):
         check(a["assignment_switches"] == b["assignment_switches"],
               f"uav {uid} assignment_switches {a['assignment_switches']} == {b['assignment_switches']}")
         check(a["status"] == b["status"], f"uav {uid} status {a['status']!r} == {b['status']!r}")
-        check(close(a["final_error_xy"], b["final_error_xy"]) or
-              abs(a["final_error_xy"] - b["final_error_xy"]) <= TOL,
-              f"uav {uid} final_error_xy {a['final_error_xy']} ~ {b['final_error_xy']}")
+        check(abs(a["final_error_xy"] - b["final_error_xy"]) <= TOL,
+              f"uav {uid} final_error_xy {a['final_error_xy']} within {TOL} of {b['final_error_xy']}")
     m_run, m_ref = run["min_pair_distance"], ref["min_pair_distance"]
     check(abs(m_run["value"] - m_ref["value"]) <= TOL,
           f"min_pair_distance {m_run['value']!r} within {TOL} of {m_ref['value']!r}")
