@@ -1,0 +1,832 @@
+// bare_pattern: the lockstep tick protocol of dds-swarm as bare Fast DDS, with no computation.
+//
+// The baseline of BENCHMARKS.md "Distributed lockstep": the same IDL types, topic names and
+// QoS (agent/topics.hpp) and the same loopback-only participants (agent/participant.hpp) as
+// swarm-sim / swarm-agent, and per tick the same messages in the same order:
+//
+//   sim    writes TickInfo(k) and UavState(k) of every UAV on swarm/uav_state/<id>
+//   agent  on its UavState(k): writes its TargetDistances(k) row; waits for the rows of all
+//          other agents; writes its Pose(k) if some agent needs it; waits for the poses of its
+//          peers; writes Control(k)
+//   sim    waits for every Control(k), then tick k + 1
+//
+// but no scenario, no maths, no recording. Joining: each agent creates its endpoints and
+// writes AgentStatus READY; the sim starts tick 0 once all N are READY (join_s). The sim
+// measures what swarm-sim writes to summary.json "distributed": ticks_per_s (ticks over the
+// wall time from tick 0 to the last tick), tick_latency_ms p50 / p99 (from writing TickInfo(k)
+// to holding every Control(k)).
+//
+// Pose fan-out (--pose-peers): which agents need whose pose. Default (no --pose-partitions):
+// as swarm-agent today, every Pose goes to every agent and each waits for its peers' only.
+// --pose-partitions: neighbour-only delivery by DDS partitions, the scheme planned for
+// swarm-agent: the Pose writer's publisher has partition "from/<own id>", an agent's Pose
+// reader's subscriber has "from/<j>" for each peer j.
+//
+//   bare_pattern run   --n 10 --ticks 301 --domain 150 [--pose-peers grid:5] [--pose-partitions]
+//   bare_pattern sim   --n 10 --ticks 301 --domain 150 --json out.json   (processes by hand)
+//   bare_pattern agent --id 3 --n 10 --domain 150
+//
+// `run` starts the sim and the N agents as child processes of itself (loopback DDS only),
+// bounds every wait, reaps every child, and prints the sim's JSON result on stdout.
+// Exit status: 0 ok, 1 run failure, 2 bad arguments, 130 interrupted.
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+
+#include "agent/dds_node.hpp"  // SampleListener
+#include "agent/participant.hpp"
+#include "agent/topics.hpp"
+#include "idl/swarm_msgs.h"
+#include "idl/swarm_msgsPubSubTypes.h"
+
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace msgs = swarm::msgs;
+namespace mw = swarm::middleware;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitBadArgs = 2;
+constexpr int kExitInterrupted = 130;
+constexpr auto kPoll = std::chrono::milliseconds(50);
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// ---- pose fan-out ---------------------------------------------------------------------------
+
+/// Who needs whose pose. Ids are 1..n.
+struct PoseFanout {
+  enum class Kind { kAll, kNone, kNearest, kGrid };
+  Kind kind = Kind::kAll;
+  int param = 0;  ///< kNearest: K; kGrid: columns
+  std::string text = "all";
+};
+
+PoseFanout parse_fanout(const std::string& s) {
+  PoseFanout f;
+  f.text = s;
+  auto positive = [&](const std::string& digits) {
+    if (digits.empty() || digits.size() > 6 ||
+        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      throw std::invalid_argument("--pose-peers: expected all | none | K | grid:COLUMNS, got '" +
+                                  s + "'");
+    }
+    const int v = std::stoi(digits);
+    if (v < 1) throw std::invalid_argument("--pose-peers: " + s + " must be >= 1");
+    return v;
+  };
+  if (s == "all") {
+    f.kind = PoseFanout::Kind::kAll;
+  } else if (s == "none") {
+    f.kind = PoseFanout::Kind::kNone;
+  } else if (s.rfind("grid:", 0) == 0) {
+    f.kind = PoseFanout::Kind::kGrid;
+    f.param = positive(s.substr(5));
+  } else {
+    f.kind = PoseFanout::Kind::kNearest;
+    f.param = positive(s);
+  }
+  return f;
+}
+
+/// The peers whose poses agent `id` waits for, increasing.
+///   all        every other agent
+///   none       nobody (no Pose is written)
+///   K          the K nearest ids on the ring 1..n (distance 1 first, +1 before -1)
+///   grid:C     ids laid out row by row on C columns; the 8 surrounding cells (the bench
+///              lattice scenarios: UAVs 20 m apart, repulsion reach ~30 m)
+std::vector<int> pose_peers(const PoseFanout& f, int n, int id) {
+  std::vector<int> peers;
+  switch (f.kind) {
+    case PoseFanout::Kind::kAll:
+      for (int j = 1; j <= n; ++j) {
+        if (j != id) peers.push_back(j);
+      }
+      break;
+    case PoseFanout::Kind::kNone:
+      break;
+    case PoseFanout::Kind::kNearest: {
+      const int k = std::min(f.param, n - 1);
+      for (int d = 1; static_cast<int>(peers.size()) < k; ++d) {
+        for (int j : {(id - 1 + d) % n + 1, ((id - 1 - d) % n + n) % n + 1}) {
+          if (j != id && static_cast<int>(peers.size()) < k &&
+              std::find(peers.begin(), peers.end(), j) == peers.end()) {
+            peers.push_back(j);
+          }
+        }
+      }
+      std::sort(peers.begin(), peers.end());
+      break;
+    }
+    case PoseFanout::Kind::kGrid: {
+      const int cols = f.param;
+      const int r = (id - 1) / cols, c = (id - 1) % cols;
+      for (int j = 1; j <= n; ++j) {
+        const int rj = (j - 1) / cols, cj = (j - 1) % cols;
+        if (j != id && std::abs(rj - r) <= 1 && std::abs(cj - c) <= 1) peers.push_back(j);
+      }
+      break;
+    }
+  }
+  return peers;
+}
+
+/// Whether some agent waits for the pose of `id` (then `id` writes one per tick).
+bool pose_needed(const PoseFanout& f, int n, int id) {
+  for (int j = 1; j <= n; ++j) {
+    if (j == id) continue;
+    const auto p = pose_peers(f, n, j);
+    if (std::binary_search(p.begin(), p.end(), id)) return true;
+  }
+  return false;
+}
+
+std::string partition_of(int id) { return "from/" + std::to_string(id); }
+
+// ---- options --------------------------------------------------------------------------------
+
+struct Options {
+  int n = 3;
+  int id = 0;
+  long long ticks = 301;
+  int targets = 4;
+  std::string fanout_text = "all";
+  PoseFanout fanout;
+  bool partitions = false;
+  double join_timeout_s = 120.0;
+  double stall_timeout_s = 30.0;
+  double run_timeout_s = 900.0;
+  std::string json_file;
+  std::string log_dir;
+  mw::TransportOptions transport;  // loopback only: --domain, --dds-shm, --dds-max-participants
+};
+
+/// The arguments a child process (sim or agent) gets from `run`.
+std::vector<std::string> common_args(const Options& o) {
+  std::vector<std::string> a = {"--n", std::to_string(o.n), "--ticks", std::to_string(o.ticks),
+                                "--targets", std::to_string(o.targets), "--pose-peers",
+                                o.fanout_text, "--domain", std::to_string(o.transport.domain_id),
+                                "--join-timeout", std::to_string(o.join_timeout_s),
+                                "--stall-timeout", std::to_string(o.stall_timeout_s),
+                                "--dds-max-participants",
+                                std::to_string(o.transport.max_participants_per_host)};
+  if (o.partitions) a.push_back("--pose-partitions");
+  if (o.transport.shared_memory) a.push_back("--dds-shm");
+  return a;
+}
+
+// ---- one process's DDS entities ---------------------------------------------------------------
+
+struct Node {
+  mw::ParticipantPtr participant;
+  fdds::Publisher* publisher = nullptr;
+  fdds::Subscriber* subscriber = nullptr;
+
+  Node(const std::string& name, const mw::TransportOptions& t)
+      : participant(mw::create_participant(name, t)) {
+    publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (publisher == nullptr || subscriber == nullptr) {
+      throw std::runtime_error("could not create publisher / subscriber");
+    }
+  }
+  static fdds::DataWriter* writer(fdds::Publisher* pub, fdds::Topic* topic, mw::TopicId id,
+                                  const mw::QosSizing& s) {
+    auto* w = pub->create_datawriter(topic, mw::writer_qos(id, s));
+    if (w == nullptr) throw std::runtime_error("could not create writer for " + topic->get_name());
+    return w;
+  }
+  static fdds::DataReader* reader(fdds::Subscriber* sub, fdds::Topic* topic, mw::TopicId id,
+                                  const mw::QosSizing& s, fdds::DataReaderListener* l) {
+    auto* r = sub->create_datareader(topic, mw::reader_qos(id, s), l, fdds::StatusMask::all());
+    if (r == nullptr) throw std::runtime_error("could not create reader for " + topic->get_name());
+    return r;
+  }
+};
+
+/// Waits on `cv` until `ready()`, g_stop, or `timeout_s`. Returns ready().
+template <class Ready>
+bool wait_until(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, double timeout_s,
+                Ready ready) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(timeout_s));
+  while (!ready()) {
+    if (g_stop.load() || Clock::now() >= deadline) return false;
+    cv.wait_for(lock, kPoll);
+  }
+  return true;
+}
+
+// ---- sim --------------------------------------------------------------------------------------
+
+int run_sim(const Options& o) {
+  const int n = o.n;
+  const mw::QosSizing sizing{n, mw::RunMode::kLockstep, 8};
+  std::mutex m;
+  std::condition_variable cv;
+  std::set<int> ready;
+  std::set<int> controls;  // uav ids of Control(current_tick)
+  std::int64_t current_tick = -1;
+
+  mw::SampleListener<msgs::AgentStatus> status_listener;
+  status_listener.on_sample = [&](const msgs::AgentStatus& s, const fdds::SampleInfo&) {
+    std::lock_guard lock(m);
+    if (s.state() == msgs::AGENT_READY && s.uav_id() >= 1 && s.uav_id() <= n) ready.insert(s.uav_id());
+    cv.notify_all();
+  };
+  mw::SampleListener<msgs::Control> control_listener;
+  control_listener.on_sample = [&](const msgs::Control& c, const fdds::SampleInfo&) {
+    std::lock_guard lock(m);
+    if (c.tick() == current_tick) controls.insert(c.uav_id());
+    cv.notify_all();
+  };
+
+  std::unique_ptr<Node> node;
+  fdds::DataWriter* tick_writer = nullptr;
+  std::vector<fdds::DataWriter*> state_writers;
+  std::unique_ptr<mw::LivelinessKeeper> keeper;
+  try {
+    node = std::make_unique<Node>("bare-sim", o.transport);
+    auto& p = *node->participant;
+    tick_writer = Node::writer(node->publisher, mw::get_topic(p, mw::TopicId::kTickInfo, sizing),
+                               mw::TopicId::kTickInfo, sizing);
+    for (int id = 1; id <= n; ++id) {
+      state_writers.push_back(Node::writer(node->publisher, mw::get_uav_state_topic(p, id, sizing),
+                                           mw::TopicId::kUavState, sizing));
+    }
+    Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kAgentStatus, sizing),
+                 mw::TopicId::kAgentStatus, sizing, &status_listener);
+    Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kControl, sizing),
+                 mw::TopicId::kControl, sizing, &control_listener);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "[bare-sim] cannot start DDS: %s\n", e.what());
+    return kExitFailure;
+  }
+  keeper = std::make_unique<mw::LivelinessKeeper>();  // as swarm-sim: TickInfo has a lease
+  keeper->add(tick_writer);
+  auto finish = [&](int code) {
+    keeper.reset();  // before the writers go
+    return code;
+  };
+
+  const auto join_start = Clock::now();
+  {
+    std::unique_lock lock(m);
+    if (!wait_until(lock, cv, o.join_timeout_s, [&] { return static_cast<int>(ready.size()) == n; })) {
+      if (g_stop.load()) return finish(kExitInterrupted);
+      std::fprintf(stderr, "[bare-sim] only %zu of %d agents READY within %.1f s\n", ready.size(), n,
+                   o.join_timeout_s);
+      return finish(kExitFailure);
+    }
+  }
+  const double join_s = seconds_since(join_start);
+  std::fprintf(stderr, "[bare-sim] all %d agents READY in %.2f s\n", n, join_s);
+
+  std::vector<int> roster;
+  for (int id = 1; id <= n; ++id) roster.push_back(id);
+  std::vector<double> lat_ms;
+  lat_ms.reserve(static_cast<std::size_t>(o.ticks));
+  const auto run_start = Clock::now();
+  for (std::int64_t k = 0; k < o.ticks; ++k) {
+    const auto tick_start = Clock::now();
+    {
+      std::lock_guard lock(m);
+      current_tick = k;
+      controls.clear();
+    }
+    msgs::TickInfo t;
+    t.run_id(1);
+    t.tick(k);
+    t.t(static_cast<double>(k) * 0.01);
+    t.round(0);
+    t.roster(roster);
+    t.finished(false);
+    tick_writer->write(&t);
+    keeper->note_write(tick_writer);
+    for (int id = 1; id <= n; ++id) {
+      msgs::UavState st;
+      st.uav_id(id);
+      st.run_id(1);
+      st.tick(k);
+      st.t(t.t());
+      st.rz(20.0);
+      st.status(msgs::ACTIVE);
+      state_writers[static_cast<std::size_t>(id - 1)]->write(&st);
+    }
+    std::unique_lock lock(m);
+    if (!wait_until(lock, cv, o.stall_timeout_s, [&] { return static_cast<int>(controls.size()) == n; })) {
+      if (g_stop.load()) return finish(kExitInterrupted);
+      std::fprintf(stderr, "[bare-sim] tick %lld stalled %.1f s with %zu of %d controls\n",
+                   static_cast<long long>(k), o.stall_timeout_s, controls.size(), n);
+      return finish(kExitFailure);
+    }
+    lat_ms.push_back(seconds_since(tick_start) * 1e3);
+  }
+  const double wall = seconds_since(run_start);
+  {
+    msgs::TickInfo t;
+    t.run_id(1);
+    t.tick(o.ticks);
+    t.finished(true);
+    tick_writer->write(&t);
+  }
+
+  std::vector<double> sorted = lat_ms;
+  std::sort(sorted.begin(), sorted.end());
+  // The same percentile rule as swarm-sim's summary.json.
+  auto pct = [&](double q) {
+    return sorted.empty() ? 0.0
+                          : sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))];
+  };
+  double mean = 0.0;
+  for (double v : lat_ms) mean += v;
+  mean = lat_ms.empty() ? 0.0 : mean / static_cast<double>(lat_ms.size());
+  int pose_writers = 0;
+  std::size_t pose_links = 0;
+  for (int id = 1; id <= n; ++id) {
+    pose_writers += pose_needed(o.fanout, n, id) ? 1 : 0;
+    pose_links += pose_peers(o.fanout, n, id).size();
+  }
+  char json[1024];
+  std::snprintf(json, sizeof json,
+                "{\"program\": \"bare_pattern\", \"agents\": %d, \"ticks\": %lld, \"targets\": %d, "
+                "\"pose_peers\": \"%s\", \"pose_partitions\": %s, \"pose_writers\": %d, "
+                "\"mean_pose_peers\": %.3f, \"domain\": %u, \"join_s\": %.4f, \"wall_s\": %.4f, "
+                "\"ticks_per_s\": %.3f, \"tick_latency_ms\": {\"p50\": %.4f, \"p99\": %.4f, "
+                "\"max\": %.4f, \"mean\": %.4f}}\n",
+                n, static_cast<long long>(o.ticks), o.targets, o.fanout_text.c_str(),
+                o.partitions ? "true" : "false", pose_writers,
+                static_cast<double>(pose_links) / n, o.transport.domain_id, join_s, wall,
+                static_cast<double>(o.ticks) / wall, pct(0.5), pct(0.99), sorted.empty() ? 0.0 : sorted.back(),
+                mean);
+  if (o.json_file.empty()) {
+    std::fputs(json, stdout);
+    std::fflush(stdout);
+  } else {
+    std::ofstream out(o.json_file, std::ios::trunc);
+    out << json;
+    if (!out) {
+      std::fprintf(stderr, "[bare-sim] cannot write %s\n", o.json_file.c_str());
+      return finish(kExitFailure);
+    }
+  }
+  std::fprintf(stderr, "[bare-sim] %lld ticks in %.2f s: %.0f ticks/s, p50 %.3f ms, p99 %.3f ms\n",
+               static_cast<long long>(o.ticks), wall, static_cast<double>(o.ticks) / wall, pct(0.5),
+               pct(0.99));
+  // As swarm-sim: give the agents a moment to read the final TickInfo.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  return finish(kExitOk);
+}
+
+// ---- agent ------------------------------------------------------------------------------------
+
+int run_agent(const Options& o) {
+  const int n = o.n, id = o.id;
+  const mw::QosSizing sizing{n, mw::RunMode::kLockstep, 8};
+  const std::vector<int> peers = pose_peers(o.fanout, n, id);
+  const bool write_pose = pose_needed(o.fanout, n, id);
+
+  std::mutex m;
+  std::condition_variable cv;
+  std::int64_t k = 0;  // tick being worked on (guarded by m)
+  std::set<std::int64_t> ticks, states;
+  std::int64_t finished_tick = -1;
+  std::map<std::int64_t, std::set<int>> rows, poses;
+
+  mw::SampleListener<msgs::TickInfo> tick_listener;
+  tick_listener.on_sample = [&](const msgs::TickInfo& t, const fdds::SampleInfo&) {
+    std::lock_guard lock(m);
+    if (t.finished()) {
+      finished_tick = t.tick();
+    } else if (t.tick() >= k) {
+      ticks.insert(t.tick());
+    }
+    cv.notify_all();
+  };
+  mw::SampleListener<msgs::UavState> state_listener;
+  state_listener.on_sample = [&](const msgs::UavState& s, const fdds::SampleInfo&) {
+    std::lock_guard lock(m);
+    if (s.uav_id() == id && s.tick() >= k) states.insert(s.tick());
+    cv.notify_all();
+  };
+  mw::SampleListener<msgs::TargetDistances> rows_listener;
+  rows_listener.on_sample = [&](const msgs::TargetDistances& s, const fdds::SampleInfo&) {
+    std::lock_guard lock(m);
+    if (s.uav_id() != id && s.tick() >= k) rows[s.tick()].insert(s.uav_id());
+    cv.notify_all();
+  };
+  mw::SampleListener<msgs::Pose> pose_listener;
+  pose_listener.on_sample = [&](const msgs::Pose& s, const fdds::SampleInfo&) {
+    std::lock_guard lock(m);
+    if (s.uav_id() != id && s.tick() >= k) poses[s.tick()].insert(s.uav_id());
+    cv.notify_all();
+  };
+
+  const std::string who = "[bare-agent " + std::to_string(id) + "]";
+  std::unique_ptr<Node> node;
+  fdds::DataWriter *rows_writer = nullptr, *pose_writer = nullptr, *control_writer = nullptr,
+                   *status_writer = nullptr;
+  std::unique_ptr<mw::LivelinessKeeper> keeper;
+  try {
+    node = std::make_unique<Node>("bare-agent-" + std::to_string(id), o.transport);
+    auto& p = *node->participant;
+    auto* pose_topic = mw::get_topic(p, mw::TopicId::kPose, sizing);
+    rows_writer = Node::writer(node->publisher, mw::get_topic(p, mw::TopicId::kTargetDistances, sizing),
+                               mw::TopicId::kTargetDistances, sizing);
+    // Pose: with partitions, its own publisher ("from/<id>") and subscriber ("from/<peer>"...).
+    fdds::Publisher* pose_pub = node->publisher;
+    fdds::Subscriber* pose_sub = node->subscriber;
+    if (o.partitions) {
+      fdds::PublisherQos pq = fdds::PUBLISHER_QOS_DEFAULT;
+      pq.partition().push_back(partition_of(id).c_str());
+      pose_pub = write_pose ? p.create_publisher(pq) : nullptr;
+      pose_sub = nullptr;
+      if (!peers.empty()) {
+        fdds::SubscriberQos sq = fdds::SUBSCRIBER_QOS_DEFAULT;
+        for (int j : peers) sq.partition().push_back(partition_of(j).c_str());
+        pose_sub = p.create_subscriber(sq);
+        if (pose_sub == nullptr) throw std::runtime_error("could not create the pose subscriber");
+      }
+      if (write_pose && pose_pub == nullptr) throw std::runtime_error("could not create the pose publisher");
+    }
+    if (write_pose) pose_writer = Node::writer(pose_pub, pose_topic, mw::TopicId::kPose, sizing);
+    control_writer = Node::writer(node->publisher, mw::get_topic(p, mw::TopicId::kControl, sizing),
+                                  mw::TopicId::kControl, sizing);
+    status_writer = Node::writer(node->publisher, mw::get_topic(p, mw::TopicId::kAgentStatus, sizing),
+                                 mw::TopicId::kAgentStatus, sizing);
+    Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kTickInfo, sizing),
+                 mw::TopicId::kTickInfo, sizing, &tick_listener);
+    Node::reader(node->subscriber, mw::get_uav_state_topic(p, id, sizing), mw::TopicId::kUavState,
+                 sizing, &state_listener);
+    Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kTargetDistances, sizing),
+                 mw::TopicId::kTargetDistances, sizing, &rows_listener);
+    // Unpartitioned (as swarm-agent today) every agent reads every Pose; partitioned, only
+    // agents with peers have a Pose reader.
+    if (pose_sub != nullptr) {
+      Node::reader(pose_sub, pose_topic, mw::TopicId::kPose, sizing, &pose_listener);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s cannot start DDS: %s\n", who.c_str(), e.what());
+    return kExitFailure;
+  }
+  keeper = std::make_unique<mw::LivelinessKeeper>();  // as swarm-agent: Control/AgentStatus leases
+  keeper->add(control_writer);
+  keeper->add(status_writer);
+  auto finish = [&](int code) {
+    keeper.reset();
+    return code;
+  };
+  {
+    msgs::AgentStatus st;
+    st.uav_id(id);
+    st.run_id(1);
+    st.state(msgs::AGENT_READY);
+    st.pid(static_cast<std::int32_t>(::getpid()));
+    status_writer->write(&st);
+  }
+
+  std::unique_lock lock(m);
+  // The first TickInfo may take the whole join (every agent's discovery) to come.
+  double timeout = o.join_timeout_s + o.stall_timeout_s;
+  auto stalled = [&](const char* what) {
+    if (g_stop.load()) return finish(kExitInterrupted);
+    std::fprintf(stderr, "%s tick %lld: no %s within %.1f s\n", who.c_str(), static_cast<long long>(k),
+                 what, timeout);
+    return finish(kExitFailure);
+  };
+  while (true) {
+    if (!wait_until(lock, cv, timeout, [&] {
+          return (finished_tick >= 0 && k >= finished_tick) || (ticks.count(k) && states.count(k));
+        })) {
+      return stalled("TickInfo + UavState");
+    }
+    timeout = o.stall_timeout_s;
+    if (finished_tick >= 0 && k >= finished_tick) break;
+
+    msgs::TargetDistances td;
+    td.uav_id(id);
+    td.run_id(1);
+    td.tick(k);
+    td.inside_area(true);
+    td.gamma_z(20.0);
+    td.distances(std::vector<double>(static_cast<std::size_t>(o.targets), 1.0));
+    lock.unlock();
+    rows_writer->write(&td);
+    lock.lock();
+    if (!wait_until(lock, cv, timeout, [&] { return static_cast<int>(rows[k].size()) == n - 1; })) {
+      return stalled("complete distance table");
+    }
+    if (write_pose) {
+      msgs::Pose pose;
+      pose.uav_id(id);
+      pose.run_id(1);
+      pose.tick(k);
+      pose.rz(20.0);
+      pose.gamma_z(20.0);
+      lock.unlock();
+      pose_writer->write(&pose);
+      lock.lock();
+    }
+    if (!wait_until(lock, cv, timeout, [&] {
+          const auto& got = poses[k];
+          return std::includes(got.begin(), got.end(), peers.begin(), peers.end());
+        })) {
+      return stalled("poses of every peer");
+    }
+    msgs::Control c;
+    c.uav_id(id);
+    c.run_id(1);
+    c.tick(k);
+    c.round(0);
+    c.assigned_target(-1);
+    lock.unlock();
+    control_writer->write(&c);
+    keeper->note_write(control_writer);
+    lock.lock();
+    ticks.erase(ticks.begin(), ticks.upper_bound(k));
+    states.erase(states.begin(), states.upper_bound(k));
+    rows.erase(rows.begin(), rows.upper_bound(k));
+    poses.erase(poses.begin(), poses.upper_bound(k));
+    ++k;
+  }
+  lock.unlock();
+  return finish(kExitOk);
+}
+
+// ---- run: the sim and N agents as child processes ------------------------------------------
+
+struct Child {
+  pid_t pid = -1;
+  bool running = false;
+  int status = 0;
+  std::string name;
+};
+
+pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+  std::vector<std::string> a = args;
+  std::vector<char*> argv;
+  for (auto& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const int fd = log.empty() ? ::open("/dev/null", O_WRONLY | O_CLOEXEC)
+                             : ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot open " + (log.empty() ? std::string("/dev/null") : log));
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // no orphans should `run` die
+    if (::getppid() != parent) ::_exit(127);
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ::close(fd);
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  return pid;
+}
+
+void reap(std::vector<Child>& children) {
+  for (Child& c : children) {
+    if (!c.running) continue;
+    const pid_t r = ::waitpid(c.pid, &c.status, WNOHANG);
+    if (r == c.pid) c.running = false;
+  }
+}
+
+/// SIGTERM to every running child, up to `grace_s`, then SIGKILL; reaps them all.
+void stop_all(std::vector<Child>& children, double grace_s) {
+  for (Child& c : children) {
+    if (c.running) ::kill(c.pid, SIGTERM);
+  }
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(grace_s));
+  while (Clock::now() < deadline &&
+         std::any_of(children.begin(), children.end(), [](const Child& c) { return c.running; })) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    reap(children);
+  }
+  for (Child& c : children) {
+    if (!c.running) continue;
+    ::kill(c.pid, SIGKILL);
+    while (::waitpid(c.pid, &c.status, 0) < 0 && errno == EINTR) {
+    }
+    c.running = false;
+  }
+}
+
+std::string describe(int status) {
+  if (WIFEXITED(status)) return "exit " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return "signal " + std::to_string(WTERMSIG(status));
+  return "status " + std::to_string(status);
+}
+
+int run_all(const Options& o) {
+  std::error_code ec;
+  const std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  if (ec) {
+    std::fprintf(stderr, "bare_pattern: cannot find its own executable: %s\n", ec.message().c_str());
+    return kExitFailure;
+  }
+  std::string json = o.json_file;
+  bool temp_json = false;
+  if (json.empty()) {
+    char tmpl[] = "/tmp/bare_pattern.XXXXXX";
+    const int fd = ::mkstemp(tmpl);
+    if (fd < 0) {
+      std::fprintf(stderr, "bare_pattern: mkstemp: %s\n", std::strerror(errno));
+      return kExitFailure;
+    }
+    ::close(fd);
+    json = tmpl;
+    temp_json = true;
+  }
+  if (!o.log_dir.empty()) {
+    std::filesystem::create_directories(o.log_dir, ec);
+    if (ec) {
+      std::fprintf(stderr, "bare_pattern: cannot create %s: %s\n", o.log_dir.c_str(), ec.message().c_str());
+      return kExitFailure;
+    }
+  }
+  auto log_of = [&](const std::string& name) {
+    return o.log_dir.empty() ? std::string() : (std::filesystem::path(o.log_dir) / (name + ".log")).string();
+  };
+  const auto common = common_args(o);
+  std::vector<Child> children;
+  children.reserve(static_cast<std::size_t>(o.n) + 1);
+  int rc = kExitOk;
+  try {
+    std::vector<std::string> sim = {exe, "sim"};
+    sim.insert(sim.end(), common.begin(), common.end());
+    sim.insert(sim.end(), {"--json", json});
+    // The sim's stderr: its log, or ours (its progress lines are short).
+    children.push_back({spawn(sim, o.log_dir.empty() ? std::string() : log_of("sim")), true, 0, "sim"});
+    for (int id = 1; id <= o.n; ++id) {
+      std::vector<std::string> agent = {exe, "agent", "--id", std::to_string(id)};
+      agent.insert(agent.end(), common.begin(), common.end());
+      children.push_back({spawn(agent, log_of("agent_" + std::to_string(id))), true, 0,
+                          "agent " + std::to_string(id)});
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bare_pattern: %s\n", e.what());
+    stop_all(children, 2.0);
+    return kExitFailure;
+  }
+  std::fprintf(stderr, "bare_pattern: sim (pid %d) and %d agents on domain %u, %lld ticks\n",
+               children[0].pid, o.n, o.transport.domain_id, static_cast<long long>(o.ticks));
+  const auto start = Clock::now();
+  while (children[0].running) {
+    if (g_stop.load()) {
+      stop_all(children, 3.0);
+      if (temp_json) std::filesystem::remove(json, ec);
+      return kExitInterrupted;
+    }
+    if (seconds_since(start) > o.run_timeout_s) {
+      std::fprintf(stderr, "bare_pattern: the sim did not finish within %.0f s: stopping\n", o.run_timeout_s);
+      rc = kExitFailure;
+      break;
+    }
+    reap(children);
+    for (const Child& c : children) {
+      if (!c.running && &c != &children[0] && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
+        std::fprintf(stderr, "bare_pattern: %s (pid %d) ended early: %s\n", c.name.c_str(), c.pid,
+                     describe(c.status).c_str());
+        rc = kExitFailure;
+      }
+    }
+    if (rc != kExitOk) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (rc == kExitOk) {
+    // The agents leave on the final TickInfo.
+    const auto deadline = Clock::now() + std::chrono::seconds(10);
+    while (Clock::now() < deadline &&
+           std::any_of(children.begin(), children.end(), [](const Child& c) { return c.running; })) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      reap(children);
+    }
+  }
+  stop_all(children, 3.0);
+  for (const Child& c : children) {
+    if (!(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
+      std::fprintf(stderr, "bare_pattern: %s (pid %d): %s\n", c.name.c_str(), c.pid, describe(c.status).c_str());
+      rc = kExitFailure;
+    }
+  }
+  if (rc == kExitOk) {
+    std::ifstream in(json);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (text.str().empty()) {
+      std::fprintf(stderr, "bare_pattern: the sim wrote no result to %s\n", json.c_str());
+      rc = kExitFailure;
+    } else {
+      std::fputs(text.str().c_str(), stdout);
+    }
+  }
+  if (temp_json) std::filesystem::remove(json, ec);
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"bare_pattern: dds-swarm's lockstep message pattern over bare Fast DDS (no maths), "
+               "loopback only"};
+  app.require_subcommand(1);
+  auto add_common = [&o](CLI::App* cmd) {
+    cmd->add_option("--n", o.n, "Number of agents (UAV ids 1..N)")->check(CLI::Range(1, 120));
+    cmd->add_option("--ticks", o.ticks, "Ticks to run (swarm-sim runs t_end/dt + 1)")
+        ->check(CLI::Range(1LL, 100000000LL));
+    cmd->add_option("--targets", o.targets, "Distances per TargetDistances row")->check(CLI::Range(1, 1000));
+    cmd->add_option("--pose-peers", o.fanout_text,
+                    "Whose poses each agent waits for: all | none | K (K nearest ids on the ring) | "
+                    "grid:COLUMNS (8 lattice neighbours)");
+    cmd->add_flag("--pose-partitions", o.partitions,
+                  "Deliver each Pose only to the agents that need it (partitions from/<id>)");
+    cmd->add_option("--domain", o.transport.domain_id, "DDS domain id (0..231)")->check(CLI::Range(0u, 231u));
+    cmd->add_flag("--dds-shm", o.transport.shared_memory, "Add the shared-memory transport");
+    cmd->add_option("--dds-max-participants", o.transport.max_participants_per_host,
+                    "Participants per host probed by unicast discovery (1..120)")
+        ->check(CLI::Range(1u, 120u));
+    cmd->add_option("--join-timeout", o.join_timeout_s, "Seconds for every agent to be READY")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--stall-timeout", o.stall_timeout_s, "Seconds any one wait of a tick may take")
+        ->check(CLI::PositiveNumber);
+  };
+  auto* run = app.add_subcommand("run", "Start the sim and N agents, print the sim's JSON result");
+  add_common(run);
+  run->add_option("--json", o.json_file, "Also keep the result in this file");
+  run->add_option("--logs", o.log_dir, "Folder for sim.log and agent_<id>.log (default: none)");
+  run->add_option("--timeout", o.run_timeout_s, "Seconds the whole run may take")->check(CLI::PositiveNumber);
+  auto* sim = app.add_subcommand("sim", "The sim process (prints or writes the JSON result)");
+  add_common(sim);
+  sim->add_option("--json", o.json_file, "Write the result here (default: stdout)");
+  auto* agent = app.add_subcommand("agent", "One agent process");
+  add_common(agent);
+  agent->add_option("--id", o.id, "Agent / UAV id, 1..N")->required();
+  try {
+    app.parse(argc, argv);
+    o.fanout = parse_fanout(o.fanout_text);
+    if (*agent && (o.id < 1 || o.id > o.n)) {
+      throw std::invalid_argument("--id " + std::to_string(o.id) + " is not in 1..--n (" +
+                                  std::to_string(o.n) + ")");
+    }
+    if (o.fanout.kind == PoseFanout::Kind::kGrid && o.fanout.param > o.n) {
+      throw std::invalid_argument("--pose-peers " + o.fanout_text + ": more columns than agents");
+    }
+    mw::make_participant_qos("check", o.transport);  // domain / peer range problems, now
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? kExitOk : kExitBadArgs;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bare_pattern: error: %s\n", e.what());
+    return kExitBadArgs;
+  }
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, nullptr);
+  ::sigaction(SIGTERM, &sa, nullptr);
+  if (*run) return run_all(o);
+  if (*sim) return run_sim(o);
+  return run_agent(o);
+}

@@ -1,0 +1,536 @@
+#!/usr/bin/env python3
+"""Distributed benchmarks of dds-swarm (BENCHMARKS.md "Distributed"), Python stdlib only.
+
+For each N, interleaved and repeated (--rounds), every run on its own DDS domain:
+  bare        build/bench/bare_pattern run  (the lockstep message pattern, no maths)
+  lockstep    build/swarm run bench/scenarios/lattice_N.yaml        (sim + N agent processes)
+  in-process  build/swarm run bench/scenarios/lattice_N.yaml --in-process
+and prints ticks/s, tick latency p50/p99 and the ratios of each round (same round = same
+machine load). While a run goes, /proc/<pid>/status (VmRSS, VmHWM, Threads) of every process
+it started is sampled, and the UDP counters of /proc/net/snmp are read before and after.
+
+Sections (--sections, comma-separated):
+  lockstep   the three programs above for --ns
+  realtime   swarm run --mode realtime for --ns: missed-deadline fraction (summary.json)
+  join       time until all matched (sim join_s) for --join-ns, `swarm run` and bare_pattern
+  discovery  N = --discovery-n started by this script (swarm-sim + swarm-agent, as the
+             launcher does) with --dds-max-participants / --dds-shm variants: join_s, CPU
+             seconds and UDP datagrams until joined
+
+    tools/bench_distributed.py                       # lockstep + realtime, N = 3 10 30, 3 rounds
+    tools/bench_distributed.py --sections join --join-ns 10,30,60
+    tools/bench_distributed.py --sections discovery --discovery-n 60
+
+Every wait is bounded (--timeout per run); only processes this script started are signalled,
+by PID. Exit status: 0 ok, 1 a run failed, 2 bad arguments.
+"""
+import argparse
+import json
+import os
+import signal
+import statistics
+import subprocess
+import sys
+import threading
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CLK_TCK = os.sysconf("SC_CLK_TCK")
+
+
+class RunFailed(Exception):
+    pass
+
+
+# ---- /proc ----------------------------------------------------------------------------------
+
+def read_status(pid):
+    """VmRSS, VmHWM [KiB] and Threads of a pid, or None if it is gone."""
+    try:
+        with open("/proc/%d/status" % pid) as f:
+            text = f.read()
+    except OSError:
+        return None
+    out = {}
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        if key in ("VmRSS", "VmHWM"):
+            out[key] = int(value.split()[0])
+        elif key == "Threads":
+            out[key] = int(value)
+    return out if "VmRSS" in out else None
+
+
+def read_stat(pid):
+    """(ppid, utime + stime [s]) or None."""
+    try:
+        with open("/proc/%d/stat" % pid) as f:
+            text = f.read()
+    except OSError:
+        return None
+    fields = text[text.rfind(")") + 2:].split()
+    return int(fields[1]), (int(fields[11]) + int(fields[12])) / CLK_TCK
+
+
+def read_cmdline(pid):
+    try:
+        with open("/proc/%d/cmdline" % pid, "rb") as f:
+            return [a.decode(errors="replace") for a in f.read().split(b"\0") if a]
+    except OSError:
+        return []
+
+
+def descendants(root):
+    """Pids of every live descendant of root (root included)."""
+    children = {}
+    for name in os.listdir("/proc"):
+        if not name.isdigit():
+            continue
+        st = read_stat(int(name))
+        if st is not None:
+            children.setdefault(st[0], []).append(int(name))
+    out, todo = [], [root]
+    while todo:
+        p = todo.pop()
+        out.append(p)
+        todo.extend(children.get(p, []))
+    return out
+
+
+def udp_counters():
+    """Udp counters of this network namespace (/proc/net/snmp)."""
+    with open("/proc/net/snmp") as f:
+        lines = [l.split() for l in f if l.startswith("Udp:")]
+    return {k: int(v) for k, v in zip(lines[0][1:], lines[1][1:])}
+
+
+def classify(cmd):
+    exe = os.path.basename(cmd[0]) if cmd else "?"
+    if exe == "bare_pattern" and len(cmd) > 1:
+        return "bare-" + cmd[1]  # bare-run / bare-sim / bare-agent
+    return exe  # swarm / swarm-sim / swarm-agent
+
+
+class Sampler(threading.Thread):
+    """Samples /proc of root's process tree every `period` s until stop()."""
+
+    def __init__(self, root, period=0.2):
+        """root: a pid (its whole tree is sampled) or a callable returning the pids."""
+        super().__init__(daemon=True)
+        self.root, self.period = root, period
+        self.procs = {}     # pid -> {kind, rss_max, hwm, threads_max, cpu}
+        self.timeline = []  # (t, total cpu of the tree [s], udp counters)
+        self._stop = threading.Event()
+        self.t0 = time.monotonic()
+
+    def sample(self):
+        pids = self.root() if callable(self.root) else descendants(self.root)
+        for pid in pids:
+            st, stat = read_status(pid), read_stat(pid)
+            if st is None or stat is None:
+                continue
+            p = self.procs.get(pid)
+            if p is None:
+                p = self.procs[pid] = {"kind": classify(read_cmdline(pid)), "rss_max": 0, "hwm": 0,
+                                       "threads_max": 0, "cpu": 0.0}
+            p["rss_max"] = max(p["rss_max"], st["VmRSS"])
+            p["hwm"] = max(p["hwm"], st.get("VmHWM", 0))
+            p["threads_max"] = max(p["threads_max"], st.get("Threads", 0))
+            p["cpu"] = stat[1]
+        # CPU of processes that have exited since stays at its last sample.
+        total = sum(p["cpu"] for p in self.procs.values())
+        self.timeline.append((time.monotonic() - self.t0, total, udp_counters()))
+
+    def run(self):
+        while not self._stop.is_set():
+            self.sample()
+            self._stop.wait(self.period)
+
+    def stop(self):
+        self._stop.set()
+        self.join()
+
+    def by_kind(self, kind):
+        return [p for p in self.procs.values() if p["kind"] == kind]
+
+    def at(self, t):
+        """(cpu, udp) of the first sample at or after t seconds (else the last)."""
+        for s in self.timeline:
+            if s[0] >= t:
+                return s
+        return self.timeline[-1]
+
+
+# ---- running one program ---------------------------------------------------------------------
+
+def run_cmd(cmd, timeout, log_path, sample=True):
+    """Runs cmd (own process group), samples it, returns (stdout, stderr text, sampler)."""
+    os.makedirs(os.path.dirname(log_path), exist_ok=True)
+    udp0 = udp_counters()
+    with open(log_path, "w") as err:
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=err, cwd=ROOT,
+                                start_new_session=True)
+        sampler = Sampler(proc.pid) if sample else None
+        if sampler:
+            sampler.start()
+        try:
+            out, _ = proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            proc.send_signal(signal.SIGTERM)  # the program stops and reaps its own children
+            try:
+                proc.communicate(timeout=15)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.communicate()
+            raise RunFailed("%s: timed out after %.0f s (log %s)" % (cmd[0], timeout, log_path))
+        finally:
+            if sampler:
+                sampler.stop()
+    udp1 = udp_counters()
+    with open(log_path) as f:
+        err_text = f.read()
+    if proc.returncode != 0:
+        raise RunFailed("%s exited %d; log %s:\n%s" % (" ".join(cmd), proc.returncode, log_path,
+                                                        "\n".join(err_text.splitlines()[-8:])))
+    if sampler:
+        sampler.udp = {k: udp1[k] - udp0[k] for k in udp0}
+    return out.decode(), err_text, sampler
+
+
+class Domains:
+    def __init__(self, base):
+        self.next = base
+
+    def take(self):
+        d = self.next
+        self.next = self.next + 1 if self.next < 198 else 100
+        return d
+
+
+def scenario_path(n):
+    p = os.path.join(ROOT, "bench", "scenarios", "lattice_%d.yaml" % n)
+    if not os.path.exists(p):
+        raise RunFailed("no benchmark scenario %s (bench/scenarios/make_lattice.py)" % p)
+    return p
+
+
+GRID_COLUMNS = {3: 3, 10: 5, 30: 6, 60: 10}  # as bench/scenarios/make_lattice.py
+
+
+def ticks_of(path):
+    """t_end / dt + 1 of a lattice scenario (both keys are in its params)."""
+    dt = t_end = None
+    with open(path) as f:
+        for line in f:
+            key, _, rest = line.strip().partition(":")
+            if key == "dt":
+                dt = float(rest.split("#")[0])
+            elif key == "t_end":
+                t_end = float(rest.split("#")[0])
+    return int(round(t_end / dt)) + 1
+
+
+def run_bare(a, n, domain, tag, fanout=None, partitions=False):
+    cmd = [a.bare, "run", "--n", str(n), "--ticks", str(ticks_of(scenario_path(n))),
+           "--domain", str(domain), "--pose-peers", fanout or "grid:%d" % GRID_COLUMNS[n],
+           "--timeout", str(a.timeout)]
+    if partitions:
+        cmd.append("--pose-partitions")
+    out, _, s = run_cmd(cmd, a.timeout + 30, os.path.join(a.out, "logs", tag + ".log"))
+    r = json.loads(out)
+    r["sampler"] = s
+    return r
+
+
+def run_swarm(a, n, domain, tag, mode="lockstep"):
+    out_dir = os.path.join(a.out, tag)
+    cmd = [a.swarm, "run", scenario_path(n), "--out", out_dir, "--domain", str(domain),
+           "--quiet", "--join-timeout", str(a.join_timeout)]
+    if mode != "lockstep":
+        cmd += ["--mode", mode]
+    _, _, s = run_cmd(cmd, a.timeout, os.path.join(a.out, "logs", tag + ".log"))
+    with open(os.path.join(out_dir, "summary.json")) as f:
+        d = json.load(f)["distributed"]
+    d["sampler"] = s
+    return d
+
+
+def run_in_process(a, n, tag):
+    out_dir = os.path.join(a.out, tag)
+    cmd = [a.swarm, "run", scenario_path(n), "--out", out_dir, "--in-process"]
+    _, err, _ = run_cmd(cmd, a.timeout, os.path.join(a.out, "logs", tag + ".log"), sample=False)
+    # Last progress line: "[swarm] t = ... tick K / K, R ticks/s"
+    lines = [l for l in err.splitlines() if l.startswith("[swarm] t =")]
+    if not lines:
+        raise RunFailed("no progress line from the in-process run (%s)" % tag)
+    return {"ticks_per_s": float(lines[-1].split(",")[-1].split()[0])}
+
+
+# ---- formatting ------------------------------------------------------------------------------
+
+def med(values):
+    return statistics.median(values) if values else float("nan")
+
+
+def table(rows, header):
+    widths = [max(len(str(x)) for x in col) for col in zip(header, *rows)]
+    line = lambda r: "| " + " | ".join(str(x).rjust(w) for x, w in zip(r, widths)) + " |"
+    print(line(header))
+    print("|" + "|".join("-" * (w + 1) + ":" for w in widths) + "|")
+    for r in rows:
+        print(line(r))
+    print()
+
+
+def mib(kib):
+    return kib / 1024.0
+
+
+def process_stats(samplers, kind):
+    procs = [p for s in samplers for p in s.by_kind(kind)]
+    if not procs:
+        return None
+    hwm = [mib(p["hwm"]) for p in procs]
+    thr = [p["threads_max"] for p in procs]
+    return {"count": len(procs), "hwm_med": med(hwm), "hwm_max": max(hwm),
+            "rss_max": max(mib(p["rss_max"]) for p in procs), "thr_med": med(thr), "thr_max": max(thr)}
+
+
+# ---- sections --------------------------------------------------------------------------------
+
+def section_lockstep(a, doms, results):
+    runs = {n: {"bare": [], "dist": [], "inproc": []} for n in a.ns}
+    for r in range(1, a.rounds + 1):
+        for n in a.ns:
+            tag = "r%d_n%d" % (r, n)
+            b = run_bare(a, n, doms.take(), tag + "_bare")
+            d = run_swarm(a, n, doms.take(), tag + "_lockstep")
+            i = run_in_process(a, n, tag + "_inproc")
+            runs[n]["bare"].append(b)
+            runs[n]["dist"].append(d)
+            runs[n]["inproc"].append(i)
+            print("round %d N=%d: bare %.0f ticks/s (p50 %.2f ms), lockstep %.0f ticks/s (p50 %.2f ms), "
+                  "in-process %.0f ticks/s" % (r, n, b["ticks_per_s"], b["tick_latency_ms"]["p50"],
+                                               d["ticks_per_s"], d["tick_latency_ms"]["p50"],
+                                               i["ticks_per_s"]), file=sys.stderr, flush=True)
+    print("### Lockstep: ticks/s and tick latency, per round (same round = same load)\n")
+    rows = []
+    for n in a.ns:
+        for r, (b, d, i) in enumerate(zip(runs[n]["bare"], runs[n]["dist"], runs[n]["inproc"]), 1):
+            rows.append([n, r, "%.0f" % b["ticks_per_s"], "%.2f / %.2f" % (b["tick_latency_ms"]["p50"], b["tick_latency_ms"]["p99"]),
+                         "%.0f" % d["ticks_per_s"], "%.2f / %.2f" % (d["tick_latency_ms"]["p50"], d["tick_latency_ms"]["p99"]),
+                         "%.0f" % i["ticks_per_s"],
+                         "%.2f" % (b["ticks_per_s"] / d["ticks_per_s"]),
+                         "%.2f" % (d["tick_latency_ms"]["p50"] / b["tick_latency_ms"]["p50"]),
+                         "%.0f" % (i["ticks_per_s"] / d["ticks_per_s"])])
+    table(rows, ["N", "round", "bare ticks/s", "bare p50 / p99 ms", "lockstep ticks/s",
+                 "lockstep p50 / p99 ms", "in-process ticks/s", "tick time lockstep/bare",
+                 "p50 lockstep/bare", "tick time lockstep/in-process"])
+    print("### Lockstep: medians over %d rounds (ratios: median of the per-round ratios)\n" % a.rounds)
+    rows = []
+    for n in a.ns:
+        B, D, I = runs[n]["bare"], runs[n]["dist"], runs[n]["inproc"]
+        ratio = med([b["ticks_per_s"] / d["ticks_per_s"] for b, d in zip(B, D)])
+        rows.append([n, "%.0f" % med([b["ticks_per_s"] for b in B]),
+                     "%.2f / %.2f" % (med([b["tick_latency_ms"]["p50"] for b in B]), med([b["tick_latency_ms"]["p99"] for b in B])),
+                     "%.0f" % med([d["ticks_per_s"] for d in D]),
+                     "%.2f / %.2f" % (med([d["tick_latency_ms"]["p50"] for d in D]), med([d["tick_latency_ms"]["p99"] for d in D])),
+                     "%.0f" % med([i["ticks_per_s"] for i in I]),
+                     "%.2f" % ratio, "yes" if ratio <= 1.25 else "NO",
+                     "%.0f" % med([i["ticks_per_s"] / d["ticks_per_s"] for i, d in zip(I, D)]),
+                     "%.2f" % med([d["join_s"] for d in D])])
+    table(rows, ["N", "bare ticks/s", "bare p50 / p99 ms", "lockstep ticks/s", "lockstep p50 / p99 ms",
+                 "in-process ticks/s", "lockstep/bare tick time", "<= 1.25x", "lockstep/in-process",
+                 "join s"])
+    print("### Memory and threads per process (sampled every 0.2 s during the lockstep runs)\n")
+    rows = []
+    for n in a.ns:
+        for label, runs_of, kinds in (("lockstep", runs[n]["dist"], ("swarm-agent", "swarm-sim")),
+                                      ("bare", runs[n]["bare"], ("bare-agent", "bare-sim"))):
+            samplers = [x["sampler"] for x in runs_of]
+            for kind in kinds:
+                st = process_stats(samplers, kind)
+                if st is None:
+                    continue
+                rows.append([n, kind, st["count"], "%.1f" % st["hwm_med"], "%.1f" % st["hwm_max"],
+                             "%d / %d" % (st["thr_med"], st["thr_max"]),
+                             ("yes" if st["hwm_max"] <= 20.0 else "NO") if kind.endswith("agent") else ""])
+    table(rows, ["N", "process", "processes sampled", "VmHWM median MiB", "VmHWM max MiB",
+                 "threads median / max", "agent <= 20 MiB"])
+    results["lockstep"] = {n: {k: [{kk: vv for kk, vv in x.items() if kk != "sampler"} for x in v]
+                               for k, v in runs[n].items()} for n in a.ns}
+
+
+def section_realtime(a, doms, results):
+    runs = {n: [] for n in a.ns}
+    for r in range(1, a.rounds + 1):
+        for n in a.ns:
+            d = run_swarm(a, n, doms.take(), "r%d_n%d_realtime" % (r, n), mode="realtime")
+            runs[n].append(d)
+            print("round %d N=%d realtime: missed fraction %.4f" % (r, n, d["missed_fraction"]),
+                  file=sys.stderr, flush=True)
+    print("### Realtime at 100 Hz (dt = 0.01 s): missed-deadline fraction\n")
+    rows = []
+    for n in a.ns:
+        for r, d in enumerate(runs[n], 1):
+            rows.append([n, r, d["missed_controls"], (len(d.get("missed_controls_by_uav", {}))),
+                         "%.4f" % d["missed_fraction"], d["late_controls"], "%.1f" % d["ticks_per_s"],
+                         "%.2f / %.2f" % (d["tick_latency_ms"]["p50"], d["tick_latency_ms"]["p99"])])
+    table(rows, ["N", "round", "missed controls", "UAVs that missed", "missed fraction", "late controls",
+                 "ticks/s", "tick p50 / p99 ms"])
+    results["realtime"] = {n: [{k: v for k, v in d.items() if k != "sampler"} for d in runs[n]] for n in a.ns}
+
+
+def section_join(a, doms, results):
+    rows, res = [], {}
+    for r in range(1, a.rounds + 1):
+        for n in a.join_ns:
+            tag = "r%d_n%d_join" % (r, n)
+            b = run_bare(a, n, doms.take(), tag + "_bare")
+            d = run_swarm(a, n, doms.take(), tag + "_lockstep")
+            res.setdefault(n, []).append({"bare_join_s": b["join_s"], "join_s": d["join_s"]})
+            rows.append([n, r, "%.2f" % d["join_s"], "%.2f" % b["join_s"],
+                         "%.1f" % d["ticks_per_s"], "%.1f" % b["ticks_per_s"]])
+            print("round %d N=%d: join %.2f s (bare %.2f s)" % (r, n, d["join_s"], b["join_s"]),
+                  file=sys.stderr, flush=True)
+    print("### Time until all matched (sim join_s)\n")
+    table(rows, ["N", "round", "swarm run join s", "bare_pattern join s", "swarm ticks/s", "bare ticks/s"])
+    results["join"] = res
+
+
+def spawn_direct(a, n, domain, extra, tag):
+    """swarm-sim + N swarm-agent started here, as the launcher does; returns the join figures."""
+    out_dir = os.path.join(a.out, tag)
+    logs = os.path.join(out_dir, "logs")
+    os.makedirs(logs, exist_ok=True)
+    bin_dir = os.path.dirname(a.swarm)
+    common = ["--domain", str(domain), "--join-timeout", str(a.join_timeout)] + extra
+    procs = []
+    udp0 = udp_counters()
+    t0 = time.monotonic()
+    sampler = Sampler(lambda: [p.pid for p in procs])
+    sampler.t0 = t0
+    try:
+        with open(os.path.join(logs, "sim.log"), "w") as f:
+            procs.append(subprocess.Popen([os.path.join(bin_dir, "swarm-sim"), scenario_path(n), "--out",
+                                           out_dir, "--quiet"] + common, stdout=f, stderr=f, cwd=ROOT))
+        for i in range(1, n + 1):
+            with open(os.path.join(logs, "agent_%d.log" % i), "w") as f:
+                procs.append(subprocess.Popen([os.path.join(bin_dir, "swarm-agent"), "--id", str(i)] + common,
+                                              stdout=f, stderr=f, cwd=ROOT))
+        sampler.start()
+        try:
+            procs[0].wait(timeout=a.timeout)
+        except subprocess.TimeoutExpired:
+            raise RunFailed("%s: swarm-sim did not finish within %d s" % (tag, a.timeout))
+        for p in procs[1:]:
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                pass
+    finally:
+        sampler.stop()
+        for p in procs:  # only ours, by PID
+            if p.poll() is None:
+                p.terminate()
+        for p in procs:
+            try:
+                p.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+    if procs[0].returncode != 0:
+        raise RunFailed("%s: swarm-sim exited %d (logs %s)" % (tag, procs[0].returncode, logs))
+    with open(os.path.join(out_dir, "summary.json")) as f:
+        d = json.load(f)["distributed"]
+    _, cpu, udp = sampler.at(d["join_s"] + 0.3)  # sim start + its join
+    return {"join_s": d["join_s"], "ticks_per_s": d["ticks_per_s"], "cpu_s_join": cpu,
+            "udp_out_join": udp["OutDatagrams"] - udp0["OutDatagrams"],
+            "udp_rcvbuf_err_join": udp["RcvbufErrors"] - udp0["RcvbufErrors"],
+            "udp_in_err_join": udp["InErrors"] - udp0["InErrors"]}
+
+
+def section_discovery(a, doms, results):
+    n = a.discovery_n
+    variants = [("max-participants 120 (default)", []),
+                ("max-participants %d" % (n + 4), ["--dds-max-participants", str(n + 4)]),
+                ("max-participants 120 + SHM", ["--dds-shm"])]
+    rows, res = [], {}
+    for r in range(1, a.rounds + 1):
+        for name, extra in variants:
+            x = spawn_direct(a, n, doms.take(), extra, "r%d_disc_%d_%s" % (r, n, "_".join(extra).replace("-", "") or "default"))
+            res.setdefault(name, []).append(x)
+            rows.append([name, r, "%.2f" % x["join_s"], "%.1f" % x["cpu_s_join"],
+                         "%.2f" % (x["cpu_s_join"] / max(x["join_s"] + 0.3, 1e-9)),
+                         x["udp_out_join"], x["udp_rcvbuf_err_join"], "%.1f" % x["ticks_per_s"]])
+            print("round %d N=%d %s: join %.2f s, cpu %.1f s, %d datagrams, %d rcvbuf errors" % (
+                r, n, name, x["join_s"], x["cpu_s_join"], x["udp_out_join"], x["udp_rcvbuf_err_join"]),
+                file=sys.stderr, flush=True)
+    print("### Discovery of N = %d processes started back to back (swarm-sim + swarm-agent)\n" % n)
+    print("CPU and datagrams: all processes, from the first start until join_s + 0.3 s; "
+          "UDP counters are per network namespace (exact only when nothing else uses it).\n")
+    table(rows, ["variant", "round", "join s", "CPU s until joined", "cores busy", "UDP datagrams sent",
+                 "UDP rcvbuf errors", "ticks/s"])
+    results["discovery"] = res
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"), help="build folder (default build/)")
+    ap.add_argument("--out", default=os.path.join(ROOT, "out", "bench"), help="outputs and logs")
+    ap.add_argument("--sections", default="lockstep,realtime")
+    ap.add_argument("--ns", default="3,10,30")
+    ap.add_argument("--join-ns", default="10,30,60")
+    ap.add_argument("--discovery-n", type=int, default=60)
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--domain-base", type=int, default=100)
+    ap.add_argument("--timeout", type=int, default=600, help="seconds one run may take")
+    ap.add_argument("--join-timeout", type=float, default=120.0)
+    ap.add_argument("--json", help="also write every figure to this file")
+    a = ap.parse_args()
+    try:
+        a.ns = [int(x) for x in a.ns.split(",")]
+        a.join_ns = [int(x) for x in a.join_ns.split(",")]
+        sections = a.sections.split(",")
+        for s in sections:
+            if s not in ("lockstep", "realtime", "join", "discovery"):
+                raise ValueError("unknown section '%s'" % s)
+        if not 100 <= a.domain_base <= 198:
+            raise ValueError("--domain-base must be in 100..198")
+        if a.rounds < 1:
+            raise ValueError("--rounds must be >= 1")
+        for n in set(a.ns + a.join_ns + ([a.discovery_n] if "discovery" in sections else [])):
+            scenario_path(n)
+    except (ValueError, RunFailed) as e:
+        print("error: %s" % e, file=sys.stderr)
+        return 2
+    a.swarm = os.path.join(a.build, "swarm")
+    a.bare = os.path.join(a.build, "bench", "bare_pattern")
+    for exe in (a.swarm, a.bare):
+        if not os.access(exe, os.X_OK):
+            print("error: %s not built (cmake --build --preset default)" % exe, file=sys.stderr)
+            return 2
+    os.makedirs(a.out, exist_ok=True)
+    print("# bench_distributed %s, %s, nproc %d, load %s\n" % (
+        time.strftime("%Y-%m-%d %H:%M"), os.uname().release, os.cpu_count(),
+        " ".join("%.2f" % x for x in os.getloadavg())))
+    doms = Domains(a.domain_base)
+    results = {}
+    try:
+        for s in sections:
+            {"lockstep": section_lockstep, "realtime": section_realtime, "join": section_join,
+             "discovery": section_discovery}[s](a, doms, results)
+    except RunFailed as e:
+        print("error: %s" % e, file=sys.stderr)
+        return 1
+    finally:
+        print("load average at the end: %s" % " ".join("%.2f" % x for x in os.getloadavg()))
+        if a.json:
+            with open(a.json, "w") as f:
+                json.dump(results, f, indent=1, default=str)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
