@@ -3,6 +3,7 @@
 
 For each N, interleaved and repeated (--rounds), every run on its own DDS domain:
   bare        build/bench/bare_pattern run  (the lockstep message pattern, no maths)
+  bare+part   the same with --pose-partitions (neighbour-only pose delivery)
   lockstep    build/swarm run bench/scenarios/lattice_N.yaml        (sim + N agent processes)
   in-process  build/swarm run bench/scenarios/lattice_N.yaml --in-process
 and prints ticks/s, tick latency p50/p99 and the ratios of each round (same round = same
@@ -84,7 +85,9 @@ def descendants(root):
     """Pids of every live descendant of root (root included)."""
     children = {}
     for name in os.listdir("/proc"):
-        if not name.isdigit():
+        # Children get higher pids than their parent (barring pid wrap-around): skipping the
+        # older processes keeps a scan cheap on a busy machine.
+        if not name.isdigit() or int(name) < root:
             continue
         st = read_stat(int(name))
         if st is not None:
@@ -114,13 +117,13 @@ def classify(cmd):
 class Sampler(threading.Thread):
     """Samples /proc of root's process tree every `period` s until stop()."""
 
-    def __init__(self, root, period=0.2):
+    def __init__(self, root, period=0.1):
         """root: a pid (its whole tree is sampled) or a callable returning the pids."""
         super().__init__(daemon=True)
         self.root, self.period = root, period
         self.procs = {}     # pid -> {kind, rss_max, hwm, threads_max, cpu}
         self.timeline = []  # (t, total cpu of the tree [s], udp counters)
-        self._stop = threading.Event()
+        self._halt = threading.Event()
         self.t0 = time.monotonic()
 
     def sample(self):
@@ -142,12 +145,12 @@ class Sampler(threading.Thread):
         self.timeline.append((time.monotonic() - self.t0, total, udp_counters()))
 
     def run(self):
-        while not self._stop.is_set():
+        while not self._halt.is_set():
             self.sample()
-            self._stop.wait(self.period)
+            self._halt.wait(self.period)
 
     def stop(self):
-        self._stop.set()
+        self._halt.set()
         self.join()
 
     def by_kind(self, kind):
@@ -239,6 +242,7 @@ def run_bare(a, n, domain, tag, fanout=None, partitions=False):
     out, _, s = run_cmd(cmd, a.timeout + 30, os.path.join(a.out, "logs", tag + ".log"))
     r = json.loads(out)
     r["sampler"] = s
+    r["udp_datagrams_per_tick"], r["cpu_ms_per_tick"] = mid_run_rates(r)
     return r
 
 
@@ -252,6 +256,7 @@ def run_swarm(a, n, domain, tag, mode="lockstep"):
     with open(os.path.join(out_dir, "summary.json")) as f:
         d = json.load(f)["distributed"]
     d["sampler"] = s
+    d["udp_datagrams_per_tick"], d["cpu_ms_per_tick"] = mid_run_rates(d)
     return d
 
 
@@ -267,6 +272,23 @@ def run_in_process(a, n, tag):
 
 
 # ---- formatting ------------------------------------------------------------------------------
+
+def mid_run_rates(run):
+    """(UDP datagrams sent, CPU ms of all processes) per tick, from the rates over the middle
+    80 % of the ticking phase (discovery and teardown excluded). Datagrams are exact only in
+    a network namespace of its own (e.g. under netsandbox): /proc/net/snmp counts the whole
+    namespace."""
+    s = run.get("sampler")
+    if s is None or len(s.timeline) < 3:
+        return float("nan"), float("nan")
+    start = run["join_s"] + 0.15
+    t1, t2 = start + 0.1 * run["wall_s"], start + 0.9 * run["wall_s"]
+    a, b = s.at(t1), s.at(t2)
+    if b[0] <= a[0]:
+        return float("nan"), float("nan")
+    ticks = (b[0] - a[0]) * run["ticks_per_s"]
+    return ((b[2]["OutDatagrams"] - a[2]["OutDatagrams"]) / ticks, (b[1] - a[1]) * 1e3 / ticks)
+
 
 def med(values):
     return statistics.median(values) if values else float("nan")
@@ -299,13 +321,15 @@ def process_stats(samplers, kind):
 # ---- sections --------------------------------------------------------------------------------
 
 def section_lockstep(a, doms, results):
-    runs = {n: {"bare": [], "dist": [], "inproc": []} for n in a.ns}
+    runs = {n: {"bare": [], "bare_part": [], "dist": [], "inproc": []} for n in a.ns}
     for r in range(1, a.rounds + 1):
         for n in a.ns:
             tag = "r%d_n%d" % (r, n)
             b = run_bare(a, n, doms.take(), tag + "_bare")
             d = run_swarm(a, n, doms.take(), tag + "_lockstep")
             i = run_in_process(a, n, tag + "_inproc")
+            bp = run_bare(a, n, doms.take(), tag + "_bare_partitions", partitions=True)
+            runs[n]["bare_part"].append(bp)
             runs[n]["bare"].append(b)
             runs[n]["dist"].append(d)
             runs[n]["inproc"].append(i)
@@ -316,16 +340,24 @@ def section_lockstep(a, doms, results):
     print("### Lockstep: ticks/s and tick latency, per round (same round = same load)\n")
     rows = []
     for n in a.ns:
-        for r, (b, d, i) in enumerate(zip(runs[n]["bare"], runs[n]["dist"], runs[n]["inproc"]), 1):
+        for r, (b, d, i, bp) in enumerate(zip(runs[n]["bare"], runs[n]["dist"], runs[n]["inproc"],
+                                              runs[n]["bare_part"]), 1):
             rows.append([n, r, "%.0f" % b["ticks_per_s"], "%.2f / %.2f" % (b["tick_latency_ms"]["p50"], b["tick_latency_ms"]["p99"]),
                          "%.0f" % d["ticks_per_s"], "%.2f / %.2f" % (d["tick_latency_ms"]["p50"], d["tick_latency_ms"]["p99"]),
                          "%.0f" % i["ticks_per_s"],
                          "%.2f" % (b["ticks_per_s"] / d["ticks_per_s"]),
                          "%.2f" % (d["tick_latency_ms"]["p50"] / b["tick_latency_ms"]["p50"]),
-                         "%.0f" % (i["ticks_per_s"] / d["ticks_per_s"])])
+                         "%.0f" % (i["ticks_per_s"] / d["ticks_per_s"]),
+                         "%.0f / %.0f" % (b["udp_datagrams_per_tick"], d["udp_datagrams_per_tick"]),
+                         "%.2f / %.2f" % (b["cpu_ms_per_tick"], d["cpu_ms_per_tick"]),
+                         "%.0f (%.2f / %.2f ms, %.0f dgrams)" % (
+                             bp["ticks_per_s"], bp["tick_latency_ms"]["p50"], bp["tick_latency_ms"]["p99"],
+                             bp["udp_datagrams_per_tick"])])
     table(rows, ["N", "round", "bare ticks/s", "bare p50 / p99 ms", "lockstep ticks/s",
                  "lockstep p50 / p99 ms", "in-process ticks/s", "tick time lockstep/bare",
-                 "p50 lockstep/bare", "tick time lockstep/in-process"])
+                 "p50 lockstep/bare", "tick time lockstep/in-process",
+                 "UDP datagrams/tick bare / lockstep", "CPU ms/tick bare / lockstep",
+                 "bare, neighbour-only poses: ticks/s (p50 / p99, datagrams/tick)"])
     print("### Lockstep: medians over %d rounds (ratios: median of the per-round ratios)\n" % a.rounds)
     rows = []
     for n in a.ns:
@@ -342,7 +374,7 @@ def section_lockstep(a, doms, results):
     table(rows, ["N", "bare ticks/s", "bare p50 / p99 ms", "lockstep ticks/s", "lockstep p50 / p99 ms",
                  "in-process ticks/s", "lockstep/bare tick time", "<= 1.25x", "lockstep/in-process",
                  "join s"])
-    print("### Memory and threads per process (sampled every 0.2 s during the lockstep runs)\n")
+    print("### Memory and threads per process (sampled every 0.1 s during the lockstep runs)\n")
     rows = []
     for n in a.ns:
         for label, runs_of, kinds in (("lockstep", runs[n]["dist"], ("swarm-agent", "swarm-sim")),
