@@ -16,6 +16,10 @@
 // wall time from tick 0 to the last tick), tick_latency_ms p50 / p99 (from writing TickInfo(k)
 // to holding every Control(k)).
 //
+// --status-mesh adds what swarm-agent has beyond the tick: an AgentStatus reader in every
+// agent (so each agent's AgentStatus writer, asserted by the LivelinessKeeper every 0.15 s,
+// has N readers instead of 1).
+//
 // Pose fan-out (--pose-peers): which agents need whose pose. Default (no --pose-partitions):
 // as swarm-agent today, every Pose goes to every agent and each waits for its peers' only.
 // --pose-partitions: neighbour-only delivery by DDS partitions, the scheme planned for
@@ -191,6 +195,7 @@ struct Options {
   std::string fanout_text = "all";
   PoseFanout fanout;
   bool partitions = false;
+  bool status_mesh = false;
   double join_timeout_s = 120.0;
   double stall_timeout_s = 30.0;
   double run_timeout_s = 900.0;
@@ -209,6 +214,7 @@ std::vector<std::string> common_args(const Options& o) {
                                 "--dds-max-participants",
                                 std::to_string(o.transport.max_participants_per_host)};
   if (o.partitions) a.push_back("--pose-partitions");
+  if (o.status_mesh) a.push_back("--status-mesh");
   if (o.transport.shared_memory) a.push_back("--dds-shm");
   return a;
 }
@@ -388,12 +394,12 @@ int run_sim(const Options& o) {
   char json[1024];
   std::snprintf(json, sizeof json,
                 "{\"program\": \"bare_pattern\", \"agents\": %d, \"ticks\": %lld, \"targets\": %d, "
-                "\"pose_peers\": \"%s\", \"pose_partitions\": %s, \"pose_writers\": %d, "
+                "\"pose_peers\": \"%s\", \"pose_partitions\": %s, \"status_mesh\": %s, \"pose_writers\": %d, "
                 "\"mean_pose_peers\": %.3f, \"domain\": %u, \"join_s\": %.4f, \"wall_s\": %.4f, "
                 "\"ticks_per_s\": %.3f, \"tick_latency_ms\": {\"p50\": %.4f, \"p99\": %.4f, "
                 "\"max\": %.4f, \"mean\": %.4f}}\n",
                 n, static_cast<long long>(o.ticks), o.targets, o.fanout_text.c_str(),
-                o.partitions ? "true" : "false", pose_writers,
+                o.partitions ? "true" : "false", o.status_mesh ? "true" : "false", pose_writers,
                 static_cast<double>(pose_links) / n, o.transport.domain_id, join_s, wall,
                 static_cast<double>(o.ticks) / wall, pct(0.5), pct(0.99), sorted.empty() ? 0.0 : sorted.back(),
                 mean);
@@ -453,6 +459,7 @@ int run_agent(const Options& o) {
     if (s.uav_id() != id && s.tick() >= k) rows[s.tick()].insert(s.uav_id());
     cv.notify_all();
   };
+  mw::SampleListener<msgs::AgentStatus> status_listener;  // --status-mesh: counts nothing
   mw::SampleListener<msgs::Pose> pose_listener;
   pose_listener.on_sample = [&](const msgs::Pose& s, const fdds::SampleInfo&) {
     std::lock_guard lock(m);
@@ -498,6 +505,10 @@ int run_agent(const Options& o) {
                  sizing, &state_listener);
     Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kTargetDistances, sizing),
                  mw::TopicId::kTargetDistances, sizing, &rows_listener);
+    if (o.status_mesh) {  // as swarm-agent (duplicate ids, owners of UAV ids)
+      Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kAgentStatus, sizing),
+                   mw::TopicId::kAgentStatus, sizing, &status_listener);
+    }
     // Unpartitioned (as swarm-agent today) every agent reads every Pose; partitioned, only
     // agents with peers have a Pose reader.
     if (pose_sub != nullptr) {
@@ -532,7 +543,9 @@ int run_agent(const Options& o) {
                  what, timeout);
     return finish(kExitFailure);
   };
-  while (true) {
+  // Every agent knows the number of ticks: after the last Control it is done, even should
+  // the sim's final TickInfo (finished) not reach it before the sim leaves.
+  while (k < o.ticks) {
     if (!wait_until(lock, cv, timeout, [&] {
           return (finished_tick >= 0 && k >= finished_tick) || (ticks.count(k) && states.count(k));
         })) {
@@ -782,6 +795,9 @@ int main(int argc, char** argv) {
                     "grid:COLUMNS (8 lattice neighbours)");
     cmd->add_flag("--pose-partitions", o.partitions,
                   "Deliver each Pose only to the agents that need it (partitions from/<id>)");
+    cmd->add_flag("--status-mesh", o.status_mesh,
+                  "Every agent also reads AgentStatus, as swarm-agent does (not part of a tick; "
+                  "its writers' liveliness is asserted every 0.15 s)");
     cmd->add_option("--domain", o.transport.domain_id, "DDS domain id (0..231)")->check(CLI::Range(0u, 231u));
     cmd->add_flag("--dds-shm", o.transport.shared_memory, "Add the shared-memory transport");
     cmd->add_option("--dds-max-participants", o.transport.max_participants_per_host,

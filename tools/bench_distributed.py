@@ -233,8 +233,8 @@ def ticks_of(path):
     return int(round(t_end / dt)) + 1
 
 
-def run_bare(a, n, domain, tag, fanout=None, partitions=False):
-    cmd = [a.bare, "run", "--n", str(n), "--ticks", str(ticks_of(scenario_path(n))),
+def run_bare(a, n, domain, tag, fanout=None, partitions=False, ticks=None):
+    cmd = [a.bare, "run", "--n", str(n), "--ticks", str(ticks or ticks_of(scenario_path(n))),
            "--domain", str(domain), "--pose-peers", fanout or "grid:%d" % GRID_COLUMNS[n],
            "--timeout", str(a.timeout)]
     if partitions:
@@ -246,10 +246,12 @@ def run_bare(a, n, domain, tag, fanout=None, partitions=False):
     return r
 
 
-def run_swarm(a, n, domain, tag, mode="lockstep"):
+def run_swarm(a, n, domain, tag, mode="lockstep", sets=()):
     out_dir = os.path.join(a.out, tag)
     cmd = [a.swarm, "run", scenario_path(n), "--out", out_dir, "--domain", str(domain),
            "--quiet", "--join-timeout", str(a.join_timeout)]
+    for x in sets:
+        cmd += ["--set", x]
     if mode != "lockstep":
         cmd += ["--mode", mode]
     _, _, s = run_cmd(cmd, a.timeout, os.path.join(a.out, "logs", tag + ".log"))
@@ -352,12 +354,14 @@ def section_lockstep(a, doms, results):
                          "%.2f / %.2f" % (b["cpu_ms_per_tick"], d["cpu_ms_per_tick"]),
                          "%.0f (%.2f / %.2f ms, %.0f dgrams)" % (
                              bp["ticks_per_s"], bp["tick_latency_ms"]["p50"], bp["tick_latency_ms"]["p99"],
-                             bp["udp_datagrams_per_tick"])])
+                             bp["udp_datagrams_per_tick"]),
+                         "%d / %d" % (len(d.get("losses", [])), d.get("rounds_repeated", 0))])
     table(rows, ["N", "round", "bare ticks/s", "bare p50 / p99 ms", "lockstep ticks/s",
                  "lockstep p50 / p99 ms", "in-process ticks/s", "tick time lockstep/bare",
                  "p50 lockstep/bare", "tick time lockstep/in-process",
                  "UDP datagrams/tick bare / lockstep", "CPU ms/tick bare / lockstep",
-                 "bare, neighbour-only poses: ticks/s (p50 / p99, datagrams/tick)"])
+                 "bare, neighbour-only poses: ticks/s (p50 / p99, datagrams/tick)",
+                 "lockstep losses / rounds repeated"])
     print("### Lockstep: medians over %d rounds (ratios: median of the per-round ratios)\n" % a.rounds)
     rows = []
     for n in a.ns:
@@ -418,14 +422,14 @@ def section_join(a, doms, results):
     for r in range(1, a.rounds + 1):
         for n in a.join_ns:
             tag = "r%d_n%d_join" % (r, n)
-            b = run_bare(a, n, doms.take(), tag + "_bare")
-            d = run_swarm(a, n, doms.take(), tag + "_lockstep")
+            b = run_bare(a, n, doms.take(), tag + "_bare", ticks=11)
+            d = run_swarm(a, n, doms.take(), tag + "_lockstep", sets=["t_end=0.1"])
             res.setdefault(n, []).append({"bare_join_s": b["join_s"], "join_s": d["join_s"]})
             rows.append([n, r, "%.2f" % d["join_s"], "%.2f" % b["join_s"],
                          "%.1f" % d["ticks_per_s"], "%.1f" % b["ticks_per_s"]])
             print("round %d N=%d: join %.2f s (bare %.2f s)" % (r, n, d["join_s"], b["join_s"]),
                   file=sys.stderr, flush=True)
-    print("### Time until all matched (sim join_s)\n")
+    print("### Time until all matched (sim join_s; runs of 11 ticks)\n")
     table(rows, ["N", "round", "swarm run join s", "bare_pattern join s", "swarm ticks/s", "bare ticks/s"])
     results["join"] = res
 
@@ -479,6 +483,7 @@ def spawn_direct(a, n, domain, extra, tag):
     return {"join_s": d["join_s"], "ticks_per_s": d["ticks_per_s"], "cpu_s_join": cpu,
             "udp_out_join": udp["OutDatagrams"] - udp0["OutDatagrams"],
             "udp_rcvbuf_err_join": udp["RcvbufErrors"] - udp0["RcvbufErrors"],
+            "udp_noports_join": udp["NoPorts"] - udp0["NoPorts"],
             "udp_in_err_join": udp["InErrors"] - udp0["InErrors"]}
 
 
@@ -494,7 +499,8 @@ def section_discovery(a, doms, results):
             res.setdefault(name, []).append(x)
             rows.append([name, r, "%.2f" % x["join_s"], "%.1f" % x["cpu_s_join"],
                          "%.2f" % (x["cpu_s_join"] / max(x["join_s"] + 0.3, 1e-9)),
-                         x["udp_out_join"], x["udp_rcvbuf_err_join"], "%.1f" % x["ticks_per_s"]])
+                         x["udp_out_join"], x["udp_noports_join"], x["udp_rcvbuf_err_join"],
+                         "%.1f" % x["ticks_per_s"]])
             print("round %d N=%d %s: join %.2f s, cpu %.1f s, %d datagrams, %d rcvbuf errors" % (
                 r, n, name, x["join_s"], x["cpu_s_join"], x["udp_out_join"], x["udp_rcvbuf_err_join"]),
                 file=sys.stderr, flush=True)
@@ -502,7 +508,7 @@ def section_discovery(a, doms, results):
     print("CPU and datagrams: all processes, from the first start until join_s + 0.3 s; "
           "UDP counters are per network namespace (exact only when nothing else uses it).\n")
     table(rows, ["variant", "round", "join s", "CPU s until joined", "cores busy", "UDP datagrams sent",
-                 "UDP rcvbuf errors", "ticks/s"])
+                 "to closed ports (NoPorts)", "UDP rcvbuf errors", "ticks/s"])
     results["discovery"] = res
 
 

@@ -1,7 +1,7 @@
 # Benchmark scenario (bench/scenarios/make_lattice.py; not a builtin): 30 UAVs on a
 # 6-column lattice 20 m apart, flying east at 10 m/s, four static targets 300 m
 # ahead. Each UAV's pose peers are its 8 lattice neighbours (reach 30.5 m): the pattern of
-# `bare_pattern --pose-peers grid:6`. t_end = 3.0 s (301 ticks of dt = 0.01 s).
+# `bare_pattern --pose-peers grid:6`. t_end = 2.0 s (201 ticks of dt = 0.01 s).
 name: lattice_30
 description: >-
   Benchmark: 30 UAVs on a 6-column lattice 20 m apart flying east, four static
@@ -14,7 +14,7 @@ params:
   psi: [1.0, 1.0, 1.0]  # [m]
   psi_mode: antisymmetric
   dt: 0.01              # [s]
-  t_end: 3.0            # [s]
+  t_end: 2.0            # [s]
   altitude: 20.0        # [m]
   D: {l: 1000.0, w: 1000.0}  # [m] holds every UAV and target: greedy assignment for all
 

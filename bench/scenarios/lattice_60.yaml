@@ -1,7 +1,7 @@
 # Benchmark scenario (bench/scenarios/make_lattice.py; not a builtin): 60 UAVs on a
 # 10-column lattice 20 m apart, flying east at 10 m/s, four static targets 300 m
 # ahead. Each UAV's pose peers are its 8 lattice neighbours (reach 30.5 m): the pattern of
-# `bare_pattern --pose-peers grid:10`. t_end = 1.0 s (101 ticks of dt = 0.01 s).
+# `bare_pattern --pose-peers grid:10`. t_end = 0.5 s (51 ticks of dt = 0.01 s).
 name: lattice_60
 description: >-
   Benchmark: 60 UAVs on a 10-column lattice 20 m apart flying east, four static
@@ -14,7 +14,7 @@ params:
   psi: [1.0, 1.0, 1.0]  # [m]
   psi_mode: antisymmetric
   dt: 0.01              # [s]
-  t_end: 1.0            # [s]
+  t_end: 0.5            # [s]
   altitude: 20.0        # [m]
   D: {l: 1000.0, w: 1000.0}  # [m] holds every UAV and target: greedy assignment for all
 

@@ -4,15 +4,15 @@
 N UAVs on a lattice of COLS columns, 20 m apart, all at 20 m altitude flying east at 10 m/s;
 four static targets 300 m ahead. Repulsion reach = cut-off 9 rs (27 m) + Li + Lj (2 x 1.75 m)
 = 30.5 m: each UAV's pose peers are its 8 surrounding lattice cells (diagonal 28.3 m < 30.5 m
-< 40 m), which `bare_pattern --pose-peers grid:COLS` reproduces. Over the 3 s of sim time the
-UAVs move ~30 m east and barely turn (targets 300 m away), so the density stays the same.
+< 40 m), which `bare_pattern --pose-peers grid:COLS` reproduces. Over the <= 3 s of sim time the
+UAVs move <= 30 m east and barely turn (targets 300 m away), so the density stays the same.
 
     python3 bench/scenarios/make_lattice.py      # rewrites the files next to this script
 """
 import os
 
 SPACING = 20.0   # [m]
-T_END = {3: 3.0, 10: 3.0, 30: 3.0, 60: 1.0}  # [s] 301 ticks (101 for the join-time run)
+T_END = {3: 3.0, 10: 3.0, 30: 2.0, 60: 0.5}  # [s] 301 / 301 / 201 / 51 ticks
 COLS = {3: 3, 10: 5, 30: 6, 60: 10}
 
 HEADER = """# Benchmark scenario (bench/scenarios/make_lattice.py; not a builtin): {n} UAVs on a
