@@ -10,8 +10,11 @@
 //          peers; writes Control(k)
 //   sim    waits for every Control(k), then tick k + 1
 //
-// but no scenario, no maths, no recording. Joining: each agent creates its endpoints and
-// writes AgentStatus READY; the sim starts tick 0 once all N are READY (join_s). The sim
+// but no scenario, no maths, no recording. Joining: each agent creates its endpoints, waits
+// until every one of them has matched all its remote ends, and writes AgentStatus READY; the
+// sim starts tick 0 once all N are READY and its own endpoints have matched (join_s = time
+// until all matched; swarm-sim's join_s also holds the agents' scenario fetch and 1 s
+// duplicate-id check). The sim
 // measures what swarm-sim writes to summary.json "distributed": ticks_per_s (ticks over the
 // wall time from tick 0 to the last tick), tick_latency_ms p50 / p99 (from writing TickInfo(k)
 // to holding every Control(k)).
@@ -261,6 +264,27 @@ bool wait_until(std::unique_lock<std::mutex>& lock, std::condition_variable& cv,
   return true;
 }
 
+int matched(fdds::DataWriter* w) {
+  fdds::PublicationMatchedStatus st;
+  return w->get_publication_matched_status(st) == ReturnCode_t::RETCODE_OK ? st.current_count : -1;
+}
+int matched(fdds::DataReader* r) {
+  fdds::SubscriptionMatchedStatus st;
+  return r->get_subscription_matched_status(st) == ReturnCode_t::RETCODE_OK ? st.current_count : -1;
+}
+
+/// Polls `done()` every 10 ms until it holds, g_stop, or `timeout_s`. Returns done().
+template <class Done>
+bool poll_until(double timeout_s, Done done) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(timeout_s));
+  while (!done()) {
+    if (g_stop.load() || Clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
 // ---- sim --------------------------------------------------------------------------------------
 
 int run_sim(const Options& o) {
@@ -287,6 +311,7 @@ int run_sim(const Options& o) {
 
   std::unique_ptr<Node> node;
   fdds::DataWriter* tick_writer = nullptr;
+  fdds::DataReader *status_reader = nullptr, *control_reader = nullptr;
   std::vector<fdds::DataWriter*> state_writers;
   std::unique_ptr<mw::LivelinessKeeper> keeper;
   try {
@@ -298,10 +323,10 @@ int run_sim(const Options& o) {
       state_writers.push_back(Node::writer(node->publisher, mw::get_uav_state_topic(p, id, sizing),
                                            mw::TopicId::kUavState, sizing));
     }
-    Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kAgentStatus, sizing),
-                 mw::TopicId::kAgentStatus, sizing, &status_listener);
-    Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kControl, sizing),
-                 mw::TopicId::kControl, sizing, &control_listener);
+    status_reader = Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kAgentStatus, sizing),
+                                 mw::TopicId::kAgentStatus, sizing, &status_listener);
+    control_reader = Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kControl, sizing),
+                                  mw::TopicId::kControl, sizing, &control_listener);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "[bare-sim] cannot start DDS: %s\n", e.what());
     return kExitFailure;
@@ -323,8 +348,19 @@ int run_sim(const Options& o) {
       return finish(kExitFailure);
     }
   }
+  // READY means an agent has matched all its endpoints; the sim's side of them as well:
+  const bool all_matched = poll_until(o.join_timeout_s - seconds_since(join_start), [&] {
+    if (matched(tick_writer) < n || matched(control_reader) < n || matched(status_reader) < n) return false;
+    return std::all_of(state_writers.begin(), state_writers.end(),
+                       [](fdds::DataWriter* w) { return matched(w) >= 1; });
+  });
+  if (!all_matched) {
+    if (g_stop.load()) return finish(kExitInterrupted);
+    std::fprintf(stderr, "[bare-sim] the sim's endpoints did not all match within %.1f s\n", o.join_timeout_s);
+    return finish(kExitFailure);
+  }
   const double join_s = seconds_since(join_start);
-  std::fprintf(stderr, "[bare-sim] all %d agents READY in %.2f s\n", n, join_s);
+  std::fprintf(stderr, "[bare-sim] all %d agents READY and every endpoint matched in %.2f s\n", n, join_s);
 
   std::vector<int> roster;
   for (int id = 1; id <= n; ++id) roster.push_back(id);
@@ -471,6 +507,8 @@ int run_agent(const Options& o) {
   std::unique_ptr<Node> node;
   fdds::DataWriter *rows_writer = nullptr, *pose_writer = nullptr, *control_writer = nullptr,
                    *status_writer = nullptr;
+  fdds::DataReader *tick_reader = nullptr, *state_reader = nullptr, *rows_reader = nullptr,
+                   *pose_reader = nullptr;
   std::unique_ptr<mw::LivelinessKeeper> keeper;
   try {
     node = std::make_unique<Node>("bare-agent-" + std::to_string(id), o.transport);
@@ -499,12 +537,12 @@ int run_agent(const Options& o) {
                                   mw::TopicId::kControl, sizing);
     status_writer = Node::writer(node->publisher, mw::get_topic(p, mw::TopicId::kAgentStatus, sizing),
                                  mw::TopicId::kAgentStatus, sizing);
-    Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kTickInfo, sizing),
-                 mw::TopicId::kTickInfo, sizing, &tick_listener);
-    Node::reader(node->subscriber, mw::get_uav_state_topic(p, id, sizing), mw::TopicId::kUavState,
-                 sizing, &state_listener);
-    Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kTargetDistances, sizing),
-                 mw::TopicId::kTargetDistances, sizing, &rows_listener);
+    tick_reader = Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kTickInfo, sizing),
+                               mw::TopicId::kTickInfo, sizing, &tick_listener);
+    state_reader = Node::reader(node->subscriber, mw::get_uav_state_topic(p, id, sizing),
+                                mw::TopicId::kUavState, sizing, &state_listener);
+    rows_reader = Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kTargetDistances, sizing),
+                               mw::TopicId::kTargetDistances, sizing, &rows_listener);
     if (o.status_mesh) {  // as swarm-agent (duplicate ids, owners of UAV ids)
       Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kAgentStatus, sizing),
                    mw::TopicId::kAgentStatus, sizing, &status_listener);
@@ -512,7 +550,7 @@ int run_agent(const Options& o) {
     // Unpartitioned (as swarm-agent today) every agent reads every Pose; partitioned, only
     // agents with peers have a Pose reader.
     if (pose_sub != nullptr) {
-      Node::reader(pose_sub, pose_topic, mw::TopicId::kPose, sizing, &pose_listener);
+      pose_reader = Node::reader(pose_sub, pose_topic, mw::TopicId::kPose, sizing, &pose_listener);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s cannot start DDS: %s\n", who.c_str(), e.what());
@@ -525,6 +563,30 @@ int run_agent(const Options& o) {
     keeper.reset();
     return code;
   };
+  // READY once every endpoint has matched all its peers (own endpoints included: a
+  // participant's reader matches its own writers): then no tick waits for discovery.
+  int pose_writers = 0, pose_readers = 0;  // how many agents write / read poses for us
+  for (int j = 1; j <= n; ++j) {
+    const auto pj = pose_peers(o.fanout, n, j);
+    if (o.partitions) {
+      pose_readers += j != id && std::binary_search(pj.begin(), pj.end(), id) ? 1 : 0;
+    } else {
+      pose_writers += pose_needed(o.fanout, n, j) ? 1 : 0;
+      pose_readers += 1;
+    }
+  }
+  if (o.partitions) pose_writers = static_cast<int>(peers.size());
+  const bool all_matched = poll_until(o.join_timeout_s, [&] {
+    return matched(tick_reader) >= 1 && matched(state_reader) >= 1 && matched(control_writer) >= 1 &&
+           matched(rows_writer) >= n && matched(rows_reader) >= n &&
+           (pose_writer == nullptr || matched(pose_writer) >= pose_readers) &&
+           (pose_reader == nullptr || matched(pose_reader) >= pose_writers);
+  });
+  if (!all_matched) {
+    if (g_stop.load()) return finish(kExitInterrupted);
+    std::fprintf(stderr, "%s endpoints not all matched within %.1f s\n", who.c_str(), o.join_timeout_s);
+    return finish(kExitFailure);
+  }
   {
     msgs::AgentStatus st;
     st.uav_id(id);

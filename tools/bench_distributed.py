@@ -14,6 +14,8 @@ Sections (--sections, comma-separated):
   lockstep   the three programs above for --ns
   realtime   swarm run --mode realtime for --ns: missed-deadline fraction (summary.json)
   join       time until all matched (sim join_s) for --join-ns, `swarm run` and bare_pattern
+  variants   bare_pattern for N = --variants-n with one change each (AgentStatus readers,
+             neighbour-only poses, SHM, peer range): what each costs or buys
   discovery  N = --discovery-n started by this script (swarm-sim + swarm-agent, as the
              launcher does) with --dds-max-participants / --dds-shm variants: join_s, CPU
              seconds and UDP datagrams until joined
@@ -233,10 +235,10 @@ def ticks_of(path):
     return int(round(t_end / dt)) + 1
 
 
-def run_bare(a, n, domain, tag, fanout=None, partitions=False, ticks=None):
+def run_bare(a, n, domain, tag, fanout=None, partitions=False, ticks=None, extra=()):
     cmd = [a.bare, "run", "--n", str(n), "--ticks", str(ticks or ticks_of(scenario_path(n))),
            "--domain", str(domain), "--pose-peers", fanout or "grid:%d" % GRID_COLUMNS[n],
-           "--timeout", str(a.timeout)]
+           "--timeout", str(a.timeout)] + list(extra)
     if partitions:
         cmd.append("--pose-partitions")
     out, _, s = run_cmd(cmd, a.timeout + 30, os.path.join(a.out, "logs", tag + ".log"))
@@ -512,6 +514,50 @@ def section_discovery(a, doms, results):
     results["discovery"] = res
 
 
+BARE_VARIANTS = [
+    ("as swarm-agent today (all poses to all)", []),
+    ("+ AgentStatus reader in every agent", ["--status-mesh"]),
+    ("neighbour-only poses (partitions)", ["--pose-partitions"]),
+    ("SHM transport", ["--dds-shm"]),
+    ("peer range = N + 4", None),  # --dds-max-participants N + 4
+    ("partitions + SHM + peer range N + 4", None),
+]
+
+
+def section_variants(a, doms, results):
+    """bare_pattern variants of N = --variants-n, interleaved: what each change would buy."""
+    n = a.variants_n
+    res = {}
+    for r in range(1, a.rounds + 1):
+        for name, extra in BARE_VARIANTS:
+            if extra is None:
+                extra = ["--dds-max-participants", str(n + 4)]
+                if name.startswith("partitions"):
+                    extra += ["--pose-partitions", "--dds-shm"]
+            b = run_bare(a, n, doms.take(), "r%d_variant_%d_%d" % (r, n, len(res.get(name, []))) +
+                         "_".join(x.strip("-") for x in extra), extra=extra)
+            res.setdefault(name, []).append(b)
+            print("round %d N=%d %s: %.1f ticks/s, %.0f datagrams/tick, %.2f CPU ms/tick" % (
+                r, n, name, b["ticks_per_s"], b["udp_datagrams_per_tick"], b["cpu_ms_per_tick"]),
+                file=sys.stderr, flush=True)
+    print("### bare_pattern variants, N = %d (medians over %d interleaved rounds)\n" % (n, a.rounds))
+    base = res[BARE_VARIANTS[0][0]]
+    rows = []
+    for name, _ in BARE_VARIANTS:
+        v = res[name]
+        rows.append([name, "%.1f" % med([x["ticks_per_s"] for x in v]),
+                     "%.2f / %.2f" % (med([x["tick_latency_ms"]["p50"] for x in v]),
+                                      med([x["tick_latency_ms"]["p99"] for x in v])),
+                     "%.0f" % med([x["udp_datagrams_per_tick"] for x in v]),
+                     "%.2f" % med([x["cpu_ms_per_tick"] for x in v]),
+                     "%.2f" % med([x["ticks_per_s"] / b["ticks_per_s"] for x, b in zip(v, base)]),
+                     "%.2f" % med([x["join_s"] for x in v])])
+    table(rows, ["bare_pattern variant", "ticks/s", "p50 / p99 ms", "UDP datagrams/tick",
+                 "CPU ms/tick (all processes)", "ticks/s vs first row (same round)", "join s"])
+    results["variants"] = {k: [{kk: vv for kk, vv in x.items() if kk != "sampler"} for x in v]
+                           for k, v in res.items()}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
@@ -521,6 +567,7 @@ def main():
     ap.add_argument("--ns", default="3,10,30")
     ap.add_argument("--join-ns", default="10,30,60")
     ap.add_argument("--discovery-n", type=int, default=60)
+    ap.add_argument("--variants-n", type=int, default=10)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--domain-base", type=int, default=100)
     ap.add_argument("--timeout", type=int, default=600, help="seconds one run may take")
@@ -532,13 +579,14 @@ def main():
         a.join_ns = [int(x) for x in a.join_ns.split(",")]
         sections = a.sections.split(",")
         for s in sections:
-            if s not in ("lockstep", "realtime", "join", "discovery"):
+            if s not in ("lockstep", "realtime", "join", "discovery", "variants"):
                 raise ValueError("unknown section '%s'" % s)
         if not 100 <= a.domain_base <= 198:
             raise ValueError("--domain-base must be in 100..198")
         if a.rounds < 1:
             raise ValueError("--rounds must be >= 1")
-        for n in set(a.ns + a.join_ns + ([a.discovery_n] if "discovery" in sections else [])):
+        for n in set(a.ns + a.join_ns + ([a.discovery_n] if "discovery" in sections else []) +
+                     ([a.variants_n] if "variants" in sections else [])):
             scenario_path(n)
     except (ValueError, RunFailed) as e:
         print("error: %s" % e, file=sys.stderr)
@@ -558,7 +606,7 @@ def main():
     try:
         for s in sections:
             {"lockstep": section_lockstep, "realtime": section_realtime, "join": section_join,
-             "discovery": section_discovery}[s](a, doms, results)
+             "discovery": section_discovery, "variants": section_variants}[s](a, doms, results)
     except RunFailed as e:
         print("error: %s" % e, file=sys.stderr)
         return 1
