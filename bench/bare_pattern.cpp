@@ -453,7 +453,9 @@ int run_sim(const Options& o) {
   std::fprintf(stderr, "[bare-sim] %lld ticks in %.2f s: %.0f ticks/s, p50 %.3f ms, p99 %.3f ms\n",
                static_cast<long long>(o.ticks), wall, static_cast<double>(o.ticks) / wall, pct(0.5),
                pct(0.99));
-  // As swarm-sim: give the agents a moment to read the final TickInfo.
+  // As swarm-sim: give the agents a moment to read the final TickInfo (and make sure they
+  // have: after the timing, so it costs the figures nothing).
+  tick_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5.0));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   return finish(kExitOk);
 }
@@ -605,16 +607,13 @@ int run_agent(const Options& o) {
                  what, timeout);
     return finish(kExitFailure);
   };
-  // Every agent knows the number of ticks: after the last Control it is done, even should
-  // the sim's final TickInfo (finished) not reach it before the sim leaves.
   while (k < o.ticks) {
     if (!wait_until(lock, cv, timeout, [&] {
-          return (finished_tick >= 0 && k >= finished_tick) || (ticks.count(k) && states.count(k));
+          return ticks.count(k) && states.count(k);
         })) {
       return stalled("TickInfo + UavState");
     }
     timeout = o.stall_timeout_s;
-    if (finished_tick >= 0 && k >= finished_tick) break;
 
     msgs::TargetDistances td;
     td.uav_id(id);
@@ -662,8 +661,12 @@ int run_agent(const Options& o) {
     poses.erase(poses.begin(), poses.upper_bound(k));
     ++k;
   }
+  // Stay until the sim says the run is over: our last Pose / row may still be on its way to a
+  // slower peer (a reliable sample needs its writer alive until acknowledged). Should the
+  // final TickInfo not come, the run is over all the same: every tick is done.
+  wait_until(lock, cv, o.stall_timeout_s, [&] { return finished_tick >= 0; });
   lock.unlock();
-  return finish(kExitOk);
+  return finish(g_stop.load() && finished_tick < 0 ? kExitInterrupted : kExitOk);
 }
 
 // ---- run: the sim and N agents as child processes ------------------------------------------
@@ -680,8 +683,10 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
   std::vector<char*> argv;
   for (auto& s : a) argv.push_back(s.data());
   argv.push_back(nullptr);
-  const int fd = log.empty() ? ::open("/dev/null", O_WRONLY | O_CLOEXEC)
-                             : ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // log: a file, "" = /dev/null, "-" = this process's stderr.
+  const int fd = log == "-"   ? ::fcntl(STDERR_FILENO, F_DUPFD_CLOEXEC, 0)
+                 : log.empty() ? ::open("/dev/null", O_WRONLY | O_CLOEXEC)
+                               : ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot open " + (log.empty() ? std::string("/dev/null") : log));
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
@@ -772,7 +777,7 @@ int run_all(const Options& o) {
     sim.insert(sim.end(), common.begin(), common.end());
     sim.insert(sim.end(), {"--json", json});
     // The sim's stderr: its log, or ours (its progress lines are short).
-    children.push_back({spawn(sim, o.log_dir.empty() ? std::string() : log_of("sim")), true, 0, "sim"});
+    children.push_back({spawn(sim, o.log_dir.empty() ? std::string("-") : log_of("sim")), true, 0, "sim"});
     for (int id = 1; id <= o.n; ++id) {
       std::vector<std::string> agent = {exe, "agent", "--id", std::to_string(id)};
       agent.insert(agent.end(), common.begin(), common.end());
@@ -819,11 +824,24 @@ int run_all(const Options& o) {
     }
   }
   stop_all(children, 3.0);
+  const bool sim_ok = WIFEXITED(children[0].status) && WEXITSTATUS(children[0].status) == 0;
+  int late_failures = 0;
   for (const Child& c : children) {
     if (!(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
       std::fprintf(stderr, "bare_pattern: %s (pid %d): %s\n", c.name.c_str(), c.pid, describe(c.status).c_str());
-      rc = kExitFailure;
+      if (&c == &children[0] || !sim_ok) {
+        rc = kExitFailure;
+      } else {
+        ++late_failures;
+      }
     }
+  }
+  if (late_failures > 0 && rc == kExitOk) {
+    // Every tick was done (the sim completed them all): the figures stand. Seen here: Fast DDS
+    // 2.9.1 aborting in PDP::check_remote_participant_liveliness while participants leave.
+    std::fprintf(stderr,
+                 "bare_pattern: warning: %d agent(s) failed after the sim had completed every tick "
+                 "(see their logs)\n", late_failures);
   }
   if (rc == kExitOk) {
     std::ifstream in(json);

@@ -238,11 +238,12 @@ def ticks_of(path):
 def run_bare(a, n, domain, tag, fanout=None, partitions=False, ticks=None, extra=()):
     cmd = [a.bare, "run", "--n", str(n), "--ticks", str(ticks or ticks_of(scenario_path(n))),
            "--domain", str(domain), "--pose-peers", fanout or "grid:%d" % GRID_COLUMNS[n],
-           "--timeout", str(a.timeout)] + list(extra)
+           "--timeout", str(a.timeout), "--logs", os.path.join(a.out, "logs", tag)] + list(extra)
     if partitions:
         cmd.append("--pose-partitions")
-    out, _, s = run_cmd(cmd, a.timeout + 30, os.path.join(a.out, "logs", tag + ".log"))
+    out, err, s = run_cmd(cmd, a.timeout + 30, os.path.join(a.out, "logs", tag + ".log"))
     r = json.loads(out)
+    r["exit_warnings"] = [l for l in err.splitlines() if "warning:" in l]
     r["sampler"] = s
     r["udp_datagrams_per_tick"], r["cpu_ms_per_tick"] = mid_run_rates(r)
     return r
@@ -256,9 +257,10 @@ def run_swarm(a, n, domain, tag, mode="lockstep", sets=()):
         cmd += ["--set", x]
     if mode != "lockstep":
         cmd += ["--mode", mode]
-    _, _, s = run_cmd(cmd, a.timeout, os.path.join(a.out, "logs", tag + ".log"))
+    _, err, s = run_cmd(cmd, a.timeout, os.path.join(a.out, "logs", tag + ".log"))
     with open(os.path.join(out_dir, "summary.json")) as f:
         d = json.load(f)["distributed"]
+    d["exit_warnings"] = [l for l in err.splitlines() if "warning:" in l]
     d["sampler"] = s
     d["udp_datagrams_per_tick"], d["cpu_ms_per_tick"] = mid_run_rates(d)
     return d
@@ -395,6 +397,10 @@ def section_lockstep(a, doms, results):
                              ("yes" if st["hwm_max"] <= 20.0 else "NO") if kind.endswith("agent") else ""])
     table(rows, ["N", "process", "processes sampled", "VmHWM median MiB", "VmHWM max MiB",
                  "threads median / max", "agent <= 20 MiB"])
+    warnings = ["N=%d %s round %d: %s" % (n, k, i + 1, w) for n in a.ns for k in ("bare", "bare_part", "dist")
+                for i, x in enumerate(runs[n][k]) for w in x.get("exit_warnings", [])]
+    if warnings:
+        print("Exit warnings (after the timed ticks):\n\n" + "\n".join("    " + w for w in warnings) + "\n")
     results["lockstep"] = {n: {k: [{kk: vv for kk, vv in x.items() if kk != "sampler"} for x in v]
                                for k, v in runs[n].items()} for n in a.ns}
 
