@@ -803,15 +803,19 @@ int run_all(const Options& o) {
       rc = kExitFailure;
       break;
     }
+    // An agent that dies during the ticks stalls the sim, which then fails (stall timeout);
+    // one that dies after the last tick (seen: Fast DDS 2.9.1 aborting while participants
+    // leave) leaves the figures intact. So only the sim's outcome decides; deaths are told.
+    std::vector<bool> was_running;
+    for (const Child& c : children) was_running.push_back(c.running);
     reap(children);
-    for (const Child& c : children) {
-      if (!c.running && &c != &children[0] && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
-        std::fprintf(stderr, "bare_pattern: %s (pid %d) ended early: %s\n", c.name.c_str(), c.pid,
-                     describe(c.status).c_str());
-        rc = kExitFailure;
+    for (std::size_t i = 1; i < children.size(); ++i) {
+      const Child& c = children[i];
+      if (was_running[i] && !c.running && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
+        std::fprintf(stderr, "bare_pattern: %s (pid %d) ended while the sim runs: %s\n", c.name.c_str(),
+                     c.pid, describe(c.status).c_str());
       }
     }
-    if (rc != kExitOk) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (rc == kExitOk) {

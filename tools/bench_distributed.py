@@ -16,9 +16,9 @@ Sections (--sections, comma-separated):
   join       time until all matched (sim join_s) for --join-ns, `swarm run` and bare_pattern
   variants   bare_pattern for N = --variants-n with one change each (AgentStatus readers,
              neighbour-only poses, SHM, peer range): what each costs or buys
-  discovery  N = --discovery-n started by this script (swarm-sim + swarm-agent, as the
-             launcher does) with --dds-max-participants / --dds-shm variants: join_s, CPU
-             seconds and UDP datagrams until joined
+  discovery  bare_pattern N = --discovery-n with --dds-max-participants / --dds-shm variants:
+             time until all matched, CPU seconds and UDP datagrams until then
+             (spawn_direct() starts swarm-sim + swarm-agent the same way, for experiments)
 
     tools/bench_distributed.py                       # lockstep + realtime, N = 3 10 30, 3 rounds
     tools/bench_distributed.py --sections join --join-ns 10,30,60
@@ -202,6 +202,19 @@ def run_cmd(cmd, timeout, log_path, sample=True):
     return out.decode(), err_text, sampler
 
 
+FAILURES = []  # runs that failed and were repeated once (printed at the end)
+
+
+def attempt(doms, run):
+    """run(domain); a failed run is repeated once on a new domain, and the failure recorded."""
+    try:
+        return run(doms.take())
+    except RunFailed as e:
+        FAILURES.append(str(e))
+        print("run failed, repeating it once: %s" % e, file=sys.stderr, flush=True)
+        return run(doms.take())
+
+
 class Domains:
     def __init__(self, base):
         self.next = base
@@ -331,10 +344,10 @@ def section_lockstep(a, doms, results):
     for r in range(1, a.rounds + 1):
         for n in a.ns:
             tag = "r%d_n%d" % (r, n)
-            b = run_bare(a, n, doms.take(), tag + "_bare")
-            d = run_swarm(a, n, doms.take(), tag + "_lockstep")
+            b = attempt(doms, lambda dom: run_bare(a, n, dom, tag + "_bare"))
+            d = attempt(doms, lambda dom: run_swarm(a, n, dom, tag + "_lockstep"))
             i = run_in_process(a, n, tag + "_inproc")
-            bp = run_bare(a, n, doms.take(), tag + "_bare_partitions", partitions=True)
+            bp = attempt(doms, lambda dom: run_bare(a, n, dom, tag + "_bare_partitions", partitions=True))
             runs[n]["bare_part"].append(bp)
             runs[n]["bare"].append(b)
             runs[n]["dist"].append(d)
@@ -409,7 +422,7 @@ def section_realtime(a, doms, results):
     runs = {n: [] for n in a.ns}
     for r in range(1, a.rounds + 1):
         for n in a.ns:
-            d = run_swarm(a, n, doms.take(), "r%d_n%d_realtime" % (r, n), mode="realtime")
+            d = attempt(doms, lambda dom: run_swarm(a, n, dom, "r%d_n%d_realtime" % (r, n), mode="realtime"))
             runs[n].append(d)
             print("round %d N=%d realtime: missed fraction %.4f" % (r, n, d["missed_fraction"]),
                   file=sys.stderr, flush=True)
@@ -430,15 +443,19 @@ def section_join(a, doms, results):
     for r in range(1, a.rounds + 1):
         for n in a.join_ns:
             tag = "r%d_n%d_join" % (r, n)
-            b = run_bare(a, n, doms.take(), tag + "_bare", ticks=11)
-            d = run_swarm(a, n, doms.take(), tag + "_lockstep", sets=["t_end=0.1"])
-            res.setdefault(n, []).append({"bare_join_s": b["join_s"], "join_s": d["join_s"]})
-            rows.append([n, r, "%.2f" % d["join_s"], "%.2f" % b["join_s"],
-                         "%.1f" % d["ticks_per_s"], "%.1f" % b["ticks_per_s"]])
-            print("round %d N=%d: join %.2f s (bare %.2f s)" % (r, n, d["join_s"], b["join_s"]),
+            b = attempt(doms, lambda dom: run_bare(a, n, dom, tag + "_bare", ticks=11))
+            try:
+                d = run_swarm(a, n, doms.take(), tag + "_lockstep", sets=["t_end=0.1"])
+                dj = "%.2f" % d["join_s"]
+            except RunFailed as e:  # reported, not repeated: joining is what is measured
+                FAILURES.append(str(e))
+                d, dj = None, "failed (see the end)"
+            res.setdefault(n, []).append({"bare_join_s": b["join_s"], "join_s": d and d["join_s"]})
+            rows.append([n, r, dj, "%.2f" % b["join_s"]])
+            print("round %d N=%d: join %s s (bare %.2f s)" % (r, n, dj, b["join_s"]),
                   file=sys.stderr, flush=True)
     print("### Time until all matched (sim join_s; runs of 11 ticks)\n")
-    table(rows, ["N", "round", "swarm run join s", "bare_pattern join s", "swarm ticks/s", "bare ticks/s"])
+    table(rows, ["N", "round", "swarm run join s", "bare_pattern join s (all endpoints matched)"])
     results["join"] = res
 
 
@@ -495,6 +512,18 @@ def spawn_direct(a, n, domain, extra, tag):
             "udp_in_err_join": udp["InErrors"] - udp0["InErrors"]}
 
 
+def bare_discovery(a, n, domain, extra, tag):
+    """bare_pattern (11 ticks) with `extra`: join_s, CPU and datagrams until all matched."""
+    b = run_bare(a, n, domain, tag, ticks=11, extra=extra)
+    s = b["sampler"]
+    t0 = s.timeline[0]
+    _, cpu, udp = s.at(b["join_s"] + 0.3)
+    return {"join_s": b["join_s"], "ticks_per_s": b["ticks_per_s"], "cpu_s_join": cpu - t0[1],
+            "udp_out_join": udp["OutDatagrams"] - t0[2]["OutDatagrams"],
+            "udp_noports_join": udp["NoPorts"] - t0[2]["NoPorts"],
+            "udp_rcvbuf_err_join": udp["RcvbufErrors"] - t0[2]["RcvbufErrors"]}
+
+
 def section_discovery(a, doms, results):
     n = a.discovery_n
     variants = [("max-participants 120 (default)", []),
@@ -503,7 +532,8 @@ def section_discovery(a, doms, results):
     rows, res = [], {}
     for r in range(1, a.rounds + 1):
         for name, extra in variants:
-            x = spawn_direct(a, n, doms.take(), extra, "r%d_disc_%d_%s" % (r, n, "_".join(extra).replace("-", "") or "default"))
+            x = attempt(doms, lambda dom: bare_discovery(
+                a, n, dom, extra, "r%d_disc_%d_%s_d%d" % (r, n, "_".join(extra).replace("-", "") or "default", dom)))
             res.setdefault(name, []).append(x)
             rows.append([name, r, "%.2f" % x["join_s"], "%.1f" % x["cpu_s_join"],
                          "%.2f" % (x["cpu_s_join"] / max(x["join_s"] + 0.3, 1e-9)),
@@ -512,7 +542,7 @@ def section_discovery(a, doms, results):
             print("round %d N=%d %s: join %.2f s, cpu %.1f s, %d datagrams, %d rcvbuf errors" % (
                 r, n, name, x["join_s"], x["cpu_s_join"], x["udp_out_join"], x["udp_rcvbuf_err_join"]),
                 file=sys.stderr, flush=True)
-    print("### Discovery of N = %d processes started back to back (swarm-sim + swarm-agent)\n" % n)
+    print("### Discovery of N = %d agents + 1 sim started back to back (bare_pattern, 11 ticks)\n" % n)
     print("CPU and datagrams: all processes, from the first start until join_s + 0.3 s; "
           "UDP counters are per network namespace (exact only when nothing else uses it).\n")
     table(rows, ["variant", "round", "join s", "CPU s until joined", "cores busy", "UDP datagrams sent",
@@ -540,8 +570,8 @@ def section_variants(a, doms, results):
                 extra = ["--dds-max-participants", str(n + 4)]
                 if name.startswith("partitions"):
                     extra += ["--pose-partitions", "--dds-shm"]
-            b = run_bare(a, n, doms.take(), "r%d_variant_%d_%d" % (r, n, len(res.get(name, []))) +
-                         "_".join(x.strip("-") for x in extra), extra=extra)
+            b = attempt(doms, lambda dom: run_bare(a, n, dom, "r%d_variant_%d_d%d_" % (r, n, dom) +
+                                                   "_".join(x.strip("-") for x in extra), extra=extra))
             res.setdefault(name, []).append(b)
             print("round %d N=%d %s: %.1f ticks/s, %.0f datagrams/tick, %.2f CPU ms/tick" % (
                 r, n, name, b["ticks_per_s"], b["udp_datagrams_per_tick"], b["cpu_ms_per_tick"]),
@@ -617,6 +647,11 @@ def main():
         print("error: %s" % e, file=sys.stderr)
         return 1
     finally:
+        if FAILURES:
+            print("Runs that failed and were repeated (%d):\n" % len(FAILURES))
+            for f in FAILURES:
+                print("    " + f.replace("\n", "\n    "))
+            print()
         print("load average at the end: %s" % " ".join("%.2f" % x for x in os.getloadavg()))
         if a.json:
             with open(a.json, "w") as f:
