@@ -124,7 +124,8 @@ class Sampler(threading.Thread):
         super().__init__(daemon=True)
         self.root, self.period = root, period
         self.procs = {}     # pid -> {kind, rss_max, hwm, threads_max, cpu}
-        self.timeline = []  # (t, total cpu of the tree [s], udp counters)
+        # (t, total cpu of the tree [s], udp counters); the first entry: before it started
+        self.timeline = [(0.0, 0.0, udp_counters())]
         self._halt = threading.Event()
         self.t0 = time.monotonic()
 
