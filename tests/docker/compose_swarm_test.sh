@@ -50,10 +50,13 @@ case "$mode" in
     src=$2 work=$3
     mkdir -p "$work"
     start=$SECONDS
-    timeout 1500 "$src/docker/build_images.sh" --quiet >"$work/build_images.log" 2>&1
+    timeout 1500 "$src/docker/build_images.sh" >"$work/build_images.log" 2>&1
     rc=$?
-    cat "$work/build_images.log"
-    [[ $rc -eq 0 ]] || fail "docker/build_images.sh exited $rc (log above)"
+    grep '^build_images:' "$work/build_images.log"
+    if [[ $rc -ne 0 ]]; then
+      tail -60 "$work/build_images.log"
+      fail "docker/build_images.sh exited $rc (the end of $work/build_images.log above)"
+    fi
     log "images ready in $((SECONDS - start)) s"
     for image in debian:bookworm debian:bookworm-slim dds-swarm:latest; do
       docker image inspect "$image" >/dev/null 2>&1 || fail "$image is missing after the build"
