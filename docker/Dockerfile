@@ -4,7 +4,7 @@
 #                                     docker build --network host -f docker/Dockerfile .
 #
 # Stage 1 (builder, debian:bookworm): the Debian -dev packages of tools/install_deps.sh
-# --build, then a Release build of the three executables (no tests, no benchmarks).
+# --build, then an -O2 build of the three executables (no tests, no benchmarks).
 # Stage 2 (runtime, debian:bookworm-slim): only the Debian packages that own the shared
 # libraries those executables load (found with ldd in stage 1), a non-root user `swarm`
 # (uid 10001), and the executables in /usr/local/bin. swarm-sim and swarm-agent stop cleanly
@@ -21,7 +21,9 @@ RUN mkdir -p /usr/share/man/man1 \
  && /tmp/install_deps.sh --build \
  && rm -rf /var/lib/apt/lists/*
 COPY . /src
-RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
+# RelWithDebInfo (-O2, as the tested default preset; GCC 12 warns falsely at -O3 in
+# std::string concatenation), stripped below.
+RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DSWARM_BUILD_TESTS=OFF -DSWARM_BUILD_BENCHMARKS=OFF \
  && cmake --build /build --target swarm swarm-sim swarm-agent \
  && mkdir -p /out/bin \
