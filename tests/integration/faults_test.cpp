@@ -102,7 +102,9 @@ TEST(Faults, SimKilledEveryAgentLeavesWithAClearMessage) {
 }
 
 TEST(Faults, DuplicateIdIsRefusedAndTheFirstKeepsFlying) {
-  const std::vector<std::string> sets{short_runs() ? "t_end=3" : "t_end=20"};
+  // Not shortened: the run must still be going when the duplicate tries to join (a 3 s run
+  // ends ~1 s after the join, before the duplicate has even received the scenario).
+  const std::vector<std::string> sets{"t_end=20"};
   LocalSwarm swarm("faults_duplicate", 22);
   swarm.start_sim("paper_fig5", sets, {"--quiet"});
   for (int id : {1, 2, 3}) swarm.start_agent(id);
