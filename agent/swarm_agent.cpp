@@ -405,8 +405,24 @@ int SwarmAgent::run() {
   s.pose_listener.on_sample = [&s](const msgs::Pose& t, const fdds::SampleInfo& i) { s.on_pose(t, i); };
   try {
     s.distances_writer = s.node->make_writer(TopicId::kTargetDistances, sizing);
-    // No recipients yet: the default partition, where no agent's Pose reader is.
-    s.pose_writer = s.node->make_partitioned_writer(TopicId::kPose, sizing, {});
+    // Addressed from the start to the pose peers of the scenario's initial states (known
+    // to every agent): the matching then happens during the join, not as a stall of tick
+    // 0 (measured: a recipient matched after the write waited for the 0.1 s heartbeat).
+    std::vector<DistanceRow> initial_table;
+    initial_table.reserve(scenario.uavs.size());
+    for (const UavSpec& u : scenario.uavs) {
+      initial_table.push_back(AgentCore(scenario, u.id).own_row(0.0, initial_state(u)));
+    }
+    const auto own = std::find_if(initial_table.begin(), initial_table.end(),
+                                  [id](const DistanceRow& r) { return r.uav_id == id; });
+    std::vector<std::string> partitions;
+    if (own != initial_table.end()) {
+      const std::vector<int> initial_peers = core.pose_peers(initial_table, own->gamma);
+      if (auto r = recipients.update(0, initial_peers)) {
+        for (int p : *r) partitions.push_back(pose_partition(p));
+      }
+    }
+    s.pose_writer = s.node->make_partitioned_writer(TopicId::kPose, sizing, partitions);
     s.control_writer = s.node->make_writer(TopicId::kControl, sizing);
     s.status_writer = s.node->make_writer(TopicId::kAgentStatus, sizing);
     s.node->make_reader(TopicId::kTickInfo, sizing, &s.tick_listener);

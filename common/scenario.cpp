@@ -3,6 +3,8 @@
 
 #include "common/scenario.hpp"
 
+#include <numbers>
+
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Eigenvalues>
@@ -919,6 +921,12 @@ Scenario load_scenario(const std::string& path_or_name,
   throw ScenarioError(path_or_name, 0, "",
                       "no such file, and no builtin scenario of that name (builtin scenarios: " +
                           (names.empty() ? std::string("none") : names) + ")");
+}
+
+StateVector initial_state(const UavSpec& u) {
+  StateVector x;
+  x << u.x, u.y, u.theta_deg * std::numbers::pi / 180.0, u.v, u.omega, u.z, u.vz;
+  return x;
 }
 
 }  // namespace swarm

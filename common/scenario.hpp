@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "allocator/assignment.hpp"
+#include "common/vehicle_state.hpp"
 #include "common/repulsion.hpp"  // RepulsionProfile, PsiMode
 
 namespace swarm {
@@ -43,6 +44,9 @@ struct UavSpec {
   double vz = 0.0;                   ///< [m/s] initial climb rate
   double altitude_cmd = 0.0;         ///< [m] commanded altitude (defaults to params.altitude)
 };
+
+/// The 7-state vector of `u` at t = 0 (heading converted to radians).
+StateVector initial_state(const UavSpec& u);
 
 struct ScenarioParams {
   double m = 1.0, J = 1.0;      ///< [kg], [kg m^2]

@@ -1,6 +1,5 @@
 #include "sim/plant.hpp"
 
-#include <numbers>
 #include <stdexcept>
 
 #include "common/rk4.hpp"
@@ -16,7 +15,7 @@ Plant::Plant(const Scenario& scenario)
     PlantVehicle v;
     v.id = u.id;
     v.altitude_cmd = u.altitude_cmd;
-    v.x << u.x, u.y, u.theta_deg * std::numbers::pi / 180.0, u.v, u.omega, u.z, u.vz;
+    v.x = initial_state(u);
     vehicles_.push_back(v);
   }
 }
