@@ -6,6 +6,8 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "common/rk4.hpp"
 #include "sim/in_process_run.hpp"
@@ -116,17 +118,22 @@ TEST(InProcessRun, UavOrderInTheFileDoesNotMatter) {
   for (std::size_t i = 0; i < 2; ++i) EXPECT_EQ(r1.uavs[i].x, r2.uavs[i].x);
 }
 
+// Runs `s` in process, recording every tick into `dir`; returns the ticks and the summary.
+std::pair<std::vector<TickRecord>, nlohmann::json> run_recorded(const Scenario& s,
+                                                                const std::filesystem::path& dir) {
+  RunRecorder recorder(s, dir, 1);
+  std::vector<TickRecord> ticks;
+  run_in_process(s, recorder, nullptr, {}, [&](const TickRecord& r) { ticks.push_back(r); });
+  return {std::move(ticks), recorder.finish()};
+}
+
 // A UAV plunging at 100 m/s overshoots below the floor: it faults, is frozen there, the
 // control never goes NaN, and the other UAV flies on.
 TEST(InProcessRun, AltitudeFloorFaultIsReportedAndVehicleFrozen) {
   std::string text = kTwoUavs;
   text.replace(text.find("theta_deg: 0, v: 10}"), 20, "theta_deg: 0, v: 10, vz: -100}");
   const Scenario s = parse_scenario(text, "fault.yaml", {{"t_end", "3"}});
-  const auto dir = temp_dir("fault");
-  RunRecorder recorder(s, dir, 1);
-  std::vector<TickRecord> ticks;
-  run_in_process(s, recorder, nullptr, {}, [&](const TickRecord& r) { ticks.push_back(r); });
-  const auto summary = recorder.finish();
+  const auto [ticks, summary] = run_recorded(s, temp_dir("fault"));
   EXPECT_EQ(summary["status"], "completed_with_faults");
   ASSERT_EQ(summary["events"].size(), 1u);
   EXPECT_EQ(summary["events"][0]["uav"], 7);
@@ -167,10 +174,7 @@ targets:
   - {id: 1, x: -1000, y: 0}
 )", "runaway.yaml");
   const auto dir = temp_dir("runaway");
-  RunRecorder recorder(s, dir, 1);
-  std::vector<TickRecord> ticks;
-  run_in_process(s, recorder, nullptr, {}, [&](const TickRecord& r) { ticks.push_back(r); });
-  const auto summary = recorder.finish();
+  const auto [ticks, summary] = run_recorded(s, dir);
   EXPECT_EQ(summary["status"], "completed_with_faults");
   ASSERT_EQ(summary["events"].size(), 1u);
   EXPECT_EQ(summary["events"][0]["event"], "fault_diverged");
