@@ -42,6 +42,29 @@ std::vector<int> AgentCore::pose_peers(std::span<const DistanceRow> table,
   return peers;
 }
 
+std::vector<int> AgentCore::upcoming_pose_peers(
+    std::span<const DistanceRow> table, const std::map<int, Eigen::Vector3d>& previous_gamma,
+    const Eigen::Vector3d& own_gamma, double lead_ticks) const {
+  std::vector<int> peers;
+  if (!(cutoff_ > 0.0)) return peers;
+  const auto own_previous = previous_gamma.find(uav_id_);
+  for (const DistanceRow& row : table) {
+    if (row.uav_id == uav_id_) continue;
+    double widening = 0.0;
+    if (const auto previous = previous_gamma.find(row.uav_id);
+        own_previous != previous_gamma.end() && previous != previous_gamma.end()) {
+      const Eigen::Vector3d change =
+          (own_gamma - row.gamma) - (own_previous->second - previous->second);
+      widening = std::max(lead_ticks, 0.0) * change.norm();
+    }
+    if (may_be_neighbours(own_gamma, row.gamma, config_.sensor.c, cutoff_ + widening)) {
+      peers.push_back(row.uav_id);
+    }
+  }
+  std::sort(peers.begin(), peers.end());
+  return peers;
+}
+
 AgentCore::Decision AgentCore::decide(double t, const StateVector& x,
                                       std::span<const DistanceRow> table,
                                       std::span<const NeighbourBody> neighbours) const {

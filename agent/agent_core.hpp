@@ -5,6 +5,7 @@
 // same order, so a lockstep swarm of agents reproduces the in-process run bit for bit.
 
 #include <Eigen/Core>
+#include <map>
 #include <span>
 #include <vector>
 
@@ -40,6 +41,17 @@ class AgentCore {
   /// symmetric, so both ends of a pair pick each other). Empty without repulsion.
   std::vector<int> pose_peers(std::span<const DistanceRow> table,
                               const Eigen::Vector3d& own_gamma) const;
+
+  /// Ids (ascending, without this UAV) that may become pose peers within `lead_ticks` ticks:
+  /// may_be_neighbours with the cut-off widened, per pair, by lead_ticks x how much the
+  /// pair's footprint separation changed since the previous tick (`previous_gamma`, by uav
+  /// id; a pair without both previous footprints gets no widening). A superset of
+  /// pose_peers(table, own_gamma). Why: addressing the Pose writer to a new recipient is a
+  /// discovery round trip (a partition change); done when the pose is already needed, the
+  /// recipient waits for it (measured: ticks of 50-90 ms instead of 8 ms at N = 10).
+  std::vector<int> upcoming_pose_peers(std::span<const DistanceRow> table,
+                                       const std::map<int, Eigen::Vector3d>& previous_gamma,
+                                       const Eigen::Vector3d& own_gamma, double lead_ticks) const;
 
   struct Decision {
     Assignment assignment;  ///< the whole table's assignment (every agent computes the same)

@@ -147,6 +147,10 @@ void validate_options(const TransportOptions& o) {
         " (participant ids >= 120 use the next domain's ports; for more participants per host "
         "use a Fast DDS discovery server through an XML profile)");
   }
+  if (o.discovery == Discovery::kServer && o.mode != TransportMode::kLoopback) {
+    throw TransportError("--dds-discovery server is a loopback-mode option (with an interface or "
+                         "an XML profile, configure a discovery server in the profile)");
+  }
   switch (o.mode) {
     case TransportMode::kLoopback:
       if (!o.interface_address.empty() || !o.profile_file.empty() || !o.peers.empty()) {
@@ -191,6 +195,37 @@ void check_discovery_server_env(const TransportOptions& o) {
   }
 }
 
+// Fixed GUID prefix of the loopback discovery server of a domain (clients name it with its
+// locator): Fast DDS's default server prefix "44.53.00.5f..." with the domain id in byte 2,
+// so the servers of two domains never look like the same one.
+eprosima::fastrtps::rtps::GuidPrefix_t discovery_server_prefix(std::uint32_t domain_id) {
+  eprosima::fastrtps::rtps::GuidPrefix_t prefix;
+  std::istringstream(eprosima::fastdds::rtps::DEFAULT_ROS2_SERVER_GUIDPREFIX) >> prefix;
+  prefix.value[2] = static_cast<eprosima::fastrtps::rtps::octet>(domain_id);
+  return prefix;
+}
+
+void set_loopback_discovery_server(fdds::DomainParticipantQos& qos, const TransportOptions& o) {
+  using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
+  auto& builtin = qos.wire_protocol().builtin;
+  auto& dc = builtin.discovery_config;
+  const Locator_t server_locator = udpv4_locator("127.0.0.1", discovery_server_port(o.domain_id));
+  builtin.initialPeersList.clear();
+  if (o.host_discovery_server) {
+    dc.discoveryProtocol = DiscoveryProtocol_t::SERVER;
+    qos.wire_protocol().prefix = discovery_server_prefix(o.domain_id);
+    builtin.metatrafficUnicastLocatorList.clear();
+    builtin.metatrafficUnicastLocatorList.push_back(server_locator);
+  } else {
+    dc.discoveryProtocol = DiscoveryProtocol_t::CLIENT;
+    eprosima::fastdds::rtps::RemoteServerAttributes server;
+    server.guidPrefix = discovery_server_prefix(o.domain_id);
+    server.metatrafficUnicastLocatorList.push_back(server_locator);
+    dc.m_DiscoveryServers.clear();
+    dc.m_DiscoveryServers.push_back(server);
+  }
+}
+
 void set_discovery_timing(fdds::DomainParticipantQos& qos) {
   auto& dc = qos.wire_protocol().builtin.discovery_config;
   dc.leaseDuration = Duration_t(kParticipantLeaseS);
@@ -205,6 +240,8 @@ fdds::DomainParticipantQos loopback_qos(const TransportOptions& o) {
   auto udp = std::make_shared<frtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = {"127.0.0.1"};
   udp->maxInitialPeersRange = o.max_participants_per_host;
+  udp->sendBufferSize = o.socket_buffer_bytes;
+  udp->receiveBufferSize = o.socket_buffer_bytes;
   qos.transport().user_transports.push_back(udp);
 
   auto& builtin = qos.wire_protocol().builtin;
@@ -227,6 +264,7 @@ fdds::DomainParticipantQos loopback_qos(const TransportOptions& o) {
   } else {
     qos.wire_protocol().default_unicast_locator_list.push_back(udpv4_locator("127.0.0.1"));
   }
+  if (o.discovery == Discovery::kServer) set_loopback_discovery_server(qos, o);
   set_discovery_timing(qos);
   return qos;
 }
@@ -238,6 +276,8 @@ fdds::DomainParticipantQos interface_qos(const TransportOptions& o) {
   auto udp = std::make_shared<frtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = {o.interface_address};
   udp->maxInitialPeersRange = o.max_participants_per_host;
+  udp->sendBufferSize = o.socket_buffer_bytes;
+  udp->receiveBufferSize = o.socket_buffer_bytes;
   qos.transport().user_transports.push_back(udp);
   // Locators: Fast DDS defaults, restricted by the whitelist to that interface (unicast on
   // its address; discovery multicast 239.255.0.1 sent out of that interface only).
@@ -276,6 +316,21 @@ fdds::DomainParticipantQos xml_qos(const TransportOptions& o) {
 }
 
 }  // namespace
+
+std::string_view to_string(Discovery discovery) {
+  return discovery == Discovery::kServer ? "server" : "simple";
+}
+
+Discovery parse_discovery(std::string_view text) {
+  if (text == "simple") return Discovery::kSimple;
+  if (text == "server") return Discovery::kServer;
+  throw TransportError("DDS discovery must be 'simple' or 'server', got '" + std::string(text) +
+                       "'");
+}
+
+std::uint16_t discovery_server_port(std::uint32_t domain_id) {
+  return static_cast<std::uint16_t>(7400u + 250u * domain_id);
+}
 
 std::string_view to_string(TransportMode mode) {
   switch (mode) {
@@ -424,6 +479,17 @@ void add_transport_options(CLI::App& app, TransportOptions& options) {
   app.add_option("--dds-max-participants", options.max_participants_per_host,
                  "Participants per host probed by unicast discovery (1..120)")
       ->check(CLI::Range(1u, kMaxPeerRange));
+  app.add_option_function<std::string>(
+         "--dds-discovery",
+         [&options](const std::string& v) { options.discovery = parse_discovery(v); },
+         "Loopback discovery: simple (every participant with every other) or server "
+         "(through the discovery server hosted by swarm-sim)")
+      ->check(CLI::IsMember({"simple", "server"}))
+      ->excludes(iface)
+      ->excludes(profile);
+  app.add_option("--dds-socket-buffer", options.socket_buffer_bytes,
+                 "UDP socket send/receive buffer [bytes] (0 = OS default; capped by "
+                 "net.core.rmem_max)");
 }
 
 TransportOptions parse_transport_args(std::vector<std::string>& args) {
@@ -468,6 +534,10 @@ TransportOptions parse_transport_args(std::vector<std::string>& args) {
       o.shared_memory = true;
     } else if (flag == "--dds-max-participants") {
       o.max_participants_per_host = to_uint(flag, value());
+    } else if (flag == "--dds-discovery") {
+      o.discovery = parse_discovery(value());
+    } else if (flag == "--dds-socket-buffer") {
+      o.socket_buffer_bytes = to_uint(flag, value());
     } else {
       rest.push_back(args[i]);
     }
@@ -490,8 +560,13 @@ std::string describe(const TransportOptions& o) {
   std::string s = "domain " + std::to_string(o.domain_id) + ", " + std::string(to_string(o.mode));
   switch (o.mode) {
     case TransportMode::kLoopback:
-      s += std::string(" (UDPv4 127.0.0.1") + (o.shared_memory ? " + SHM" : "") + ", " +
-           std::to_string(o.max_participants_per_host) + " peers)";
+      s += std::string(" (UDPv4 127.0.0.1") + (o.shared_memory ? " + SHM" : "") + ", ";
+      if (o.discovery == Discovery::kServer) {
+        s += std::string(o.host_discovery_server ? "discovery server" : "client of the discovery server") +
+             " on port " + std::to_string(discovery_server_port(o.domain_id)) + ")";
+      } else {
+        s += std::to_string(o.max_participants_per_host) + " peers)";
+      }
       break;
     case TransportMode::kInterface:
       s += " (UDPv4 " + o.interface_address +

@@ -54,6 +54,20 @@ namespace swarm::middleware {
 
 enum class TransportMode { kLoopback, kInterface, kXmlProfile };
 
+/// How loopback participants find each other.
+///   kSimple  RTPS simple discovery: every participant announces itself to every port of the
+///            initial-peer range and exchanges its endpoints with every other participant
+///            (N^2 reliable discovery sessions).
+///   kServer  a Fast DDS discovery server on 127.0.0.1:discovery_server_port(domain), hosted
+///            by the participant created with host_discovery_server (swarm-sim); every other
+///            participant is its client and exchanges discovery data with it only.
+enum class Discovery { kSimple, kServer };
+
+/// "simple" | "server".
+std::string_view to_string(Discovery discovery);
+/// Inverse of to_string(Discovery); throws TransportError naming `text` otherwise.
+Discovery parse_discovery(std::string_view text);
+
 /// "loopback" | "interface" | "xml-profile".
 std::string_view to_string(TransportMode mode);
 
@@ -76,7 +90,20 @@ struct TransportOptions {
   /// kLoopback only: add the shared-memory transport next to UDPv4 on 127.0.0.1. A SIGKILLed
   /// SHM participant leaves files in /dev/shm (`fastdds shm clean`).
   bool shared_memory = false;
+  /// UDPv4 socket send and receive buffer size [bytes]; 0 = the OS default
+  /// (net.core.rmem_default / wmem_default, 208 KiB on Debian). The kernel caps a request at
+  /// net.core.rmem_max / wmem_max. Not applied in XML mode (the profile says).
+  std::uint32_t socket_buffer_bytes = 0;
+  /// kLoopback only: discovery protocol (see Discovery).
+  Discovery discovery = Discovery::kSimple;
+  /// Discovery::kServer: this participant IS the discovery server (exactly one per domain:
+  /// swarm-sim sets it); all others are clients. Ignored with kSimple.
+  bool host_discovery_server = false;
 };
+
+/// UDP port of the loopback discovery server of `domain_id`: 7400 + 250 * domain, the
+/// domain's discovery-multicast port, which loopback mode never binds (it uses no multicast).
+std::uint16_t discovery_server_port(std::uint32_t domain_id);
 
 /// Every error of this module (bad option, missing/invalid profile, unsafe QoS, creation).
 class TransportError : public std::runtime_error {

@@ -37,6 +37,9 @@ class PoseRecipients {
   std::uint64_t changes() const { return changes_; }
 
   static constexpr std::int64_t kDefaultHoldTicks = 50;
+  /// How far ahead the stock agent addresses its pose (AgentCore::upcoming_pose_peers):
+  /// 50 ticks, 0.5 s at dt = 0.01, far longer than a partition change takes to match.
+  static constexpr std::int64_t kLeadTicks = 50;
 
  private:
   std::int64_t hold_ticks_;

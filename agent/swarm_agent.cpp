@@ -352,6 +352,7 @@ int SwarmAgent::run() {
   }
   AgentCore core(scenario, id);  // own row and pose peers: protocol, not policy
   PoseRecipients recipients;
+  std::map<int, Eigen::Vector3d> previous_gamma;  // previous tick's footprints, by uav id
   {
     std::lock_guard lock(s.m);
     s.run_id = info.run_id();
@@ -603,11 +604,16 @@ int SwarmAgent::run() {
     }
     const std::vector<int> peers = core.pose_peers(table, own_row->gamma);
     // Peers are symmetric: whoever needs this pose is a peer of this UAV, so the pose goes
-    // to this UAV's peers (and recent peers, see PoseRecipients), and an agent with no peers
-    // publishes none.
-    if (!peers.empty() && !pose_sent) {
-      s.stats.poses_needed += peers.size();
-      if (auto changed = recipients.update(k, peers)) {
+    // to this UAV's peers, and an agent with no peers publishes none. The writer is
+    // addressed ahead of need: to the UAVs that may become peers within kLeadTicks and to
+    // recent peers (PoseRecipients), so that a new recipient is matched before it waits.
+    if (!pose_sent) {
+      pose_sent = true;  // this tick's pose step: addressing, and the pose if anyone needs it
+      const std::vector<int> upcoming = core.upcoming_pose_peers(
+          table, previous_gamma, own_row->gamma, static_cast<double>(PoseRecipients::kLeadTicks));
+      previous_gamma.clear();
+      for (const DistanceRow& row : table) previous_gamma[row.uav_id] = row.gamma;
+      if (auto changed = recipients.update(k, upcoming)) {
         std::vector<std::string> partitions;
         partitions.reserve(changed->size());
         for (int r : *changed) partitions.push_back(pose_partition(r));
@@ -621,24 +627,26 @@ int SwarmAgent::run() {
         lock.lock();
         ++s.stats.pose_recipient_changes;
       }
-      msgs::Pose pose;
-      pose.uav_id(id);
-      pose.run_id(s.run_id);
-      pose.tick(k);
-      pose.rx(x[kRx]);
-      pose.ry(x[kRy]);
-      pose.rz(x[kRz]);
-      pose.theta(x[kTheta]);
-      pose.v(x[kV]);
-      pose.vz(x[kVz]);
-      pose.gamma_x(own_row->gamma.x());
-      pose.gamma_y(own_row->gamma.y());
-      pose.gamma_z(own_row->gamma.z());
-      pose_sent = true;
-      lock.unlock();
-      s.pose_writer->write(&pose);
-      lock.lock();
-      continue;
+      if (!peers.empty()) {
+        s.stats.poses_needed += peers.size();
+        msgs::Pose pose;
+        pose.uav_id(id);
+        pose.run_id(s.run_id);
+        pose.tick(k);
+        pose.rx(x[kRx]);
+        pose.ry(x[kRy]);
+        pose.rz(x[kRz]);
+        pose.theta(x[kTheta]);
+        pose.v(x[kV]);
+        pose.vz(x[kVz]);
+        pose.gamma_x(own_row->gamma.x());
+        pose.gamma_y(own_row->gamma.y());
+        pose.gamma_z(own_row->gamma.z());
+        lock.unlock();
+        s.pose_writer->write(&pose);
+        lock.lock();
+        continue;
+      }
     }
     std::vector<NeighbourBody> neighbours;
     neighbours.reserve(peers.size());

@@ -193,7 +193,7 @@ fdds::DataWriterQos writer_qos(TopicId id, const QosSizing& sizing) {
   const Common c = common(id, sizing);
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply_common(q, c);
-  q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(kHeartbeatPeriodS);
+  q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(sizing.heartbeat_period_s);
   // SYNCHRONOUS publishing (the default): write() sends from the calling thread, the
   // lowest latency for the lockstep round trip.
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;

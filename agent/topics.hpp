@@ -96,15 +96,6 @@ std::string_view to_string(RunMode m);
 inline constexpr double kLivelinessLeaseS = 0.5;          ///< [s]
 inline constexpr double kLivelinessAnnouncementS = 0.15;  ///< [s] keeper period
 
-/// Sizes the QoS to the swarm. Fast DDS defaults are max_instances = 10 (a reader then
-/// silently drops UAVs 11..N) and 32 writer-side filtered readers (reader 33.. gets every
-/// sample and filters locally): both are replaced by values derived from num_uavs.
-struct QosSizing {
-  int num_uavs = 1;                ///< UAVs of the scenario (= keyed instances), >= 1
-  RunMode mode = RunMode::kLockstep;
-  int spare_readers = 8;           ///< extra filtered readers (monitors, tests) per writer
-};
-
 /// Reliable-writer heartbeat period. Every DATA carries a piggybacked heartbeat, so a lost
 /// sample is normally repaired when the next one arrives; but a lockstep tick's LAST sample
 /// has no successor until the tick completes, so its loss stalls the run until the periodic
@@ -112,6 +103,17 @@ struct QosSizing {
 /// sends at most one extra heartbeat + ACKNACK per matched reader per period while samples
 /// are being written (N = 10 all-to-all at 50 Hz: +7 % datagrams; at 0.05 s +20 %).
 inline constexpr double kHeartbeatPeriodS = 0.1;          ///< [s]
+
+/// Sizes the QoS to the swarm. Fast DDS defaults are max_instances = 10 (a reader then
+/// silently drops UAVs 11..N) and 32 writer-side filtered readers (reader 33.. gets every
+/// sample and filters locally): both are replaced by values derived from num_uavs.
+struct QosSizing {
+  int num_uavs = 1;                ///< UAVs of the scenario (= keyed instances), >= 1
+  RunMode mode = RunMode::kLockstep;
+  int spare_readers = 8;           ///< extra filtered readers (monitors, tests) per writer
+  double heartbeat_period_s = kHeartbeatPeriodS;  ///< [s] reliable writers' heartbeat period
+};
+
 /// History depth per instance (KEEP_LAST). Lockstep never has more than one tick in flight
 /// per UAV; 2 leaves margin for the next tick arriving before the current one is taken.
 inline constexpr int kPerUavDepth = 2;

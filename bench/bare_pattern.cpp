@@ -204,6 +204,7 @@ struct Options {
   double run_timeout_s = 900.0;
   std::string json_file;
   std::string log_dir;
+  double heartbeat_period_s = 0.1;
   mw::TransportOptions transport;  // loopback only: --domain, --dds-shm, --dds-max-participants
 };
 
@@ -219,6 +220,13 @@ std::vector<std::string> common_args(const Options& o) {
   if (o.partitions) a.push_back("--pose-partitions");
   if (o.status_mesh) a.push_back("--status-mesh");
   if (o.transport.shared_memory) a.push_back("--dds-shm");
+  a.insert(a.end(), {"--heartbeat-period", std::to_string(o.heartbeat_period_s)});
+  if (o.transport.discovery == mw::Discovery::kServer) {
+    a.insert(a.end(), {"--dds-discovery", "server"});
+  }
+  if (o.transport.socket_buffer_bytes != 0) {
+    a.insert(a.end(), {"--dds-socket-buffer", std::to_string(o.transport.socket_buffer_bytes)});
+  }
   return a;
 }
 
@@ -289,7 +297,7 @@ bool poll_until(double timeout_s, Done done) {
 
 int run_sim(const Options& o) {
   const int n = o.n;
-  const mw::QosSizing sizing{n, mw::RunMode::kLockstep, 8};
+  const mw::QosSizing sizing{n, mw::RunMode::kLockstep, 8, o.heartbeat_period_s};
   std::mutex m;
   std::condition_variable cv;
   std::set<int> ready;
@@ -315,7 +323,9 @@ int run_sim(const Options& o) {
   std::vector<fdds::DataWriter*> state_writers;
   std::unique_ptr<mw::LivelinessKeeper> keeper;
   try {
-    node = std::make_unique<Node>("bare-sim", o.transport);
+    mw::TransportOptions transport = o.transport;
+    transport.host_discovery_server = true;  // with --dds-discovery server, as swarm-sim
+    node = std::make_unique<Node>("bare-sim", transport);
     auto& p = *node->participant;
     tick_writer = Node::writer(node->publisher, mw::get_topic(p, mw::TopicId::kTickInfo, sizing),
                                mw::TopicId::kTickInfo, sizing);
@@ -464,7 +474,7 @@ int run_sim(const Options& o) {
 
 int run_agent(const Options& o) {
   const int n = o.n, id = o.id;
-  const mw::QosSizing sizing{n, mw::RunMode::kLockstep, 8};
+  const mw::QosSizing sizing{n, mw::RunMode::kLockstep, 8, o.heartbeat_period_s};
   const std::vector<int> peers = pose_peers(o.fanout, n, id);
   const bool write_pose = pose_needed(o.fanout, n, id);
 
@@ -884,6 +894,16 @@ int main(int argc, char** argv) {
                   "its writers' liveliness is asserted every 0.15 s)");
     cmd->add_option("--domain", o.transport.domain_id, "DDS domain id (0..231)")->check(CLI::Range(0u, 231u));
     cmd->add_flag("--dds-shm", o.transport.shared_memory, "Add the shared-memory transport");
+    cmd->add_option("--heartbeat-period", o.heartbeat_period_s,
+                    "Reliable writers' heartbeat period [s] (default as swarm: 0.1)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option_function<std::string>(
+           "--dds-discovery",
+           [&o](const std::string& v) { o.transport.discovery = mw::parse_discovery(v); },
+           "Loopback discovery: simple | server (hosted by the sim)")
+        ->check(CLI::IsMember({"simple", "server"}));
+    cmd->add_option("--dds-socket-buffer", o.transport.socket_buffer_bytes,
+                    "UDP socket buffers [bytes] (0 = OS default)");
     cmd->add_option("--dds-max-participants", o.transport.max_participants_per_host,
                     "Participants per host probed by unicast discovery (1..120)")
         ->check(CLI::Range(1u, 120u));

@@ -230,7 +230,9 @@ int SwarmSimApp::run() {
   fdds::DataWriter *scenario_writer = nullptr, *tick_writer = nullptr;
   std::vector<fdds::DataWriter*> state_writers;  // one per UAV, on swarm/uav_state/<id>
   try {
-    s.node = std::make_unique<DdsNode>("swarm-sim", options_.transport);
+    TransportOptions transport = options_.transport;
+    transport.host_discovery_server = true;  // the sim hosts it when discovery is kServer
+    s.node = std::make_unique<DdsNode>("swarm-sim", transport);
     s.status_listener.on_sample = [&s](const msgs::AgentStatus& st, const fdds::SampleInfo& i) {
       s.on_status(st, i);
     };

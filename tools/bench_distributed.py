@@ -529,7 +529,10 @@ def section_discovery(a, doms, results):
     n = a.discovery_n
     variants = [("max-participants 120 (default)", []),
                 ("max-participants %d" % (n + 4), ["--dds-max-participants", str(n + 4)]),
-                ("max-participants 120 + SHM", ["--dds-shm"])]
+                ("socket buffers 4 MiB", ["--dds-socket-buffer", "4194304"]),
+                ("discovery server (hosted by the sim)", ["--dds-discovery", "server"]),
+                ("discovery server + socket buffers 4 MiB",
+                 ["--dds-discovery", "server", "--dds-socket-buffer", "4194304"])]
     rows, res = [], {}
     for r in range(1, a.rounds + 1):
         for name, extra in variants:

@@ -12,8 +12,8 @@ UAVs move <= 30 m east and barely turn (targets 300 m away), so the density stay
 import os
 
 SPACING = 20.0   # [m]
-T_END = {3: 3.0, 10: 3.0, 30: 2.0, 60: 0.5}  # [s] 301 / 301 / 201 / 51 ticks
-COLS = {3: 3, 10: 5, 30: 6, 60: 10}
+T_END = {3: 3.0, 10: 3.0, 30: 2.0, 60: 0.5, 100: 0.5}  # [s] 301 / 301 / 201 / 51 ticks
+COLS = {3: 3, 10: 5, 30: 6, 60: 10, 100: 10}
 
 HEADER = """# Benchmark scenario (bench/scenarios/make_lattice.py; not a builtin): {n} UAVs on a
 # {cols}-column lattice {sp:.0f} m apart, flying east at 10 m/s, four static targets 300 m

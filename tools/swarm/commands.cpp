@@ -102,6 +102,13 @@ int run_distributed(const RunOptions& options, const Scenario& scenario,
   launch.domain = options.domain;
   if (!options.dds_interface.empty()) launch.transport_args = {"--dds-interface", options.dds_interface};
   if (!options.dds_profile.empty()) launch.transport_args = {"--dds-profile", options.dds_profile};
+  if (!options.dds_discovery.empty()) {
+    launch.transport_args.insert(launch.transport_args.end(), {"--dds-discovery", options.dds_discovery});
+  }
+  if (options.dds_socket_buffer > 0) {
+    launch.transport_args.insert(launch.transport_args.end(),
+                                 {"--dds-socket-buffer", std::to_string(options.dds_socket_buffer)});
+  }
   launch.quiet = options.quiet;
   launch.join_timeout_s = options.join_timeout_s;
   std::vector<int> ids;

@@ -42,10 +42,20 @@ int main(int argc, char** argv) {
   auto* profile = run_cmd->add_option("--dds-profile", run.dds_profile, "Fast DDS XML profiles file")
                       ->check(CLI::ExistingFile)
                       ->excludes(iface);
+  auto* discovery = run_cmd->add_option("--dds-discovery", run.dds_discovery,
+                                        "Loopback discovery: simple or server (hosted by the sim)")
+                        ->check(CLI::IsMember({"simple", "server"}))
+                        ->excludes(iface)
+                        ->excludes(profile);
+  auto* socket_buffer = run_cmd->add_option("--dds-socket-buffer", run.dds_socket_buffer,
+                                            "UDP socket send/receive buffer [bytes] of every process")
+                            ->check(CLI::PositiveNumber);
   auto* join = run_cmd->add_option("--join-timeout", run.join_timeout_s,
                                    "Seconds the processes wait for each other to join")
                    ->check(CLI::PositiveNumber);
-  for (auto* distributed_only : {domain, iface, profile, join}) in_process->excludes(distributed_only);
+  for (auto* distributed_only : {domain, iface, profile, join, discovery, socket_buffer}) {
+    in_process->excludes(distributed_only);
+  }
 
   std::string validate_scenario;
   std::vector<std::string> validate_sets;
