@@ -52,8 +52,9 @@ std::uint64_t assignment_digest(const Assignment& assignment) {
 
 namespace {
 
-// [s] how long the sim's TickInfo liveliness may stay lost before the agent leaves.
-constexpr double kSimGraceS = 1.0;
+// How long the sim's TickInfo liveliness may stay lost before the agent leaves, in leases
+// (1 s at the 0.5 s lease of small swarms).
+constexpr double kSimGraceLeases = 2.0;
 
 bool all_finite(std::initializer_list<double> values) {
   return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
@@ -338,6 +339,10 @@ int SwarmAgent::run() {
   try {
     s.scenario = parse_scenario(info.scenario_yaml(), "ScenarioInfo(" + info.name() + ")");
     s.mode = parse_run_mode(info.mode());
+    if (!(info.liveliness_lease_s() > 0.0) || !(info.liveliness_lease_s() <= 3600.0)) {
+      throw std::invalid_argument("liveliness lease " + std::to_string(info.liveliness_lease_s()) +
+                                  " s is not in (0, 3600]");
+    }
   } catch (const std::exception& e) {
     spdlog::error("{} the sim's scenario is unusable: {}", who, e.what());
     return kAgentError;
@@ -359,7 +364,9 @@ int SwarmAgent::run() {
     for (const UavSpec& u : scenario.uavs) s.known_ids.insert(u.id);
     s.num_targets = scenario.targets.size();
   }
-  const QosSizing sizing{static_cast<int>(scenario.uavs.size()), s.mode, 8};
+  const double lease_s = info.liveliness_lease_s();
+  QosSizing sizing{static_cast<int>(scenario.uavs.size()), s.mode, 8};
+  sizing.liveliness_lease_s = lease_s;
 
   // 2. Is an agent with this id already live? (AgentStatus is TRANSIENT_LOCAL with a lease.)
   s.status_listener.on_sample = [&s, id](const msgs::AgentStatus& st, const fdds::SampleInfo& si) {
@@ -388,7 +395,7 @@ int SwarmAgent::run() {
 
   // 3. Endpoints of the tick protocol.
   s.tick_listener.on_sample = [&s](const msgs::TickInfo& t, const fdds::SampleInfo& i) { s.on_tick(t, i); };
-  // A lease that expires and does not come back within kSimGraceS means the sim is gone.
+  // A lease that expires and does not come back within kSimGraceLeases means the sim is gone.
   // (A starved but living sim — 25 processes discovering each other on 2 cores — renews it.)
   s.tick_listener.on_liveliness = [&s](const fdds::LivelinessChangedStatus& st) {
     std::lock_guard lock(s.m);
@@ -437,7 +444,7 @@ int SwarmAgent::run() {
     return kAgentError;
   }
   (void)scenario_reader;
-  s.keeper = std::make_unique<LivelinessKeeper>();
+  s.keeper = std::make_unique<LivelinessKeeper>(lease_s * kLivelinessPeriodFraction);
   s.keeper->add(s.control_writer);
   s.keeper->add(s.status_writer);
 
@@ -493,7 +500,8 @@ int SwarmAgent::run() {
   while (true) {
     if (stop_.load()) return lock.unlock(), finish(kAgentStopped, "stopped");
     if (s.sim_not_alive_since &&
-        Clock::now() - *s.sim_not_alive_since > std::chrono::duration<double>(kSimGraceS)) {
+        Clock::now() - *s.sim_not_alive_since >
+            std::chrono::duration<double>(kSimGraceLeases * lease_s)) {
       s.sim_lost = true;
     }
     if (s.sim_lost) {

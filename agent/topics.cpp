@@ -7,6 +7,7 @@
 #include <map>
 #include <thread>
 #include <charconv>
+#include <cmath>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
@@ -52,15 +53,21 @@ struct Common {
   fdds::DurabilityQosPolicyKind durability = fdds::VOLATILE_DURABILITY_QOS;
   int depth = kPerUavDepth;  // KEEP_LAST depth per instance
   int instances = 1;
-  bool liveliness = true;  // lease kLivelinessLeaseS; else infinite (no death detection)
+  bool liveliness = true;  // lease lease_s; else infinite (no death detection)
+  double lease_s = kLivelinessLeaseS;  // [s]
 };
 
 Common common(TopicId id, const QosSizing& s) {
   if (s.num_uavs < 1) throw std::invalid_argument("QosSizing::num_uavs must be >= 1");
+  if (!(s.liveliness_lease_s > 0.0) || !std::isfinite(s.liveliness_lease_s) ||
+      !(s.heartbeat_period_s > 0.0) || !std::isfinite(s.heartbeat_period_s)) {
+    throw std::invalid_argument("QosSizing: lease and heartbeat period must be finite and > 0");
+  }
   const bool lockstep = s.mode == RunMode::kLockstep;
   const auto best_effort_in_realtime =
       lockstep ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   Common c;
+  c.lease_s = s.liveliness_lease_s;
   // Room for a few instances beyond the swarm: a sample with an unknown uav id must reach
   // the application to be counted as rejected, not vanish in the reader's resource limits.
   c.instances = s.num_uavs + std::max(0, s.spare_readers);
@@ -144,8 +151,8 @@ void apply_common(Qos& q, const Common& c) {
     // while another process is alive (fixed upstream in 2.6.8 / 2.10.4 / 2.13.4 / 2.14.1,
     // eProsima/Fast-DDS#4501; never in 2.9). MANUAL_BY_TOPIC entries are renewed per writer.
     q.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-    q.liveliness().lease_duration = Duration_t(kLivelinessLeaseS);
-    q.liveliness().announcement_period = Duration_t(kLivelinessAnnouncementS);
+    q.liveliness().lease_duration = Duration_t(c.lease_s);
+    q.liveliness().announcement_period = Duration_t(c.lease_s * kLivelinessPeriodFraction);
   }
 }
 
@@ -283,9 +290,13 @@ struct LivelinessKeeper::Impl {
   }
 };
 
+double liveliness_lease_for(int num_uavs) {
+  return std::max(kLivelinessLeaseS, static_cast<double>(num_uavs) / 30.0);
+}
+
 LivelinessKeeper::LivelinessKeeper(double period_s) : impl_(std::make_unique<Impl>()) {
-  if (!(period_s > 0.0) || period_s >= kLivelinessLeaseS) {
-    throw std::invalid_argument("LivelinessKeeper period must be in (0, lease)");
+  if (!(period_s > 0.0) || !std::isfinite(period_s)) {
+    throw std::invalid_argument("LivelinessKeeper period must be finite and > 0");
   }
   impl_->period = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(period_s));

@@ -92,9 +92,21 @@ std::string_view to_string(RunMode m);
 /// MANUAL_BY_PARTICIPANT) renews EVERY writer it tracks whenever any participant's liveliness
 /// message or any data arrives, so a SIGKILLed writer is never declared dead while another
 /// process lives (eProsima/Fast-DDS#4501, fixed in 2.10.4 and later, never in 2.9).
-/// Detection delay is in [lease - period, lease].
-inline constexpr double kLivelinessLeaseS = 0.5;          ///< [s]
-inline constexpr double kLivelinessAnnouncementS = 0.15;  ///< [s] keeper period
+/// Detection delay is in [lease - period, lease]. The lease of a run is
+/// liveliness_lease_for(num_uavs), chosen by the sim and published in ScenarioInfo.
+inline constexpr double kLivelinessLeaseS = 0.5;          ///< [s] lease of swarms <= 15 UAVs
+inline constexpr double kLivelinessAnnouncementS = 0.15;  ///< [s] keeper period at that lease
+/// Keeper period / lease (0.15 / 0.5): a writer silent for this fraction of its lease is
+/// asserted explicitly, leaving 70 % of the lease for the assertion to arrive.
+inline constexpr double kLivelinessPeriodFraction = kLivelinessAnnouncementS / kLivelinessLeaseS;
+
+/// [s] The liveliness lease of a swarm of `num_uavs` agents: kLivelinessLeaseS up to 15 UAVs,
+/// then num_uavs / 30 s (1 s at 30, 2 s at 60, 3.3 s at 100). Why it grows: all agents of a
+/// swarm usually share one host, whose CPU is saturated by the per-tick traffic (N^2 rows)
+/// and by discovery; measured on 2 cores at N = 60, 0.5 s leases expired for 12 of 60 living
+/// agents (assertions queued behind a loaded receive thread) and 13 agents gave the sim up.
+/// A lost agent is detected after about this lease (+ the sim's confirmation, 0.6 lease).
+double liveliness_lease_for(int num_uavs);
 
 /// Reliable-writer heartbeat period. Every DATA carries a piggybacked heartbeat, so a lost
 /// sample is normally repaired when the next one arrives; but a lockstep tick's LAST sample
@@ -112,6 +124,7 @@ struct QosSizing {
   RunMode mode = RunMode::kLockstep;
   int spare_readers = 8;           ///< extra filtered readers (monitors, tests) per writer
   double heartbeat_period_s = kHeartbeatPeriodS;  ///< [s] reliable writers' heartbeat period
+  double liveliness_lease_s = kLivelinessLeaseS;  ///< [s] lease of the topics that have one
 };
 
 /// History depth per instance (KEEP_LAST). Lockstep never has more than one tick in flight
@@ -137,6 +150,7 @@ eprosima::fastdds::dds::Topic* get_topic(eprosima::fastdds::dds::DomainParticipa
 /// Thread-safe. remove() a writer (or destroy the keeper) BEFORE deleting the writer.
 class LivelinessKeeper {
  public:
+  /// Asserts writers silent for `period_s` (> 0; use lease x kLivelinessPeriodFraction).
   explicit LivelinessKeeper(double period_s = kLivelinessAnnouncementS);
   ~LivelinessKeeper();
   LivelinessKeeper(const LivelinessKeeper&) = delete;

@@ -297,7 +297,8 @@ bool poll_until(double timeout_s, Done done) {
 
 int run_sim(const Options& o) {
   const int n = o.n;
-  const mw::QosSizing sizing{n, mw::RunMode::kLockstep, 8, o.heartbeat_period_s};
+  const mw::QosSizing sizing{n, mw::RunMode::kLockstep, 8, o.heartbeat_period_s,
+                            mw::liveliness_lease_for(n)};
   std::mutex m;
   std::condition_variable cv;
   std::set<int> ready;
@@ -341,7 +342,8 @@ int run_sim(const Options& o) {
     std::fprintf(stderr, "[bare-sim] cannot start DDS: %s\n", e.what());
     return kExitFailure;
   }
-  keeper = std::make_unique<mw::LivelinessKeeper>();  // as swarm-sim: TickInfo has a lease
+  keeper = std::make_unique<mw::LivelinessKeeper>(sizing.liveliness_lease_s *
+                                                  mw::kLivelinessPeriodFraction);  // as swarm-sim: TickInfo has a lease
   keeper->add(tick_writer);
   auto finish = [&](int code) {
     keeper.reset();  // before the writers go
@@ -474,7 +476,8 @@ int run_sim(const Options& o) {
 
 int run_agent(const Options& o) {
   const int n = o.n, id = o.id;
-  const mw::QosSizing sizing{n, mw::RunMode::kLockstep, 8, o.heartbeat_period_s};
+  const mw::QosSizing sizing{n, mw::RunMode::kLockstep, 8, o.heartbeat_period_s,
+                            mw::liveliness_lease_for(n)};
   const std::vector<int> peers = pose_peers(o.fanout, n, id);
   const bool write_pose = pose_needed(o.fanout, n, id);
 
@@ -568,7 +571,8 @@ int run_agent(const Options& o) {
     std::fprintf(stderr, "%s cannot start DDS: %s\n", who.c_str(), e.what());
     return kExitFailure;
   }
-  keeper = std::make_unique<mw::LivelinessKeeper>();  // as swarm-agent: Control/AgentStatus leases
+  keeper = std::make_unique<mw::LivelinessKeeper>(sizing.liveliness_lease_s *
+                                                  mw::kLivelinessPeriodFraction);  // as swarm-agent: Control/AgentStatus leases
   keeper->add(control_writer);
   keeper->add(status_writer);
   auto finish = [&](int code) {

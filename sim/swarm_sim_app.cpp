@@ -45,13 +45,14 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-// [s] An agent whose Control liveliness lease expired is lost only if the lease has not come
-// back this long after. Why: on a starved host (measured at load average 20-50 on 2 cores)
-// the sim's timer noticed expiries 20-320 ms before its receive thread got to the pending
-// assertions ("lost", then "alive again"), and each such false loss changes the run. A dead
-// agent is then lost kLivelinessLeaseS + kLossConfirmS = 0.8 s after its last assertion at
-// most (0.65 s at least), inside the 1 s bound for reassigning its target.
-constexpr double kLossConfirmS = 0.3;
+// An agent whose Control liveliness lease expired is lost only if the lease has not come
+// back kLossConfirmFraction x lease after. Why: on a starved host (measured at load average
+// 20-50 on 2 cores) the sim's timer noticed expiries 20-320 ms before its receive thread got
+// to the pending assertions ("lost", then "alive again"), and each such false loss changes
+// the run. With the 0.5 s lease of swarms <= 15 UAVs a dead agent is lost 0.5 + 0.3 = 0.8 s
+// after its last assertion at most (0.65 s at least), inside the 1 s bound for
+// reassigning its target; larger swarms have longer leases (liveliness_lease_for).
+constexpr double kLossConfirmFraction = 0.6;
 
 }  // namespace
 
@@ -71,7 +72,7 @@ struct SwarmSimApp::Impl {
     bool rejoin_pending = false;   // a new owner is READY for a lost vehicle
     bool lost_by_lease = false;    // lost because its Control lease expired
     // Its Control lease expired at this time and has not come back: lost once this is
-    // kLossConfirmS old (confirm_lease_losses).
+    // loss_confirm_s old (confirm_lease_losses).
     std::optional<Clock::time_point> lease_expired_at;
     Clock::time_point last_control = Clock::now();
   };
@@ -82,7 +83,8 @@ struct SwarmSimApp::Impl {
   std::uint64_t rejected_nonfinite = 0, rejected_unknown_id = 0, rejected_stale = 0,
                 rejected_future = 0, rejected_not_owner = 0, rejected_malformed = 0;
   std::uint64_t late_controls = 0;
-  std::uint64_t lease_flaps = 0;  // lease expiries that came back within kLossConfirmS
+  double loss_confirm_s = kLossConfirmFraction * kLivelinessLeaseS;  // [s]
+  std::uint64_t lease_flaps = 0;  // lease expiries that came back within loss_confirm_s
 
   SampleListener<msgs::Control> control_listener;
   SampleListener<msgs::AgentStatus> status_listener;
@@ -132,7 +134,7 @@ struct SwarmSimApp::Impl {
         seats[i].lease_expired_at.reset();
         ++lease_flaps;
         spdlog::info("[swarm-sim] agent {}: liveliness lease expired and came back within {} s",
-                     scenario->uavs[i].id, kLossConfirmS);
+                     scenario->uavs[i].id, loss_confirm_s);
       } else if (st.alive_count_change > 0 && !seats[i].ready && seats[i].lost_by_lease) {
         // Its lease came back: the agent was starved, not dead. It takes part again from
         // the next tick, like a rejoining agent.
@@ -147,11 +149,11 @@ struct SwarmSimApp::Impl {
     cv.notify_all();
   }
 
-  // Turns Control lease expiries older than kLossConfirmS into losses. Caller holds m.
+  // Turns Control lease expiries older than loss_confirm_s into losses. Caller holds m.
   void confirm_lease_losses() {
     for (std::size_t i = 0; i < seats.size(); ++i) {
       AgentSeat& seat = seats[i];
-      if (!seat.lease_expired_at || seconds_since(*seat.lease_expired_at) < kLossConfirmS) {
+      if (!seat.lease_expired_at || seconds_since(*seat.lease_expired_at) < loss_confirm_s) {
         continue;
       }
       seat.lease_expired_at.reset();
@@ -222,7 +224,10 @@ int SwarmSimApp::run() {
   s.run_id = std::random_device{}() * 0x100000001ull ^ static_cast<std::uint64_t>(
                  Clock::now().time_since_epoch().count());
   const int n = static_cast<int>(scenario.uavs.size());
-  const QosSizing sizing{n, options_.mode, 8};
+  const double lease_s = liveliness_lease_for(n);
+  QosSizing sizing{n, options_.mode, 8};
+  sizing.liveliness_lease_s = lease_s;
+  s.loss_confirm_s = kLossConfirmFraction * lease_s;
   const std::filesystem::path out = options_.out_dir.empty()
                                         ? std::filesystem::path("out") / scenario.name
                                         : std::filesystem::path(options_.out_dir);
@@ -254,7 +259,7 @@ int SwarmSimApp::run() {
     spdlog::error("[swarm-sim] cannot start DDS: {}", e.what());
     return kSimFailure;
   }
-  s.keeper = std::make_unique<LivelinessKeeper>();
+  s.keeper = std::make_unique<LivelinessKeeper>(lease_s * kLivelinessPeriodFraction);
   s.keeper->add(tick_writer);
 
   std::unique_ptr<RunRecorder> recorder;
@@ -271,6 +276,7 @@ int SwarmSimApp::run() {
   info.scenario_yaml(scenario_to_yaml(scenario));
   info.mode(std::string(to_string(options_.mode)));
   info.num_uavs(n);
+  info.liveliness_lease_s(lease_s);
   scenario_writer->write(&info);
   spdlog::info("[swarm-sim] run {:x}: scenario {} ({} UAVs), {} mode, domain {} ({})", s.run_id,
                scenario.name, n, to_string(options_.mode), options_.transport.domain_id,
@@ -535,6 +541,7 @@ int SwarmSimApp::run() {
     extra["distributed"] = {
         {"run_id", s.run_id},
         {"domain", options_.transport.domain_id},
+        {"liveliness_lease_s", lease_s},
         {"agents", n},
         {"join_s", join_s},
         {"wall_s", wall},

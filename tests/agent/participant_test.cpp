@@ -123,6 +123,68 @@ TEST(ParticipantQos, DomainIdIsChecked) {
   EXPECT_NO_THROW(make_participant_qos("t", o));
 }
 
+TEST(ParticipantQos, DiscoveryServerOnLoopback) {
+  using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
+  TransportOptions o;
+  o.domain_id = 7;
+  o.discovery = Discovery::kServer;
+  o.host_discovery_server = true;
+  const auto server = make_participant_qos("server", o);
+  const auto& sb = server.wire_protocol().builtin;
+  EXPECT_EQ(sb.discovery_config.discoveryProtocol, DiscoveryProtocol_t::SERVER);
+  ASSERT_EQ(sb.metatrafficUnicastLocatorList.size(), 1u);
+  const Locator_t& listen = *sb.metatrafficUnicastLocatorList.begin();
+  EXPECT_EQ(IPLocator::toIPv4string(listen), "127.0.0.1");
+  EXPECT_EQ(listen.port, discovery_server_port(7));
+  EXPECT_EQ(discovery_server_port(7), 7400u + 250u * 7u);
+  EXPECT_TRUE(sb.initialPeersList.empty());
+  EXPECT_TRUE(loopback_problems(server).empty());
+
+  o.host_discovery_server = false;
+  const auto client = make_participant_qos("client", o);
+  const auto& cd = client.wire_protocol().builtin.discovery_config;
+  EXPECT_EQ(cd.discoveryProtocol, DiscoveryProtocol_t::CLIENT);
+  ASSERT_EQ(cd.m_DiscoveryServers.size(), 1u);
+  EXPECT_EQ(cd.m_DiscoveryServers.front().guidPrefix, server.wire_protocol().prefix);
+  EXPECT_EQ(cd.m_DiscoveryServers.front().metatrafficUnicastLocatorList.begin()->port,
+            listen.port);
+  EXPECT_TRUE(loopback_problems(client).empty());
+
+  // Servers of different domains are different servers.
+  o.domain_id = 8;
+  o.host_discovery_server = true;
+  EXPECT_NE(make_participant_qos("server8", o).wire_protocol().prefix, server.wire_protocol().prefix);
+  // Only loopback mode has it.
+  o.mode = TransportMode::kInterface;
+  o.interface_address = "192.0.2.4";
+  EXPECT_THROW(make_participant_qos("t", o), TransportError);
+}
+
+TEST(ParticipantQos, SocketBuffersFollowTheOption) {
+  TransportOptions o;
+  o.socket_buffer_bytes = 4u << 20;
+  const auto qos = make_participant_qos("t", o);
+  const auto* udp = only_udpv4(qos);
+  ASSERT_NE(udp, nullptr);
+  EXPECT_EQ(udp->receiveBufferSize, 4u << 20);
+  EXPECT_EQ(udp->sendBufferSize, 4u << 20);
+}
+
+TEST(TopicQos, LivelinessLeaseFollowsTheSwarmSize) {
+  EXPECT_EQ(liveliness_lease_for(1), kLivelinessLeaseS);
+  EXPECT_EQ(liveliness_lease_for(15), kLivelinessLeaseS);
+  EXPECT_DOUBLE_EQ(liveliness_lease_for(30), 1.0);
+  EXPECT_DOUBLE_EQ(liveliness_lease_for(60), 2.0);
+  QosSizing sizing{60, RunMode::kLockstep, 8};
+  sizing.liveliness_lease_s = liveliness_lease_for(60);
+  const auto w = writer_qos(TopicId::kControl, sizing);
+  EXPECT_EQ(w.liveliness().kind, fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
+  EXPECT_EQ(w.liveliness().lease_duration, Duration_t(2.0));
+  EXPECT_EQ(reader_qos(TopicId::kControl, sizing).liveliness().lease_duration, Duration_t(2.0));
+  sizing.liveliness_lease_s = 0.0;
+  EXPECT_THROW(writer_qos(TopicId::kControl, sizing), std::invalid_argument);
+}
+
 TEST(ParticipantQos, SharedMemoryAddsOnlyShm) {
   TransportOptions o;
   o.shared_memory = true;
@@ -307,6 +369,13 @@ TEST(TransportArgs, ParsesAndLeavesTheRest) {
   EXPECT_TRUE(o.shared_memory);
   EXPECT_EQ(o.mode, TransportMode::kLoopback);
   EXPECT_EQ(args, (std::vector<std::string>{"--id", "3", "scenario.yaml"}));
+  EXPECT_EQ(o.discovery, Discovery::kSimple);
+
+  std::vector<std::string> ds{"--dds-discovery", "server", "--dds-socket-buffer=1048576"};
+  const auto d = parse_transport_args(ds);
+  EXPECT_EQ(d.discovery, Discovery::kServer);
+  EXPECT_FALSE(d.host_discovery_server);  // only swarm-sim hosts it, never by option
+  EXPECT_EQ(d.socket_buffer_bytes, 1048576u);
 
   std::vector<std::string> iface{"--dds-interface", "192.0.2.4", "--dds-peer", "192.0.2.5"};
   const auto i = parse_transport_args(iface);
@@ -326,6 +395,9 @@ TEST(TransportArgs, RejectsBadCombinations) {
       {"--domain"},
       {"--dds-interface", "eth0"},
       {"--dds-max-participants", "500"},
+      {"--dds-discovery", "multicast"},
+      {"--dds-discovery", "server", "--dds-interface", "192.0.2.4"},
+      {"--dds-socket-buffer", "big"},
   };
   for (auto args : bad) {
     EXPECT_THROW(parse_transport_args(args), TransportError) << args.front();
@@ -378,16 +450,16 @@ bool wait_until(Pred pred, double timeout_s) {
   return pred();
 }
 
-TEST(ParticipantPubSub, TwoParticipantsOnLoopback) {
+// A durable, fragmented ScenarioInfo written before its reader exists, and 20 keyed UavState
+// instances, from a participant with `pub_o` to one with `sub_o`.
+void expect_pub_sub(const TransportOptions& pub_o, const TransportOptions& sub_o) {
   // Same process: without this Fast DDS delivers in-process and never touches the transport.
   eprosima::fastrtps::LibrarySettingsAttributes lib;
   lib.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
-  TransportOptions o;
-  o.domain_id = 229;  // this test's own domain
   const QosSizing sizing{20, RunMode::kLockstep, 8};
 
-  auto pub_p = create_participant("test_pub", o);
+  auto pub_p = create_participant("test_pub", pub_o);
   EXPECT_TRUE(loopback_problems(pub_p->get_qos()).empty());
   auto* pub = pub_p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   ASSERT_NE(pub, nullptr);
@@ -409,7 +481,7 @@ TEST(ParticipantPubSub, TwoParticipantsOnLoopback) {
                                               writer_qos(TopicId::kUavState, sizing));
   ASSERT_NE(state_writer, nullptr);
 
-  auto sub_p = create_participant("test_sub", o);
+  auto sub_p = create_participant("test_sub", sub_o);
   auto* sub = sub_p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   ASSERT_NE(sub, nullptr);
   auto* info_reader = sub->create_datareader(get_topic(*sub_p, TopicId::kScenarioInfo, sizing),
@@ -453,6 +525,22 @@ TEST(ParticipantPubSub, TwoParticipantsOnLoopback) {
       },
       10.0));
   EXPECT_EQ(seen.size(), 20u);
+}
+
+TEST(ParticipantPubSub, TwoParticipantsOnLoopback) {
+  TransportOptions o;
+  o.domain_id = 229;  // this test's own domain
+  expect_pub_sub(o, o);
+}
+
+TEST(ParticipantPubSub, TwoParticipantsThroughTheDiscoveryServer) {
+  TransportOptions server;
+  server.domain_id = 227;  // this test's own domain
+  server.discovery = Discovery::kServer;
+  server.host_discovery_server = true;
+  TransportOptions client = server;
+  client.host_discovery_server = false;
+  expect_pub_sub(server, client);
 }
 
 }  // namespace
