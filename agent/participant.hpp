@@ -121,8 +121,8 @@ using ParticipantPtr = std::unique_ptr<eprosima::fastdds::dds::DomainParticipant
 /// Discovery / liveliness timing of the participants built here (not applied to XML mode).
 /// Participant lease only governs when a dead participant's endpoints are unmatched and its
 /// resources freed; fast death detection is the per-writer liveliness of topics.hpp.
-inline constexpr double kParticipantLeaseS = 5.0;          ///< [s]
-inline constexpr double kParticipantAnnouncementS = 1.0;   ///< [s]
+inline constexpr double kParticipantLeaseS = 30.0;         ///< [s]
+inline constexpr double kParticipantAnnouncementS = 3.0;   ///< [s]
 
 /// Builds (and validates) the participant QoS for `options`; no participant is created.
 /// kXmlProfile loads the file into the DomainParticipantFactory (a side effect).

@@ -432,13 +432,19 @@ int SwarmSimApp::run() {
               return s.controls.count(id) != 0;
             });
             if (complete) break;
-            if (seconds_since(last_change) > options_.stall_timeout_s) {
+            // Tick 0 also waits for the agents to match EACH OTHER (their rows of tick 0):
+            // discovery that is still going on after every agent matched the sim — minutes
+            // for 100 participants on 2 cores — so it gets the join timeout if that is longer.
+            const double stall_limit_s = k == 0 ? std::max(options_.stall_timeout_s,
+                                                           options_.join_timeout_s)
+                                                : options_.stall_timeout_s;
+            if (seconds_since(last_change) > stall_limit_s) {
               std::string waiting;
               for (int id : roster) {
                 if (!s.controls.count(id)) waiting += " " + std::to_string(id);
               }
               throw std::runtime_error("tick " + std::to_string(k) + " stalled for " +
-                                       std::to_string(options_.stall_timeout_s) +
+                                       std::to_string(stall_limit_s) +
                                        " s waiting for agents" + waiting);
             }
             s.cv.wait_for(lock, std::chrono::milliseconds(20));

@@ -25,6 +25,7 @@ struct SimOptions {
   TransportOptions transport;
   double join_timeout_s = 30.0;        ///< [s] every agent must be READY by then
   double stall_timeout_s = 30.0;       ///< [s] a lockstep tick with live agents but no progress
+                                       ///< (tick 0: at least join_timeout_s)
   bool quiet = false;
 };
 
