@@ -81,6 +81,12 @@ struct SwarmAgent::Impl {
   bool sim_lost = false;
   std::optional<Clock::time_point> sim_not_alive_since;  // TickInfo writer's lease expired
   bool duplicate_seen = false;
+  // The newest TickInfo's roster (for the duplicate check) and when it arrived.
+  std::vector<std::int32_t> latest_roster;
+  std::int64_t latest_roster_tick = -1;
+  std::int32_t latest_roster_round = -1;
+  Clock::time_point latest_roster_at{};
+  bool run_finished = false;
   std::map<int, GuidPrefix_t> owners;  // uav id -> participant of its READY agent
   AgentStats stats;
   std::int64_t current_tick = -1;
@@ -276,6 +282,15 @@ struct SwarmAgent::Impl {
     last_sim_activity = Clock::now();
     ++stats.tick_infos_received;
     if (!s.finished()) announced_tick = std::max(announced_tick, s.tick());
+    if (s.finished()) {
+      run_finished = true;
+    } else if (s.tick() > latest_roster_tick ||
+               (s.tick() == latest_roster_tick && s.round() >= latest_roster_round)) {
+      latest_roster_tick = s.tick();
+      latest_roster_round = s.round();
+      latest_roster.assign(s.roster().begin(), s.roster().end());
+      latest_roster_at = Clock::now();
+    }
     auto it = ticks.find(s.tick());
     if (it == ticks.end() || s.round() > it->second.round() || s.finished()) ticks[s.tick()] = s;
     cv.notify_all();
@@ -382,18 +397,8 @@ int SwarmAgent::run() {
     }
   };
   s.node->make_reader(TopicId::kAgentStatus, sizing, &s.status_listener);
-  {
-    std::unique_lock lock(s.m);
-    s.cv.wait_for(lock, std::chrono::duration<double>(options_.duplicate_check_s),
-                  [&] { return s.duplicate_seen || stop_.load(); });
-    if (s.duplicate_seen) {
-      spdlog::error("{} refused: an agent with uav id {} is already live in run {:x}", who, id,
-                    s.run_id);
-      return kAgentDuplicate;
-    }
-  }
-
-  // 3. Endpoints of the tick protocol.
+  // TickInfo before the check: its roster says whether the sim still has a live agent for
+  // this id (the second half of the check below).
   s.tick_listener.on_sample = [&s](const msgs::TickInfo& t, const fdds::SampleInfo& i) { s.on_tick(t, i); };
   // A lease that expires and does not come back within kSimGraceLeases means the sim is gone.
   // (A starved but living sim — 25 processes discovering each other on 2 cores — renews it.)
@@ -406,6 +411,53 @@ int SwarmAgent::run() {
     }
     s.cv.notify_all();
   };
+  try {
+    s.node->make_reader(TopicId::kTickInfo, sizing, &s.tick_listener);
+  } catch (const std::exception& e) {
+    spdlog::error("{} cannot create its DDS endpoints: {}", who, e.what());
+    return kAgentError;
+  }
+  {
+    // (a) another participant's READY for this id (fast, but only once the two agents have
+    // discovered each other: measured up to 2.3 s on a loaded host); (b) this id is still in
+    // the roster of a TickInfo that arrived after the sim would have dropped a dead agent
+    // (lease + its 0.6-lease confirmation): someone is flying this UAV. A restarted agent
+    // whose predecessor died waits here until the sim has declared that one lost.
+    const auto start = Clock::now();
+    const auto check_until = start + std::chrono::duration<double>(options_.duplicate_check_s);
+    const auto join_until = start + std::chrono::duration<double>(options_.join_timeout_s);
+    const auto dead_dropped_by = start + std::chrono::duration<double>(1.6 * lease_s + 0.2);
+    std::unique_lock lock(s.m);
+    std::string why;
+    while (!stop_.load()) {
+      if (s.duplicate_seen) {
+        why = "its AgentStatus is READY";
+        break;
+      }
+      const auto now = Clock::now();
+      if (now >= check_until) {
+        if (s.run_finished || s.latest_roster_tick < 0) break;  // over / not started yet
+        const bool in_roster = std::find(s.latest_roster.begin(), s.latest_roster.end(), id) !=
+                               s.latest_roster.end();
+        if (!in_roster) break;
+        if (s.latest_roster_at >= dead_dropped_by) {
+          why = "uav " + std::to_string(id) + " is still in the sim's roster of tick " +
+                std::to_string(s.latest_roster_tick);
+          break;
+        }
+        if (now >= join_until) break;  // the sim is stuck; the tick protocol will tell
+      }
+      s.cv.wait_for(lock, std::chrono::milliseconds(20));
+    }
+    if (stop_.load()) return kAgentStopped;
+    if (!why.empty()) {
+      spdlog::error("{} refused: an agent with uav id {} is already live in run {:x} ({})", who,
+                    id, s.run_id, why);
+      return kAgentDuplicate;
+    }
+  }
+
+  // 3. Endpoints of the tick protocol.
   s.state_listener.on_sample = [&s](const msgs::UavState& t, const fdds::SampleInfo& i) { s.on_state(t, i); };
   s.distances_listener.on_sample = [&s](const msgs::TargetDistances& t, const fdds::SampleInfo& i) {
     s.on_distances(t, i);
@@ -433,7 +485,6 @@ int SwarmAgent::run() {
     s.pose_writer = s.node->make_partitioned_writer(TopicId::kPose, sizing, partitions);
     s.control_writer = s.node->make_writer(TopicId::kControl, sizing);
     s.status_writer = s.node->make_writer(TopicId::kAgentStatus, sizing);
-    s.node->make_reader(TopicId::kTickInfo, sizing, &s.tick_listener);
     s.node->make_reader(TopicId::kUavState, sizing, &s.state_listener,
                         get_uav_state_topic(s.node->participant(), id, sizing));
     s.node->make_reader(TopicId::kTargetDistances, sizing, &s.distances_listener);

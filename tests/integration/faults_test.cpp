@@ -102,9 +102,10 @@ TEST(Faults, SimKilledEveryAgentLeavesWithAClearMessage) {
 }
 
 TEST(Faults, DuplicateIdIsRefusedAndTheFirstKeepsFlying) {
-  // Not shortened: the run must still be going when the duplicate tries to join (a 3 s run
-  // ends ~1 s after the join, before the duplicate has even received the scenario).
-  const std::vector<std::string> sets{"t_end=20"};
+  // Long: the run must still be going when the duplicate has received the scenario and looked
+  // for a live agent with its id (~1-2 s). paper_fig5 runs at ~800 ticks/s here, so a 20 s
+  // run (2,000 ticks) once ended first; 60 s is 6,000 ticks.
+  const std::vector<std::string> sets{"t_end=60"};
   LocalSwarm swarm("faults_duplicate", 22);
   swarm.start_sim("paper_fig5", sets, {"--quiet"});
   for (int id : {1, 2, 3}) swarm.start_agent(id);
