@@ -22,8 +22,9 @@
 //
 // Measured on the 2-vCPU dev machine (loaded), under netsandbox, one participant per
 // process started back to back: all matched N = 10 in 0.7-1.5 s, N = 30 in 3.5-5.2 s,
-// N = 60 in 31 s from the first fork. Beyond ~30 participants per host use a discovery
-// server (XML mode).
+// N = 60 in 31 s from the first fork (16-43 s for `swarm run`; N = 100 did not finish, see
+// README "Known limits"). Discovery::kServer is the alternative (measured: no faster overall
+// on one 2-core host, the server being the sim).
 //   kInterface UDPv4 whitelisted to exactly interface_address (one real NIC, IPv4). Discovery
 //              by multicast on that interface, or unicast to `peers` if given.
 //   kXmlProfile loads profile_file (must exist and parse) and uses profile_name (or the
@@ -120,7 +121,10 @@ using ParticipantPtr = std::unique_ptr<eprosima::fastdds::dds::DomainParticipant
 
 /// Discovery / liveliness timing of the participants built here (not applied to XML mode).
 /// Participant lease only governs when a dead participant's endpoints are unmatched and its
-/// resources freed; fast death detection is the per-writer liveliness of topics.hpp.
+/// resources freed; fast death detection is the per-writer liveliness of topics.hpp. Longer
+/// than Fast DDS's 5 s / 1 s: each announcement goes to every probed port (120 datagrams), and
+/// announcements dropped in a 100-participant discovery storm expired LIVING participants,
+/// which then had to be discovered all over again (measured: one agent never found in 300 s).
 inline constexpr double kParticipantLeaseS = 30.0;         ///< [s]
 inline constexpr double kParticipantAnnouncementS = 3.0;   ///< [s]
 

@@ -6,6 +6,7 @@
 //   topic                    type             from -> to        QoS (lockstep)                 why
 //   swarm/scenario_info      ScenarioInfo     sim -> all        RELIABLE, TRANSIENT_LOCAL, 1   late joiners get the run
 //   swarm/tick_info          TickInfo         sim -> all        RELIABLE, KEEP_LAST 4, lease   every round counts; its lease tells agents the sim died
+//                                                               (lease: liveliness_lease_for(N), published in ScenarioInfo)
 //   swarm/uav_state/<id>     UavState         sim -> agent id   RELIABLE, KEEP_LAST 2          one topic per UAV: each agent gets only its own state
 //   swarm/target_distances   TargetDistances  agent -> all      RELIABLE, KEEP_LAST 2/UAV      the table: every row of tick k is needed (N^2)
 //   swarm/pose               Pose             agent -> peers    RELIABLE, KEEP_LAST 2/UAV,     only to the agents that need it: one DDS partition
@@ -26,9 +27,11 @@
 // datagrams per state. So UavState has one topic per UAV, and Pose is steered by partitions:
 // agent j's Pose reader sits in a subscriber of the one partition pose_partition(j); agent
 // i's Pose writer sits in a publisher whose partitions are those of its current recipients
-// (its pose peers, agent/pose_recipients.hpp), changed with Publisher::set_qos — a matching
-// change, not a filter evaluated on write. A recipient that matches after the pose of its
-// tick was written still gets it: the lockstep Pose writer is TRANSIENT_LOCAL.
+// (its pose peers, those that may become peers within PoseRecipients::kLeadTicks, and recent
+// peers: agent/pose_recipients.hpp, AgentCore::upcoming_pose_peers), changed with
+// Publisher::set_qos — a matching change, not a filter evaluated on write. A recipient that
+// matches after the pose of its tick was written still gets it (the lockstep Pose writer is
+// TRANSIENT_LOCAL), but only after a heartbeat: hence addressing ahead of need.
 //
 // Types come from idl/swarm_msgs.idl (generated at build time, #include "idl/swarm_msgs.h").
 
