@@ -5,7 +5,8 @@
 name: lattice_60
 description: >-
   Benchmark: 60 UAVs on a 10-column lattice 20 m apart flying east, four static
-  targets 300 m ahead; constant neighbour density for the distributed benchmarks.
+  targets 300 m ahead; the neighbour density of the distributed benchmarks (growing as the
+  UAVs converge).
 
 params:
   repulsion: gaussian3d

@@ -5,7 +5,9 @@ N UAVs on a lattice of COLS columns, 20 m apart, all at 20 m altitude flying eas
 four static targets 300 m ahead. Repulsion reach = cut-off 9 rs (27 m) + Li + Lj (2 x 1.75 m)
 = 30.5 m: each UAV's pose peers are its 8 surrounding lattice cells (diagonal 28.3 m < 30.5 m
 < 40 m), which `bare_pattern --pose-peers grid:COLS` reproduces. Over the <= 3 s of sim time the
-UAVs move <= 30 m east and barely turn (targets 300 m away), so the density stays the same.
+UAVs move <= 30 m east. Caveat, measured: the lattice does not stay a lattice — the UAVs
+converge, and at N = 30 agent 1's pose peers grow from 3 to 14 over the 201 ticks, so the
+grid fan-out of the bare pattern underestimates the poses of the lockstep run from N = 30 on.
 
     python3 bench/scenarios/make_lattice.py      # rewrites the files next to this script
 """
@@ -22,7 +24,8 @@ HEADER = """# Benchmark scenario (bench/scenarios/make_lattice.py; not a builtin
 name: lattice_{n}
 description: >-
   Benchmark: {n} UAVs on a {cols}-column lattice {sp:.0f} m apart flying east, four static
-  targets 300 m ahead; constant neighbour density for the distributed benchmarks.
+  targets 300 m ahead; the neighbour density of the distributed benchmarks (growing as the
+  UAVs converge).
 
 params:
   repulsion: gaussian3d

@@ -243,7 +243,7 @@ case_quiet_and_mode() {
   grep -qxF -- --quiet "$FAKE_STATE/sim.args" || fail "--quiet not passed to the sim"
   want_arg sim.args --mode realtime
   want_arg sim.args --domain 0
-  grep -qxF -- --join-timeout "$FAKE_STATE/sim.args" && fail "--join-timeout passed though not given"
+  want_arg sim.args --join-timeout 30  # the default for 3 UAVs (default_join_timeout_s)
   none_left
 }
 new_case quiet_and_mode; report case_quiet_and_mode

@@ -413,10 +413,12 @@ int run(const LaunchOptions& o, const std::atomic<bool>& stop, const std::vector
 
   std::vector<std::string> common = {"--domain", std::to_string(o.domain)};
   common.insert(common.end(), o.transport_args.begin(), o.transport_args.end());
-  if (o.join_timeout_s > 0) {
-    common.push_back("--join-timeout");
-    common.push_back(shortest(o.join_timeout_s));
-  }
+  // Default join timeout: the processes' 30 s, or 3 s per UAV for large swarms (measured on
+  // 2 cores: all matched after 23-43 s at N = 60 and 119 s at N = 100).
+  const double join_timeout_s =
+      o.join_timeout_s > 0 ? o.join_timeout_s : default_join_timeout_s(uav_ids.size());
+  common.push_back("--join-timeout");
+  common.push_back(shortest(join_timeout_s));
   std::vector<std::string> sim_args = {o.scenario};
   for (const std::string& s : o.sets) {
     sim_args.push_back("--set");
@@ -538,6 +540,10 @@ int run(const LaunchOptions& o, const std::atomic<bool>& stop, const std::vector
 }
 
 }  // namespace
+
+double default_join_timeout_s(std::size_t num_uavs) {
+  return std::max(30.0, 3.0 * static_cast<double>(num_uavs));
+}
 
 std::string find_process_bin_dir() {
   if (const char* env = std::getenv("SWARM_BIN_DIR"); env != nullptr && *env != '\0') return env;

@@ -28,9 +28,13 @@ struct LaunchOptions {
   int domain = 0;                           ///< DDS domain, forwarded to every process
   std::vector<std::string> transport_args;  ///< e.g. {"--dds-interface", "10.0.0.2"}; verbatim to all
   bool quiet = false;                       ///< no progress relay, no start line, no summary
-  double join_timeout_s = 0.0;              ///< > 0: --join-timeout forwarded to all; else their default
+  double join_timeout_s = 0.0;              ///< > 0: --join-timeout forwarded to all; else default_join_timeout_s
   std::string bin_dir;                      ///< empty = find_process_bin_dir()
 };
+
+/// [s] The join timeout `swarm run` gives every process when none is asked for: 30 s, or
+/// 3 s per UAV above 10 UAVs (discovery on one host grows faster than N).
+double default_join_timeout_s(std::size_t num_uavs);
 
 /// Timing of the supervision (defaults as documented in launch_swarm).
 struct LaunchTimeouts {
