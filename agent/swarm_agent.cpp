@@ -88,6 +88,16 @@ struct SwarmAgent::Impl {
   Clock::time_point latest_roster_at{};
   bool run_finished = false;
   std::map<int, GuidPrefix_t> owners;  // uav id -> participant of its READY agent
+  // Rows and poses refused because another participant owned their uav id: kept (a few per
+  // sender) in case that sender's READY is still on its way — a restarted agent's first row
+  // can overtake its AgentStatus (different topics are not ordered), and a row refused for
+  // good stalls the lockstep tick forever (seen once in 7 ASan runs of the restart test).
+  struct Held {
+    std::vector<msgs::TargetDistances> rows;
+    std::vector<msgs::Pose> poses;
+  };
+  std::map<GuidPrefix_t, Held> held_from_non_owner;
+  static constexpr std::size_t kMaxHeldPerSender = 8;
   AgentStats stats;
   std::int64_t current_tick = -1;
   std::int64_t announced_tick = -1;  // newest tick the sim has announced (TickInfo)
@@ -166,25 +176,71 @@ struct SwarmAgent::Impl {
   // Rows and poses of UAV j count only from the participant that announced itself READY
   // as j's agent (AgentStatus). Its READY normally arrives long before its first row; should
   // a row overtake it (different topics are not ordered), the row is accepted.
-  bool owner_ok(int id, const fdds::SampleInfo& info) {
+  bool owner_ok(int id, const GuidPrefix_t& from) {
     const auto it = owners.find(id);
-    if (it != owners.end() && it->second != writer_participant(info)) {
+    if (it != owners.end() && it->second != from) {
       reject(stats.rejected_not_owner, "not from the owner of that uav id");
       return false;
     }
     return true;
   }
+  template <class Sample>
+  void hold(std::vector<Sample>& held, const Sample& sample) {
+    if (held.size() >= kMaxHeldPerSender) held.erase(held.begin());
+    held.push_back(sample);
+  }
+  // `participant` just became the owner of `uav`: what it sent before is taken now.
+  void take_held_from(const GuidPrefix_t& participant, int uav) {
+    const auto it = held_from_non_owner.find(participant);
+    if (it == held_from_non_owner.end()) return;
+    Held held = std::move(it->second);
+    held_from_non_owner.erase(it);
+    std::size_t taken = 0;
+    for (const auto& r : held.rows) {
+      if (r.uav_id() == uav) {
+        taken += accept_distances(r, participant) ? 1 : 0;
+      } else {
+        hold(held_from_non_owner[participant].rows, r);
+      }
+    }
+    for (const auto& p : held.poses) {
+      if (p.uav_id() == uav) {
+        taken += accept_pose(p, participant) ? 1 : 0;
+      } else {
+        hold(held_from_non_owner[participant].poses, p);
+      }
+    }
+    if (taken > 0) {
+      spdlog::info("[agent {}] took {} sample(s) uav {}'s new agent sent before its READY",
+                   options.uav_id, taken, uav);
+    }
+  }
 
   void on_distances(const msgs::TargetDistances& s, const fdds::SampleInfo& info) {
     std::lock_guard lock(m);
     if (s.run_id() != run_id) return;  // another run on this domain
-    if (writer_participant(info) == self) return;  // our own row, kept locally
+    const GuidPrefix_t from = writer_participant(info);
+    if (from == self) return;  // our own row, kept locally
+    const std::uint64_t refused_before = stats.rejected_not_owner;
+    if (!accept_distances(s, from) && stats.rejected_not_owner != refused_before &&
+        not_owner_of(s.uav_id(), from)) {
+      hold(held_from_non_owner[from].rows, s);
+    }
+  }
+  // True when another participant than `from` owns `uav` (and it is not this agent's id).
+  bool not_owner_of(int uav, const GuidPrefix_t& from) const {
+    const auto it = owners.find(uav);
+    return uav != options.uav_id && it != owners.end() && it->second != from &&
+           known_ids.count(uav) != 0;
+  }
+  // Validates and stores a row; false if it was rejected. Caller holds m.
+  bool accept_distances(const msgs::TargetDistances& s, const GuidPrefix_t& from) {
     validating("TargetDistances", s.uav_id(), s.tick());
     // Content first, then who sent it: every kind of bad sample is counted as what it is.
-    if (!id_ok(s.uav_id())) return;
+    if (!id_ok(s.uav_id())) return false;
     if (s.distances().size() != num_targets) {
       reject(stats.rejected_malformed, "wrong number of distances");
-      return;
+      return false;
     }
     bool finite = all_finite({s.gamma_x(), s.gamma_y(), s.gamma_z()});
     bool negative = false;
@@ -194,18 +250,18 @@ struct SwarmAgent::Impl {
     }
     if (!finite) {
       reject(stats.rejected_nonfinite, "non-finite value");
-      return;
+      return false;
     }
     if (negative) {
       reject(stats.rejected_malformed, "negative distance");
-      return;
+      return false;
     }
-    if (!tick_ok(s.tick())) return;
+    if (!tick_ok(s.tick())) return false;
     if (s.uav_id() == options.uav_id) {  // someone else speaking for this UAV
       reject(stats.rejected_not_owner, "not from the owner of that uav id");
-      return;
+      return false;
     }
-    if (!owner_ok(s.uav_id(), info)) return;
+    if (!owner_ok(s.uav_id(), from)) return false;
     ++stats.rows_received;
     DistanceRow row{s.uav_id(), s.inside_area(), {s.gamma_x(), s.gamma_y(), s.gamma_z()},
                     s.distances()};
@@ -218,33 +274,43 @@ struct SwarmAgent::Impl {
       rows[s.tick()][s.uav_id()] = std::move(row);
     }
     cv.notify_all();
+    return true;
   }
 
   void on_pose(const msgs::Pose& s, const fdds::SampleInfo& info) {
     std::lock_guard lock(m);
-    if (s.run_id() != run_id || writer_participant(info) == self) return;
+    const GuidPrefix_t from = writer_participant(info);
+    if (s.run_id() != run_id || from == self) return;
+    const std::uint64_t refused_before = stats.rejected_not_owner;
+    if (!accept_pose(s, from) && stats.rejected_not_owner != refused_before &&
+        not_owner_of(s.uav_id(), from)) {
+      hold(held_from_non_owner[from].poses, s);
+    }
+  }
+  // Validates and stores a pose; false if it was rejected or a replay. Caller holds m.
+  bool accept_pose(const msgs::Pose& s, const GuidPrefix_t& from) {
     validating("Pose", s.uav_id(), s.tick());
-    if (!id_ok(s.uav_id())) return;
+    if (!id_ok(s.uav_id())) return false;
     if (s.uav_id() == options.uav_id) {  // someone else speaking for this UAV
       reject(stats.rejected_not_owner, "not from the owner of that uav id");
-      return;
+      return false;
     }
     if (!all_finite({s.rx(), s.ry(), s.rz(), s.theta(), s.v(), s.vz(), s.gamma_x(), s.gamma_y(),
                      s.gamma_z()})) {
       reject(stats.rejected_nonfinite, "non-finite value");
-      return;
+      return false;
     }
     // A lockstep Pose writer is TRANSIENT_LOCAL: when this agent becomes one of its
     // recipients (a partition change) it is sent the writer's history, whose older ticks are
     // a replay, not an error.
     const auto owner = owners.find(s.uav_id());
     if (mode == RunMode::kLockstep && current_tick >= 0 && s.tick() < current_tick &&
-        owner != owners.end() && owner->second == writer_participant(info)) {
+        owner != owners.end() && owner->second == from) {
       ++stats.poses_replayed;
-      return;
+      return false;
     }
-    if (!tick_ok(s.tick())) return;
-    if (!owner_ok(s.uav_id(), info)) return;
+    if (!tick_ok(s.tick())) return false;
+    if (!owner_ok(s.uav_id(), from)) return false;
     ++stats.poses_received;
     NeighbourBody body{s.uav_id(), {s.rx(), s.ry(), s.rz()}, {s.gamma_x(), s.gamma_y(), s.gamma_z()}};
     if (mode == RunMode::kRealtime) {
@@ -256,6 +322,7 @@ struct SwarmAgent::Impl {
       poses[s.tick()][s.uav_id()] = body;
     }
     cv.notify_all();
+    return true;
   }
 
   void on_state(const msgs::UavState& s, const fdds::SampleInfo&) {
@@ -388,6 +455,7 @@ int SwarmAgent::run() {
     std::lock_guard lock(s.m);
     if (st.run_id() == s.run_id && st.state() == msgs::AGENT_READY) {
       s.owners[st.uav_id()] = writer_participant(si);  // the latest READY agent of that UAV
+      s.take_held_from(writer_participant(si), st.uav_id());
     }
     if (st.uav_id() == id && st.run_id() == s.run_id && writer_participant(si) != s.self &&
         st.state() == msgs::AGENT_READY &&
