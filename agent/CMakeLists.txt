@@ -9,9 +9,12 @@ swarm_add_library(swarm_agent_core SOURCES agent_core.cpp
   DEPS swarm_guidance swarm_neighbour_candidates swarm_assignment swarm_scenario)
 # To whom an agent's Pose goes (pose peers with hysteresis), without DDS.
 swarm_add_library(swarm_pose_recipients SOURCES pose_recipients.cpp)
+# The stock agent's Pose addressing tick by tick (recipients ahead of need), without DDS.
+swarm_add_library(swarm_pose_addressing SOURCES pose_addressing.cpp
+  DEPS swarm_agent_core swarm_pose_recipients)
 # SwarmAgent: joining, the tick protocol, validation, liveliness; a Policy decides.
 swarm_add_library(swarm_agent SOURCES swarm_agent.cpp
-  DEPS swarm_agent_core swarm_pose_recipients swarm_dds_node swarm_participant spdlog::spdlog)
+  DEPS swarm_agent_core swarm_pose_addressing swarm_dds_node swarm_participant spdlog::spdlog)
 
 add_executable(swarm-agent main.cpp)
 target_link_libraries(swarm-agent PRIVATE swarm_agent CLI11::CLI11 spdlog::spdlog)

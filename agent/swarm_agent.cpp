@@ -13,6 +13,7 @@
 #include <set>
 
 #include "agent/dds_node.hpp"
+#include "agent/pose_addressing.hpp"
 #include "agent/pose_recipients.hpp"
 #include "idl/swarm_msgs.h"
 #include "idl/swarm_msgsPubSubTypes.h"
@@ -438,8 +439,7 @@ int SwarmAgent::run() {
     return kAgentError;
   }
   AgentCore core(scenario, id);  // own row and pose peers: protocol, not policy
-  PoseRecipients recipients;
-  std::map<int, Eigen::Vector3d> previous_gamma;  // previous tick's footprints, by uav id
+  PoseAddressing addressing(core);
   {
     std::lock_guard lock(s.m);
     s.run_id = info.run_id();
@@ -536,20 +536,8 @@ int SwarmAgent::run() {
     // Addressed from the start to the pose peers of the scenario's initial states (known
     // to every agent): the matching then happens during the join, not as a stall of tick
     // 0 (measured: a recipient matched after the write waited for the 0.1 s heartbeat).
-    std::vector<DistanceRow> initial_table;
-    initial_table.reserve(scenario.uavs.size());
-    for (const UavSpec& u : scenario.uavs) {
-      initial_table.push_back(AgentCore(scenario, u.id).own_row(0.0, initial_state(u)));
-    }
-    const auto own = std::find_if(initial_table.begin(), initial_table.end(),
-                                  [id](const DistanceRow& r) { return r.uav_id == id; });
     std::vector<std::string> partitions;
-    if (own != initial_table.end()) {
-      const std::vector<int> initial_peers = core.pose_peers(initial_table, own->gamma);
-      if (auto r = recipients.update(0, initial_peers)) {
-        for (int p : *r) partitions.push_back(pose_partition(p));
-      }
-    }
+    for (int p : addressing.initial_recipients()) partitions.push_back(pose_partition(p));
     s.pose_writer = s.node->make_partitioned_writer(TopicId::kPose, sizing, partitions);
     s.control_writer = s.node->make_writer(TopicId::kControl, sizing);
     s.status_writer = s.node->make_writer(TopicId::kAgentStatus, sizing);
@@ -736,11 +724,7 @@ int SwarmAgent::run() {
     // recent peers (PoseRecipients), so that a new recipient is matched before it waits.
     if (!pose_sent) {
       pose_sent = true;  // this tick's pose step: addressing, and the pose if anyone needs it
-      const std::vector<int> upcoming = core.upcoming_pose_peers(
-          table, previous_gamma, own_row->gamma, static_cast<double>(PoseRecipients::kLeadTicks));
-      previous_gamma.clear();
-      for (const DistanceRow& row : table) previous_gamma[row.uav_id] = row.gamma;
-      if (auto changed = recipients.update(k, upcoming)) {
+      if (auto changed = addressing.update(k, table, own_row->gamma)) {
         std::vector<std::string> partitions;
         partitions.reserve(changed->size());
         for (int r : *changed) partitions.push_back(pose_partition(r));

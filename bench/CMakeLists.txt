@@ -7,8 +7,14 @@ swarm_warnings(in_process_bench)
 # bare_pattern: the lockstep message pattern over bare Fast DDS, no computation (the baseline
 # of the distributed benchmark; tools/bench_distributed.py runs it beside `swarm run`).
 if(SWARM_BUILD_DDS)
+  # A scenario's lockstep pose traffic, precomputed (bare_pattern run --scenario replays it).
+  # Bench-only: not installed.
+  add_library(swarm_bench_pose_schedule STATIC pose_schedule.cpp)
+  target_link_libraries(swarm_bench_pose_schedule PUBLIC swarm_pose_addressing swarm_agent_core
+    swarm_plant swarm_swarm_guidance swarm_scenario)
+  swarm_warnings(swarm_bench_pose_schedule)
   add_executable(bare_pattern bare_pattern.cpp)
-  target_link_libraries(bare_pattern PRIVATE swarm_dds_node swarm_topics swarm_participant swarm_idl
-    CLI11::CLI11)
+  target_link_libraries(bare_pattern PRIVATE swarm_bench_pose_schedule swarm_dds_node swarm_topics
+    swarm_participant swarm_idl CLI11::CLI11)
   swarm_warnings(bare_pattern)
 endif()

@@ -57,6 +57,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -71,7 +72,9 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 
-#include "agent/dds_node.hpp"  // SampleListener
+#include "agent/dds_node.hpp"
+#include "bench/pose_schedule.hpp"
+#include "common/scenario.hpp"
 #include "agent/participant.hpp"
 #include "agent/topics.hpp"
 #include "idl/swarm_msgs.h"
@@ -204,6 +207,9 @@ struct Options {
   double run_timeout_s = 900.0;
   std::string json_file;
   std::string log_dir;
+  std::string scenario;       // run --scenario: replay this scenario's pose traffic
+  std::string schedule_file;  // sim / agent --pose-schedule (run writes it)
+  std::optional<swarm::bench::PoseSchedule> schedule;
   double heartbeat_period_s = 0.1;
   mw::TransportOptions transport;  // loopback only: --domain, --dds-shm, --dds-max-participants
 };
@@ -218,6 +224,7 @@ std::vector<std::string> common_args(const Options& o) {
                                 "--dds-max-participants",
                                 std::to_string(o.transport.max_participants_per_host)};
   if (o.partitions) a.push_back("--pose-partitions");
+  if (!o.schedule_file.empty()) a.insert(a.end(), {"--pose-schedule", o.schedule_file});
   if (o.status_mesh) a.push_back("--status-mesh");
   if (o.transport.shared_memory) a.push_back("--dds-shm");
   a.insert(a.end(), {"--heartbeat-period", std::to_string(o.heartbeat_period_s)});
@@ -229,35 +236,6 @@ std::vector<std::string> common_args(const Options& o) {
   }
   return a;
 }
-
-// ---- one process's DDS entities ---------------------------------------------------------------
-
-struct Node {
-  mw::ParticipantPtr participant;
-  fdds::Publisher* publisher = nullptr;
-  fdds::Subscriber* subscriber = nullptr;
-
-  Node(const std::string& name, const mw::TransportOptions& t)
-      : participant(mw::create_participant(name, t)) {
-    publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-    if (publisher == nullptr || subscriber == nullptr) {
-      throw std::runtime_error("could not create publisher / subscriber");
-    }
-  }
-  static fdds::DataWriter* writer(fdds::Publisher* pub, fdds::Topic* topic, mw::TopicId id,
-                                  const mw::QosSizing& s) {
-    auto* w = pub->create_datawriter(topic, mw::writer_qos(id, s));
-    if (w == nullptr) throw std::runtime_error("could not create writer for " + topic->get_name());
-    return w;
-  }
-  static fdds::DataReader* reader(fdds::Subscriber* sub, fdds::Topic* topic, mw::TopicId id,
-                                  const mw::QosSizing& s, fdds::DataReaderListener* l) {
-    auto* r = sub->create_datareader(topic, mw::reader_qos(id, s), l, fdds::StatusMask::all());
-    if (r == nullptr) throw std::runtime_error("could not create reader for " + topic->get_name());
-    return r;
-  }
-};
 
 /// Waits on `cv` until `ready()`, g_stop, or `timeout_s`. Returns ready().
 template <class Ready>
@@ -318,7 +296,7 @@ int run_sim(const Options& o) {
     cv.notify_all();
   };
 
-  std::unique_ptr<Node> node;
+  std::unique_ptr<mw::DdsNode> node;
   fdds::DataWriter* tick_writer = nullptr;
   fdds::DataReader *status_reader = nullptr, *control_reader = nullptr;
   std::vector<fdds::DataWriter*> state_writers;
@@ -326,18 +304,14 @@ int run_sim(const Options& o) {
   try {
     mw::TransportOptions transport = o.transport;
     transport.host_discovery_server = true;  // with --dds-discovery server, as swarm-sim
-    node = std::make_unique<Node>("bare-sim", transport);
-    auto& p = *node->participant;
-    tick_writer = Node::writer(node->publisher, mw::get_topic(p, mw::TopicId::kTickInfo, sizing),
-                               mw::TopicId::kTickInfo, sizing);
+    node = std::make_unique<mw::DdsNode>("bare-sim", transport);
+    tick_writer = node->make_writer(mw::TopicId::kTickInfo, sizing);
     for (int id = 1; id <= n; ++id) {
-      state_writers.push_back(Node::writer(node->publisher, mw::get_uav_state_topic(p, id, sizing),
-                                           mw::TopicId::kUavState, sizing));
+      state_writers.push_back(node->make_writer(
+          mw::TopicId::kUavState, sizing, mw::get_uav_state_topic(node->participant(), id, sizing)));
     }
-    status_reader = Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kAgentStatus, sizing),
-                                 mw::TopicId::kAgentStatus, sizing, &status_listener);
-    control_reader = Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kControl, sizing),
-                                  mw::TopicId::kControl, sizing, &control_listener);
+    status_reader = node->make_reader(mw::TopicId::kAgentStatus, sizing, &status_listener);
+    control_reader = node->make_reader(mw::TopicId::kControl, sizing, &control_listener);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "[bare-sim] cannot start DDS: %s\n", e.what());
     return kExitFailure;
@@ -433,22 +407,45 @@ int run_sim(const Options& o) {
   double mean = 0.0;
   for (double v : lat_ms) mean += v;
   mean = lat_ms.empty() ? 0.0 : mean / static_cast<double>(lat_ms.size());
+  // What the pose pattern amounted to: agents that write poses, mean peers per agent and
+  // tick, and poses delivered (the schedule's; without one, every tick alike).
   int pose_writers = 0;
-  std::size_t pose_links = 0;
-  for (int id = 1; id <= n; ++id) {
-    pose_writers += pose_needed(o.fanout, n, id) ? 1 : 0;
-    pose_links += pose_peers(o.fanout, n, id).size();
+  double mean_peers = 0.0;
+  std::uint64_t pose_deliveries = 0;
+  if (o.schedule) {
+    for (const auto& agent : o.schedule->steps) {
+      pose_writers += std::any_of(agent.begin(), agent.end(),
+                                  [](const swarm::bench::PoseStep& st) { return !st.peers.empty(); });
+    }
+    mean_peers = o.schedule->mean_pose_peers();
+    pose_deliveries = o.schedule->pose_deliveries();
+  } else {
+    std::size_t pose_links = 0;
+    for (int id = 1; id <= n; ++id) {
+      const bool writes = pose_needed(o.fanout, n, id);
+      pose_writers += writes ? 1 : 0;
+      pose_links += pose_peers(o.fanout, n, id).size();
+      if (writes) {  // to every agent, or (partitions) to those that need it
+        int to = 0;
+        for (int j = 1; j <= n; ++j) {
+          const auto pj = pose_peers(o.fanout, n, j);
+          to += j != id && (!o.partitions || std::binary_search(pj.begin(), pj.end(), id)) ? 1 : 0;
+        }
+        pose_deliveries += static_cast<std::uint64_t>(to) * static_cast<std::uint64_t>(o.ticks);
+      }
+    }
+    mean_peers = static_cast<double>(pose_links) / n;
   }
   char json[1024];
   std::snprintf(json, sizeof json,
                 "{\"program\": \"bare_pattern\", \"agents\": %d, \"ticks\": %lld, \"targets\": %d, "
                 "\"pose_peers\": \"%s\", \"pose_partitions\": %s, \"status_mesh\": %s, \"pose_writers\": %d, "
-                "\"mean_pose_peers\": %.3f, \"domain\": %u, \"join_s\": %.4f, \"wall_s\": %.4f, "
+                "\"mean_pose_peers\": %.3f, \"pose_deliveries\": %llu, \"domain\": %u, \"join_s\": %.4f, \"wall_s\": %.4f, "
                 "\"ticks_per_s\": %.3f, \"tick_latency_ms\": {\"p50\": %.4f, \"p99\": %.4f, "
                 "\"max\": %.4f, \"mean\": %.4f}}\n",
-                n, static_cast<long long>(o.ticks), o.targets, o.fanout_text.c_str(),
+                n, static_cast<long long>(o.ticks), o.targets, o.schedule ? "schedule" : o.fanout_text.c_str(),
                 o.partitions ? "true" : "false", o.status_mesh ? "true" : "false", pose_writers,
-                static_cast<double>(pose_links) / n, o.transport.domain_id, join_s, wall,
+                mean_peers, static_cast<unsigned long long>(pose_deliveries), o.transport.domain_id, join_s, wall,
                 static_cast<double>(o.ticks) / wall, pct(0.5), pct(0.99), sorted.empty() ? 0.0 : sorted.back(),
                 mean);
   if (o.json_file.empty()) {
@@ -478,8 +475,13 @@ int run_agent(const Options& o) {
   const int n = o.n, id = o.id;
   const mw::QosSizing sizing{n, mw::RunMode::kLockstep, 8, o.heartbeat_period_s,
                             mw::liveliness_lease_for(n)};
-  const std::vector<int> peers = pose_peers(o.fanout, n, id);
-  const bool write_pose = pose_needed(o.fanout, n, id);
+  const swarm::bench::PoseSchedule* schedule = o.schedule ? &*o.schedule : nullptr;
+  // Without a schedule the peers are the same every tick.
+  const std::vector<int> fixed_peers = schedule ? std::vector<int>{} : pose_peers(o.fanout, n, id);
+  auto peers_at = [&](std::int64_t k) -> const std::vector<int>& {
+    return schedule ? schedule->steps[static_cast<std::size_t>(id - 1)][static_cast<std::size_t>(k)].peers
+                    : fixed_peers;
+  };
 
   std::mutex m;
   std::condition_variable cv;
@@ -519,53 +521,57 @@ int run_agent(const Options& o) {
   };
 
   const std::string who = "[bare-agent " + std::to_string(id) + "]";
-  std::unique_ptr<Node> node;
+  std::unique_ptr<mw::DdsNode> node;
   fdds::DataWriter *rows_writer = nullptr, *pose_writer = nullptr, *control_writer = nullptr,
                    *status_writer = nullptr;
   fdds::DataReader *tick_reader = nullptr, *state_reader = nullptr, *rows_reader = nullptr,
                    *pose_reader = nullptr;
+  int pose_readers = 0, pose_writers = 0;  // remote Pose ends to match before READY
   std::unique_ptr<mw::LivelinessKeeper> keeper;
   try {
-    node = std::make_unique<Node>("bare-agent-" + std::to_string(id), o.transport);
-    auto& p = *node->participant;
-    auto* pose_topic = mw::get_topic(p, mw::TopicId::kPose, sizing);
-    rows_writer = Node::writer(node->publisher, mw::get_topic(p, mw::TopicId::kTargetDistances, sizing),
-                               mw::TopicId::kTargetDistances, sizing);
-    // Pose: with partitions, its own publisher ("from/<id>") and subscriber ("from/<peer>"...).
-    fdds::Publisher* pose_pub = node->publisher;
-    fdds::Subscriber* pose_sub = node->subscriber;
-    if (o.partitions) {
-      fdds::PublisherQos pq = fdds::PUBLISHER_QOS_DEFAULT;
-      pq.partition().push_back(partition_of(id).c_str());
-      pose_pub = write_pose ? p.create_publisher(pq) : nullptr;
-      pose_sub = nullptr;
-      if (!peers.empty()) {
-        fdds::SubscriberQos sq = fdds::SUBSCRIBER_QOS_DEFAULT;
-        for (int j : peers) sq.partition().push_back(partition_of(j).c_str());
-        pose_sub = p.create_subscriber(sq);
-        if (pose_sub == nullptr) throw std::runtime_error("could not create the pose subscriber");
+    node = std::make_unique<mw::DdsNode>("bare-agent-" + std::to_string(id), o.transport);
+    rows_writer = node->make_writer(mw::TopicId::kTargetDistances, sizing);
+    if (schedule != nullptr) {
+      // As swarm-agent: the writer addressed to its recipients' partitions, the reader in
+      // this agent's own partition (topics.hpp pose_partition).
+      std::vector<std::string> partitions;
+      for (int r : schedule->initial[static_cast<std::size_t>(id - 1)]) partitions.push_back(mw::pose_partition(r));
+      pose_writer = node->make_partitioned_writer(mw::TopicId::kPose, sizing, partitions);
+      pose_reader = node->make_partitioned_reader(mw::TopicId::kPose, sizing, &pose_listener,
+                                                  {mw::pose_partition(id)});
+      pose_readers = static_cast<int>(partitions.size());
+      pose_writers = schedule->initial_writers_to(id);
+    } else if (o.partitions) {
+      // Publisher "from/<id>", subscriber "from/<peer>" for each peer; only agents with peers
+      // read poses, only agents someone needs write them.
+      if (pose_needed(o.fanout, n, id)) {
+        pose_writer = node->make_partitioned_writer(mw::TopicId::kPose, sizing, {partition_of(id)});
       }
-      if (write_pose && pose_pub == nullptr) throw std::runtime_error("could not create the pose publisher");
+      if (!fixed_peers.empty()) {
+        std::vector<std::string> from;
+        for (int j : fixed_peers) from.push_back(partition_of(j));
+        pose_reader = node->make_partitioned_reader(mw::TopicId::kPose, sizing, &pose_listener, from);
+      }
+      for (int j = 1; j <= n; ++j) {
+        const auto pj = pose_peers(o.fanout, n, j);
+        pose_readers += j != id && std::binary_search(pj.begin(), pj.end(), id) ? 1 : 0;
+      }
+      pose_writers = static_cast<int>(fixed_peers.size());
+    } else {
+      // Every Pose to every agent (each waits for its peers' only).
+      if (pose_needed(o.fanout, n, id)) pose_writer = node->make_writer(mw::TopicId::kPose, sizing);
+      pose_reader = node->make_reader(mw::TopicId::kPose, sizing, &pose_listener);
+      for (int j = 1; j <= n; ++j) pose_writers += pose_needed(o.fanout, n, j) ? 1 : 0;
+      pose_readers = n;
     }
-    if (write_pose) pose_writer = Node::writer(pose_pub, pose_topic, mw::TopicId::kPose, sizing);
-    control_writer = Node::writer(node->publisher, mw::get_topic(p, mw::TopicId::kControl, sizing),
-                                  mw::TopicId::kControl, sizing);
-    status_writer = Node::writer(node->publisher, mw::get_topic(p, mw::TopicId::kAgentStatus, sizing),
-                                 mw::TopicId::kAgentStatus, sizing);
-    tick_reader = Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kTickInfo, sizing),
-                               mw::TopicId::kTickInfo, sizing, &tick_listener);
-    state_reader = Node::reader(node->subscriber, mw::get_uav_state_topic(p, id, sizing),
-                                mw::TopicId::kUavState, sizing, &state_listener);
-    rows_reader = Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kTargetDistances, sizing),
-                               mw::TopicId::kTargetDistances, sizing, &rows_listener);
+    control_writer = node->make_writer(mw::TopicId::kControl, sizing);
+    status_writer = node->make_writer(mw::TopicId::kAgentStatus, sizing);
+    tick_reader = node->make_reader(mw::TopicId::kTickInfo, sizing, &tick_listener);
+    state_reader = node->make_reader(mw::TopicId::kUavState, sizing, &state_listener,
+                                     mw::get_uav_state_topic(node->participant(), id, sizing));
+    rows_reader = node->make_reader(mw::TopicId::kTargetDistances, sizing, &rows_listener);
     if (o.status_mesh) {  // as swarm-agent (duplicate ids, owners of UAV ids)
-      Node::reader(node->subscriber, mw::get_topic(p, mw::TopicId::kAgentStatus, sizing),
-                   mw::TopicId::kAgentStatus, sizing, &status_listener);
-    }
-    // Unpartitioned (as swarm-agent today) every agent reads every Pose; partitioned, only
-    // agents with peers have a Pose reader.
-    if (pose_sub != nullptr) {
-      pose_reader = Node::reader(pose_sub, pose_topic, mw::TopicId::kPose, sizing, &pose_listener);
+      node->make_reader(mw::TopicId::kAgentStatus, sizing, &status_listener);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s cannot start DDS: %s\n", who.c_str(), e.what());
@@ -581,17 +587,6 @@ int run_agent(const Options& o) {
   };
   // READY once every endpoint has matched all its peers (own endpoints included: a
   // participant's reader matches its own writers): then no tick waits for discovery.
-  int pose_writers = 0, pose_readers = 0;  // how many agents write / read poses for us
-  for (int j = 1; j <= n; ++j) {
-    const auto pj = pose_peers(o.fanout, n, j);
-    if (o.partitions) {
-      pose_readers += j != id && std::binary_search(pj.begin(), pj.end(), id) ? 1 : 0;
-    } else {
-      pose_writers += pose_needed(o.fanout, n, j) ? 1 : 0;
-      pose_readers += 1;
-    }
-  }
-  if (o.partitions) pose_writers = static_cast<int>(peers.size());
   const bool all_matched = poll_until(o.join_timeout_s, [&] {
     return matched(tick_reader) >= 1 && matched(state_reader) >= 1 && matched(control_writer) >= 1 &&
            matched(rows_writer) >= n && matched(rows_reader) >= n &&
@@ -642,7 +637,26 @@ int run_agent(const Options& o) {
     if (!wait_until(lock, cv, timeout, [&] { return static_cast<int>(rows[k].size()) == n - 1; })) {
       return stalled("complete distance table");
     }
-    if (write_pose) {
+    const std::vector<int>& peers = peers_at(k);
+    if (schedule != nullptr) {
+      const auto& readdress =
+          schedule->steps[static_cast<std::size_t>(id - 1)][static_cast<std::size_t>(k)].readdress;
+      if (readdress) {
+        std::vector<std::string> partitions;
+        for (int r : *readdress) partitions.push_back(mw::pose_partition(r));
+        lock.unlock();
+        try {
+          node->set_partitions(*pose_writer, partitions);
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "%s tick %lld: %s\n", who.c_str(), static_cast<long long>(k), e.what());
+          return finish(kExitFailure);
+        }
+        lock.lock();
+      }
+    }
+    // An agent writes its Pose when someone needs it: with a schedule, when it has peers
+    // (peers are symmetric, as in swarm-agent).
+    if (pose_writer != nullptr && (schedule == nullptr || !peers.empty())) {
       msgs::Pose pose;
       pose.uav_id(id);
       pose.run_id(1);
@@ -752,7 +766,7 @@ std::string describe(int status) {
   return "status " + std::to_string(status);
 }
 
-int run_all(const Options& o) {
+int run_all(Options o) {
   std::error_code ec;
   const std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
   if (ec) {
@@ -782,6 +796,37 @@ int run_all(const Options& o) {
   auto log_of = [&](const std::string& name) {
     return o.log_dir.empty() ? std::string() : (std::filesystem::path(o.log_dir) / (name + ".log")).string();
   };
+  // --scenario: the children replay its pose schedule, kept in the log folder or a temp file.
+  bool temp_schedule = false;
+  if (o.schedule) {
+    if (!o.log_dir.empty()) {
+      o.schedule_file = (std::filesystem::path(o.log_dir) / "pose_schedule.txt").string();
+    } else {
+      char tmpl[] = "/tmp/bare_pattern_schedule.XXXXXX";
+      const int fd = ::mkstemp(tmpl);
+      if (fd < 0) {
+        std::fprintf(stderr, "bare_pattern: mkstemp: %s\n", std::strerror(errno));
+        if (temp_json) std::filesystem::remove(json, ec);
+        return kExitFailure;
+      }
+      ::close(fd);
+      o.schedule_file = tmpl;
+      temp_schedule = true;
+    }
+    std::ofstream out(o.schedule_file, std::ios::trunc);
+    swarm::bench::write_pose_schedule(*o.schedule, out);
+    out.close();
+    if (!out) {
+      std::fprintf(stderr, "bare_pattern: cannot write %s\n", o.schedule_file.c_str());
+      if (temp_json) std::filesystem::remove(json, ec);
+      if (temp_schedule) std::filesystem::remove(o.schedule_file, ec);
+      return kExitFailure;
+    }
+  }
+  auto remove_temps = [&] {
+    if (temp_json) std::filesystem::remove(json, ec);
+    if (temp_schedule) std::filesystem::remove(o.schedule_file, ec);
+  };
   const auto common = common_args(o);
   std::vector<Child> children;
   children.reserve(static_cast<std::size_t>(o.n) + 1);
@@ -801,6 +846,7 @@ int run_all(const Options& o) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bare_pattern: %s\n", e.what());
     stop_all(children, 2.0);
+    remove_temps();
     return kExitFailure;
   }
   std::fprintf(stderr, "bare_pattern: sim (pid %d) and %d agents on domain %u, %lld ticks\n",
@@ -809,7 +855,7 @@ int run_all(const Options& o) {
   while (children[0].running) {
     if (g_stop.load()) {
       stop_all(children, 3.0);
-      if (temp_json) std::filesystem::remove(json, ec);
+      remove_temps();
       return kExitInterrupted;
     }
     if (seconds_since(start) > o.run_timeout_s) {
@@ -872,7 +918,7 @@ int run_all(const Options& o) {
       std::fputs(text.str().c_str(), stdout);
     }
   }
-  if (temp_json) std::filesystem::remove(json, ec);
+  remove_temps();
   return rc;
 }
 
@@ -921,18 +967,50 @@ int main(int argc, char** argv) {
   run->add_option("--json", o.json_file, "Also keep the result in this file");
   run->add_option("--logs", o.log_dir, "Folder for sim.log and agent_<id>.log (default: none)");
   run->add_option("--timeout", o.run_timeout_s, "Seconds the whole run may take")->check(CLI::PositiveNumber);
+  auto* scenario_opt = run->add_option(
+      "--scenario", o.scenario,
+      "Replay this scenario's lockstep pose traffic (its pose peers and Pose addressing, tick by "
+      "tick, computed before the run): N, ticks and targets come from it");
+  for (const char* other : {"--n", "--ticks", "--targets", "--pose-peers", "--pose-partitions"}) {
+    scenario_opt->excludes(run->get_option(other));
+  }
   auto* sim = app.add_subcommand("sim", "The sim process (prints or writes the JSON result)");
   add_common(sim);
   sim->add_option("--json", o.json_file, "Write the result here (default: stdout)");
+  sim->add_option("--pose-schedule", o.schedule_file, "Pose schedule written by run --scenario");
   auto* agent = app.add_subcommand("agent", "One agent process");
   add_common(agent);
   agent->add_option("--id", o.id, "Agent / UAV id, 1..N")->required();
+  agent->add_option("--pose-schedule", o.schedule_file, "Pose schedule written by run --scenario");
   try {
     app.parse(argc, argv);
     o.fanout = parse_fanout(o.fanout_text);
     if (*agent && (o.id < 1 || o.id > o.n)) {
       throw std::invalid_argument("--id " + std::to_string(o.id) + " is not in 1..--n (" +
                                   std::to_string(o.n) + ")");
+    }
+    if (!o.scenario.empty()) {
+      o.schedule = swarm::bench::pose_schedule_of(swarm::load_scenario(o.scenario));
+    } else if (!o.schedule_file.empty()) {
+      std::ifstream in(o.schedule_file);
+      if (!in) throw std::invalid_argument("--pose-schedule: cannot open " + o.schedule_file);
+      o.schedule = swarm::bench::read_pose_schedule(in, o.schedule_file);
+    }
+    if (o.schedule) {
+      if (!o.scenario.empty()) {
+        o.n = o.schedule->num_uavs;
+        o.ticks = o.schedule->num_ticks;
+        o.targets = std::max(1, o.schedule->num_targets);
+      } else if (o.schedule->num_uavs != o.n || o.schedule->num_ticks != o.ticks) {
+        throw std::invalid_argument("--pose-schedule " + o.schedule_file + " is for " +
+                                    std::to_string(o.schedule->num_uavs) + " agents and " +
+                                    std::to_string(o.schedule->num_ticks) + " ticks, not --n " +
+                                    std::to_string(o.n) + " --ticks " + std::to_string(o.ticks));
+      }
+      if (o.n > 120) throw std::invalid_argument("the scenario has more than 120 UAVs");
+      if (*agent && (o.id < 1 || o.id > o.n)) {
+        throw std::invalid_argument("--id " + std::to_string(o.id) + " is not in 1.." + std::to_string(o.n));
+      }
     }
     if (o.fanout.kind == PoseFanout::Kind::kGrid && o.fanout.param > o.n) {
       throw std::invalid_argument("--pose-peers " + o.fanout_text + ": more columns than agents");

@@ -9,6 +9,13 @@ else()
 endif()
 add_test(NAME bare_pattern_smoke
   COMMAND ${SWARM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/bare_pattern_smoke.sh
-          $<TARGET_FILE:bare_pattern> ${SWARM_BENCH_PYTHON} 199)
+          $<TARGET_FILE:bare_pattern> ${SWARM_BENCH_PYTHON} 199
+          ${PROJECT_SOURCE_DIR}/bench/scenarios/lattice_3.yaml)
 set_tests_properties(bare_pattern_smoke PROPERTIES LABELS "bench;integration" TIMEOUT 180
   RUN_SERIAL TRUE)
+
+# The pose schedule bare_pattern --scenario replays (unit test, no DDS).
+if(TARGET swarm_bench_pose_schedule)
+  swarm_add_test(pose_schedule_test SOURCES pose_schedule_test.cpp
+    DEPS swarm_bench_pose_schedule LABELS unit)
+endif()
