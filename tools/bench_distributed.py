@@ -2,8 +2,11 @@
 """Distributed benchmarks of dds-swarm (BENCHMARKS.md "Distributed"), Python stdlib only.
 
 For each N, interleaved and repeated (--rounds), every run on its own DDS domain:
-  bare        build/bench/bare_pattern run  (the lockstep message pattern, no maths)
-  bare+part   the same with --pose-partitions (neighbour-only pose delivery)
+  replay      build/bench/bare_pattern run --scenario bench/scenarios/lattice_N.yaml --status-mesh
+              (the lockstep message pattern of that very run, no maths: the same rows, the same
+              poses to the same agents, the same Pose re-addressing at the same ticks)
+  bare        build/bench/bare_pattern run --pose-peers grid:C (every Pose to every agent, each
+              waits for its 8 lattice neighbours': the all-to-all baseline)
   lockstep    build/swarm run bench/scenarios/lattice_N.yaml        (sim + N agent processes)
   in-process  build/swarm run bench/scenarios/lattice_N.yaml --in-process
 and prints ticks/s, tick latency p50/p99 and the ratios of each round (same round = same
@@ -249,12 +252,18 @@ def ticks_of(path):
     return int(round(t_end / dt)) + 1
 
 
-def run_bare(a, n, domain, tag, fanout=None, partitions=False, ticks=None, extra=()):
-    cmd = [a.bare, "run", "--n", str(n), "--ticks", str(ticks or ticks_of(scenario_path(n))),
-           "--domain", str(domain), "--pose-peers", fanout or "grid:%d" % GRID_COLUMNS[n],
-           "--timeout", str(a.timeout), "--logs", os.path.join(a.out, "logs", tag)] + list(extra)
-    if partitions:
-        cmd.append("--pose-partitions")
+def run_bare(a, n, domain, tag, fanout=None, partitions=False, ticks=None, extra=(), replay=False):
+    """bare_pattern run: replay=True replays lattice_N's pose traffic (--scenario), else the
+    fixed fan-out `fanout` (default: the lattice's 8 neighbours)."""
+    if replay:
+        cmd = [a.bare, "run", "--scenario", scenario_path(n), "--status-mesh"]
+    else:
+        cmd = [a.bare, "run", "--n", str(n), "--ticks", str(ticks or ticks_of(scenario_path(n))),
+               "--pose-peers", fanout or "grid:%d" % GRID_COLUMNS[n]]
+        if partitions:
+            cmd.append("--pose-partitions")
+    cmd += ["--domain", str(domain), "--timeout", str(a.timeout),
+            "--logs", os.path.join(a.out, "logs", tag)] + list(extra)
     out, err, s = run_cmd(cmd, a.timeout + 30, os.path.join(a.out, "logs", tag + ".log"))
     r = json.loads(out)
     r["exit_warnings"] = [l for l in err.splitlines() if "warning:" in l]
@@ -341,66 +350,66 @@ def process_stats(samplers, kind):
 # ---- sections --------------------------------------------------------------------------------
 
 def section_lockstep(a, doms, results):
-    runs = {n: {"bare": [], "bare_part": [], "dist": [], "inproc": []} for n in a.ns}
+    runs = {n: {"replay": [], "bare": [], "dist": [], "inproc": []} for n in a.ns}
     for r in range(1, a.rounds + 1):
         for n in a.ns:
             tag = "r%d_n%d" % (r, n)
-            b = attempt(doms, lambda dom: run_bare(a, n, dom, tag + "_bare"))
+            p = attempt(doms, lambda dom: run_bare(a, n, dom, tag + "_replay", replay=True))
             d = attempt(doms, lambda dom: run_swarm(a, n, dom, tag + "_lockstep"))
             i = run_in_process(a, n, tag + "_inproc")
-            bp = attempt(doms, lambda dom: run_bare(a, n, dom, tag + "_bare_partitions", partitions=True))
-            runs[n]["bare_part"].append(bp)
-            runs[n]["bare"].append(b)
-            runs[n]["dist"].append(d)
-            runs[n]["inproc"].append(i)
-            print("round %d N=%d: bare %.0f ticks/s (p50 %.2f ms), lockstep %.0f ticks/s (p50 %.2f ms), "
-                  "in-process %.0f ticks/s" % (r, n, b["ticks_per_s"], b["tick_latency_ms"]["p50"],
-                                               d["ticks_per_s"], d["tick_latency_ms"]["p50"],
-                                               i["ticks_per_s"]), file=sys.stderr, flush=True)
+            b = attempt(doms, lambda dom: run_bare(a, n, dom, tag + "_bare"))
+            for k, x in (("replay", p), ("bare", b), ("dist", d), ("inproc", i)):
+                runs[n][k].append(x)
+            print("round %d N=%d: replay %.0f ticks/s (p50 %.2f ms), lockstep %.0f ticks/s (p50 %.2f ms), "
+                  "in-process %.0f ticks/s, bare all-to-all %.0f ticks/s"
+                  % (r, n, p["ticks_per_s"], p["tick_latency_ms"]["p50"], d["ticks_per_s"],
+                     d["tick_latency_ms"]["p50"], i["ticks_per_s"], b["ticks_per_s"]),
+                  file=sys.stderr, flush=True)
+    lat = lambda x: "%.2f / %.2f" % (x["tick_latency_ms"]["p50"], x["tick_latency_ms"]["p99"])
     print("### Lockstep: ticks/s and tick latency, per round (same round = same load)\n")
     rows = []
     for n in a.ns:
-        for r, (b, d, i, bp) in enumerate(zip(runs[n]["bare"], runs[n]["dist"], runs[n]["inproc"],
-                                              runs[n]["bare_part"]), 1):
-            rows.append([n, r, "%.0f" % b["ticks_per_s"], "%.2f / %.2f" % (b["tick_latency_ms"]["p50"], b["tick_latency_ms"]["p99"]),
-                         "%.0f" % d["ticks_per_s"], "%.2f / %.2f" % (d["tick_latency_ms"]["p50"], d["tick_latency_ms"]["p99"]),
-                         "%.0f" % i["ticks_per_s"],
+        R = runs[n]
+        for r, (p, d, i, b) in enumerate(zip(R["replay"], R["dist"], R["inproc"], R["bare"]), 1):
+            rows.append([n, r, "%.0f" % p["ticks_per_s"], lat(p), "%.0f" % d["ticks_per_s"], lat(d),
+                         "%.2f" % (p["ticks_per_s"] / d["ticks_per_s"]),
+                         "%.2f" % (d["tick_latency_ms"]["p50"] / p["tick_latency_ms"]["p50"]),
+                         "%.0f" % i["ticks_per_s"], "%.0f" % (i["ticks_per_s"] / d["ticks_per_s"]),
+                         "%.0f (%s)" % (b["ticks_per_s"], lat(b)),
                          "%.2f" % (b["ticks_per_s"] / d["ticks_per_s"]),
-                         "%.2f" % (d["tick_latency_ms"]["p50"] / b["tick_latency_ms"]["p50"]),
-                         "%.0f" % (i["ticks_per_s"] / d["ticks_per_s"]),
-                         "%.0f / %.0f" % (b["udp_datagrams_per_tick"], d["udp_datagrams_per_tick"]),
-                         "%.2f / %.2f" % (b["cpu_ms_per_tick"], d["cpu_ms_per_tick"]),
-                         "%.0f (%.2f / %.2f ms, %.0f dgrams)" % (
-                             bp["ticks_per_s"], bp["tick_latency_ms"]["p50"], bp["tick_latency_ms"]["p99"],
-                             bp["udp_datagrams_per_tick"]),
+                         "%.0f / %.0f" % (p["udp_datagrams_per_tick"], d["udp_datagrams_per_tick"]),
+                         "%.2f / %.2f" % (p["cpu_ms_per_tick"], d["cpu_ms_per_tick"]),
                          "%d / %d" % (len(d.get("losses", [])), d.get("rounds_repeated", 0))])
-    table(rows, ["N", "round", "bare ticks/s", "bare p50 / p99 ms", "lockstep ticks/s",
-                 "lockstep p50 / p99 ms", "in-process ticks/s", "tick time lockstep/bare",
-                 "p50 lockstep/bare", "tick time lockstep/in-process",
-                 "UDP datagrams/tick bare / lockstep", "CPU ms/tick bare / lockstep",
-                 "bare, neighbour-only poses: ticks/s (p50 / p99, datagrams/tick)",
+    table(rows, ["N", "round", "replay ticks/s", "replay p50 / p99 ms", "lockstep ticks/s",
+                 "lockstep p50 / p99 ms", "tick time lockstep/replay", "p50 lockstep/replay",
+                 "in-process ticks/s", "tick time lockstep/in-process",
+                 "bare all-to-all ticks/s (p50 / p99 ms)", "tick time lockstep/all-to-all",
+                 "UDP datagrams/tick replay / lockstep", "CPU ms/tick replay / lockstep",
                  "lockstep losses / rounds repeated"])
     print("### Lockstep: medians over %d rounds (ratios: median of the per-round ratios)\n" % a.rounds)
     rows = []
     for n in a.ns:
-        B, D, I = runs[n]["bare"], runs[n]["dist"], runs[n]["inproc"]
-        ratio = med([b["ticks_per_s"] / d["ticks_per_s"] for b, d in zip(B, D)])
-        rows.append([n, "%.0f" % med([b["ticks_per_s"] for b in B]),
-                     "%.2f / %.2f" % (med([b["tick_latency_ms"]["p50"] for b in B]), med([b["tick_latency_ms"]["p99"] for b in B])),
+        P, D, I, B = runs[n]["replay"], runs[n]["dist"], runs[n]["inproc"], runs[n]["bare"]
+        ratio = med([p["ticks_per_s"] / d["ticks_per_s"] for p, d in zip(P, D)])
+        rows.append([n, "%.0f" % med([p["ticks_per_s"] for p in P]),
+                     "%.2f / %.2f" % (med([p["tick_latency_ms"]["p50"] for p in P]), med([p["tick_latency_ms"]["p99"] for p in P])),
                      "%.0f" % med([d["ticks_per_s"] for d in D]),
                      "%.2f / %.2f" % (med([d["tick_latency_ms"]["p50"] for d in D]), med([d["tick_latency_ms"]["p99"] for d in D])),
-                     "%.0f" % med([i["ticks_per_s"] for i in I]),
                      "%.2f" % ratio, "yes" if ratio <= 1.25 else "NO",
+                     "%.2f" % med([b["ticks_per_s"] / d["ticks_per_s"] for b, d in zip(B, D)]),
+                     "%.0f" % med([i["ticks_per_s"] for i in I]),
                      "%.0f" % med([i["ticks_per_s"] / d["ticks_per_s"] for i, d in zip(I, D)]),
+                     "%.0f" % med([p["pose_deliveries"] for p in P]),
                      "%.2f" % med([d["join_s"] for d in D])])
-    table(rows, ["N", "bare ticks/s", "bare p50 / p99 ms", "lockstep ticks/s", "lockstep p50 / p99 ms",
-                 "in-process ticks/s", "lockstep/bare tick time", "<= 1.25x", "lockstep/in-process",
+    table(rows, ["N", "replay ticks/s", "replay p50 / p99 ms", "lockstep ticks/s", "lockstep p50 / p99 ms",
+                 "lockstep/replay tick time", "<= 1.25x", "lockstep/all-to-all bare tick time",
+                 "in-process ticks/s", "lockstep/in-process", "poses delivered (replay schedule)",
                  "join s"])
     print("### Memory and threads per process (sampled every 0.1 s during the lockstep runs)\n")
     rows = []
     for n in a.ns:
         for label, runs_of, kinds in (("lockstep", runs[n]["dist"], ("swarm-agent", "swarm-sim")),
-                                      ("bare", runs[n]["bare"], ("bare-agent", "bare-sim"))):
+                                      ("replay", runs[n]["replay"], ("bare-agent", "bare-sim"))):
             samplers = [x["sampler"] for x in runs_of]
             for kind in kinds:
                 st = process_stats(samplers, kind)
@@ -411,7 +420,7 @@ def section_lockstep(a, doms, results):
                              ("yes" if st["hwm_max"] <= 20.0 else "NO") if kind.endswith("agent") else ""])
     table(rows, ["N", "process", "processes sampled", "VmHWM median MiB", "VmHWM max MiB",
                  "threads median / max", "agent <= 20 MiB"])
-    warnings = ["N=%d %s round %d: %s" % (n, k, i + 1, w) for n in a.ns for k in ("bare", "bare_part", "dist")
+    warnings = ["N=%d %s round %d: %s" % (n, k, i + 1, w) for n in a.ns for k in ("replay", "bare", "dist")
                 for i, x in enumerate(runs[n][k]) for w in x.get("exit_warnings", [])]
     if warnings:
         print("Exit warnings (after the timed ticks):\n\n" + "\n".join("    " + w for w in warnings) + "\n")
