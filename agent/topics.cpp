@@ -201,6 +201,7 @@ fdds::DataWriterQos writer_qos(TopicId id, const QosSizing& sizing) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply_common(q, c);
   q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(sizing.heartbeat_period_s);
+  q.reliable_writer_qos().disable_heartbeat_piggyback = true;  // see kHeartbeatPeriodS
   // SYNCHRONOUS publishing (the default): write() sends from the calling thread, the
   // lowest latency for the lockstep round trip.
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
@@ -289,6 +290,10 @@ struct LivelinessKeeper::Impl {
     }
   }
 };
+
+double heartbeat_period_for(int num_uavs) {
+  return std::max(kHeartbeatPeriodS, static_cast<double>(num_uavs) / 100.0);
+}
 
 double liveliness_lease_for(int num_uavs) {
   return std::max(kLivelinessLeaseS, static_cast<double>(num_uavs) / 30.0);

@@ -111,13 +111,26 @@ inline constexpr double kLivelinessPeriodFraction = kLivelinessAnnouncementS / k
 /// A lost agent is detected after about this lease (+ the sim's confirmation, 0.6 lease).
 double liveliness_lease_for(int num_uavs);
 
-/// Reliable-writer heartbeat period. Every DATA carries a piggybacked heartbeat, so a lost
-/// sample is normally repaired when the next one arrives; but a lockstep tick's LAST sample
-/// has no successor until the tick completes, so its loss stalls the run until the periodic
-/// heartbeat (Fast DDS default 3 s). 0.1 s bounds that stall; cost measured here: the timer
-/// sends at most one extra heartbeat + ACKNACK per matched reader per period while samples
-/// are being written (N = 10 all-to-all at 50 Hz: +7 % datagrams; at 0.05 s +20 %).
-inline constexpr double kHeartbeatPeriodS = 0.1;          ///< [s]
+/// Reliable writers: no heartbeat piggybacked on DATA, a periodic heartbeat instead.
+/// Why: in lockstep every writer writes one sample per topic and tick, and the next one only
+/// after the tick completes, so a piggybacked heartbeat never helps repair a loss (the sample
+/// that would carry it waits for the lost one); all it does is make every reader answer every
+/// sample with an ACKNACK. Without it (Fast DDS `disable_heartbeat_piggyback`) readers
+/// acknowledge once per heartbeat period for all samples since: measured on 2 cores, replayed
+/// lockstep pattern of lattice_10, 104 -> 144 ticks/s; `swarm run` 86-90 -> 110 ticks/s,
+/// identical trajectories. KEEP_LAST histories never wait for acknowledgements.
+/// The period bounds how long a lost sample stalls a lockstep tick (it is repaired when the
+/// next heartbeat makes the reader NACK it) and sets the acknowledgement traffic (one
+/// heartbeat + ACKNACK per matched reader and period while samples are unacknowledged).
+inline constexpr double kHeartbeatPeriodS = 0.1;  ///< [s] period of swarms <= 10 UAVs
+
+/// [s] The reliable-writer heartbeat period of a swarm of `num_uavs`: kHeartbeatPeriodS up to
+/// 10 UAVs, then num_uavs / 100 s (0.3 s at 30, 0.6 s at 60, 1 s at 100). Why it grows: the
+/// heartbeat traffic is ~N^2 / period per second (every row writer heartbeats every agent),
+/// which at N = 30 was as much as the ticks' own; a larger swarm's ticks are longer anyway
+/// (replayed lattice_30 pattern: 11.4 ticks/s at 0.1 s, 13.8 at 0.2 s, 16.3 at 0.3 s).
+/// Writer-local: processes need not agree on it; each derives it from the scenario's N.
+double heartbeat_period_for(int num_uavs);
 
 /// Sizes the QoS to the swarm. Fast DDS defaults are max_instances = 10 (a reader then
 /// silently drops UAVs 11..N) and 32 writer-side filtered readers (reader 33.. gets every

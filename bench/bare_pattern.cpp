@@ -210,7 +210,7 @@ struct Options {
   std::string scenario;       // run --scenario: replay this scenario's pose traffic
   std::string schedule_file;  // sim / agent --pose-schedule (run writes it)
   std::optional<swarm::bench::PoseSchedule> schedule;
-  double heartbeat_period_s = 0.1;
+  double heartbeat_period_s = 0.0;  // 0: as swarm, heartbeat_period_for(n)
   mw::TransportOptions transport;  // loopback only: --domain, --dds-shm, --dds-max-participants
 };
 
@@ -945,8 +945,9 @@ int main(int argc, char** argv) {
     cmd->add_option("--domain", o.transport.domain_id, "DDS domain id (0..231)")->check(CLI::Range(0u, 231u));
     cmd->add_flag("--dds-shm", o.transport.shared_memory, "Add the shared-memory transport");
     cmd->add_option("--heartbeat-period", o.heartbeat_period_s,
-                    "Reliable writers' heartbeat period [s] (default as swarm: 0.1)")
-        ->check(CLI::PositiveNumber);
+                    "Reliable writers' heartbeat period [s] (default 0: as swarm, "
+                    "heartbeat_period_for(N))")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option_function<std::string>(
            "--dds-discovery",
            [&o](const std::string& v) { o.transport.discovery = mw::parse_discovery(v); },
@@ -1012,6 +1013,7 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("--id " + std::to_string(o.id) + " is not in 1.." + std::to_string(o.n));
       }
     }
+    if (o.heartbeat_period_s == 0.0) o.heartbeat_period_s = mw::heartbeat_period_for(o.n);
     if (o.fanout.kind == PoseFanout::Kind::kGrid && o.fanout.param > o.n) {
       throw std::invalid_argument("--pose-peers " + o.fanout_text + ": more columns than agents");
     }

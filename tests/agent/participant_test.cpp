@@ -185,6 +185,21 @@ TEST(TopicQos, LivelinessLeaseFollowsTheSwarmSize) {
   EXPECT_THROW(writer_qos(TopicId::kControl, sizing), std::invalid_argument);
 }
 
+TEST(TopicQos, HeartbeatsArePeriodicOnlyAndFollowTheSwarmSize) {
+  EXPECT_EQ(heartbeat_period_for(1), kHeartbeatPeriodS);
+  EXPECT_EQ(heartbeat_period_for(10), kHeartbeatPeriodS);
+  EXPECT_DOUBLE_EQ(heartbeat_period_for(30), 0.3);
+  EXPECT_DOUBLE_EQ(heartbeat_period_for(100), 1.0);
+  QosSizing sizing{30, RunMode::kLockstep, 8};
+  sizing.heartbeat_period_s = heartbeat_period_for(30);
+  for (TopicId id : {TopicId::kTickInfo, TopicId::kUavState, TopicId::kTargetDistances,
+                     TopicId::kPose, TopicId::kControl, TopicId::kAgentStatus}) {
+    const auto w = writer_qos(id, sizing);
+    EXPECT_TRUE(w.reliable_writer_qos().disable_heartbeat_piggyback) << topic_name(id);
+    EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, Duration_t(0.3)) << topic_name(id);
+  }
+}
+
 TEST(ParticipantQos, SharedMemoryAddsOnlyShm) {
   TransportOptions o;
   o.shared_memory = true;
