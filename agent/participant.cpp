@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <sstream>
 #include <utility>
@@ -577,6 +578,28 @@ std::string describe(const TransportOptions& o) {
       break;
   }
   return s;
+}
+
+PortSpan participant_port_span(const TransportOptions& o) {
+  const std::uint32_t base = 7400u + 250u * o.domain_id;
+  return {base, base + 11u + 2u * (std::max(o.max_participants_per_host, 1u) - 1u)};
+}
+
+std::optional<std::string> ephemeral_port_warning(const TransportOptions& o,
+                                                  const std::string& range_file) {
+  if (o.mode != TransportMode::kLoopback) return std::nullopt;  // not our port plan
+  std::ifstream in(range_file);
+  long low = 0, high = 0;
+  if (!(in >> low >> high) || low < 1 || high < low) return std::nullopt;
+  const PortSpan span = participant_port_span(o);
+  if (static_cast<long>(span.last) < low || static_cast<long>(span.first) > high) return std::nullopt;
+  return "DDS domain " + std::to_string(o.domain_id) + " uses UDP ports " +
+         std::to_string(span.first) + "-" + std::to_string(span.last) +
+         ", inside this host's ephemeral port range " + std::to_string(low) + "-" +
+         std::to_string(high) + " (" + range_file +
+         "): any outgoing socket may take one of them and leave a participant without it "
+         "(it then never receives data); prefer a domain whose ports lie outside it (with "
+         "Linux's default range: 0..100 or 215..231)";
 }
 
 }  // namespace swarm::middleware

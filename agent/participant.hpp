@@ -39,6 +39,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -166,5 +167,25 @@ TransportOptions parse_transport_args(std::vector<std::string>& args);
 
 /// One line for logs, e.g. "domain 7, loopback (UDPv4 127.0.0.1, 120 peers)".
 std::string describe(const TransportOptions& options);
+
+/// The UDP ports participants of `options` bind in loopback mode: from 7400 + 250 * domain
+/// (the discovery server's) to the user-unicast port of participant id
+/// max_participants_per_host - 1.
+struct PortSpan {
+  std::uint32_t first = 0, last = 0;
+};
+PortSpan participant_port_span(const TransportOptions& options);
+
+/// A warning (std::nullopt if none) when participant_port_span(options) overlaps the host's
+/// ephemeral port range, read from `range_file` (Linux: two numbers, e.g. "32768 60999").
+/// Why: every process's outgoing sockets (Fast DDS's own send socket included) take random
+/// ports from that range; one that takes a participant's well-known port makes that
+/// participant lose a locator — seen on domain 179: one agent of 100 got no user-data port,
+/// was discovered but never received a sample, and the run failed after its join timeout.
+/// With Linux's default range, domains 0..100 and 215..231 are clear of it. An unreadable
+/// file gives no warning.
+std::optional<std::string> ephemeral_port_warning(
+    const TransportOptions& options,
+    const std::string& range_file = "/proc/sys/net/ipv4/ip_local_port_range");
 
 }  // namespace swarm::middleware

@@ -99,6 +99,19 @@ struct SwarmAgent::Impl {
   };
   std::map<GuidPrefix_t, Held> held_from_non_owner;
   static constexpr std::size_t kMaxHeldPerSender = 8;
+  // Rows and poses a little ahead of the newest TickInfo: kept until the sim announces their
+  // tick, then validated again. Why: topics are not ordered, and a (re)joining agent receives
+  // each writer's history separately — seen: a restarted agent got the rows of ticks
+  // 2604-2605 before the TickInfo of 2603-2605, refused them as "future", and the swarm
+  // stalled at tick 2605 for good (a reliable sample refused is never sent again).
+  // Further ahead than kEarlyWindowTicks is refused at once (counted as a future tick).
+  struct Early {
+    std::vector<std::pair<msgs::TargetDistances, GuidPrefix_t>> rows;
+    std::vector<std::pair<msgs::Pose, GuidPrefix_t>> poses;
+  };
+  Early early;
+  static constexpr std::int64_t kEarlyWindowTicks = 64;
+  static constexpr std::size_t kMaxEarly = 512;  // per kind; the oldest is dropped (counted)
   AgentStats stats;
   std::int64_t current_tick = -1;
   std::int64_t announced_tick = -1;  // newest tick the sim has announced (TickInfo)
@@ -150,22 +163,62 @@ struct SwarmAgent::Impl {
     }
   }
 
-  // Tick-range rule for per-tick samples: the current tick and the next one are fine.
-  bool tick_ok(std::int64_t tick) {
-    if (current_tick < 0) return tick >= 0;
+  // Tick-range rule for per-tick samples: the current tick and the next one are fine;
+  // kEarly: a little further ahead, to be kept until the sim announces that tick.
+  enum class TickCheck { kOk, kRejected, kEarly };
+  TickCheck tick_check(std::int64_t tick) {
+    if (tick < 0) return TickCheck::kRejected;  // not counted: never written by a sane peer
+    if (current_tick < 0 && announced_tick < 0) return TickCheck::kOk;
     if (tick < current_tick && mode == RunMode::kLockstep) {
       reject(stats.rejected_stale_tick, "stale tick");
-      return false;
+      return TickCheck::kRejected;
     }
     // Future: beyond what the sim has announced (+1: a peer may already be one tick on).
     // Measured from the announcement, not from our own tick: a rejoining agent catching up
     // must still accept the rows of the tick the swarm is at.
-    if (tick > std::max(current_tick, announced_tick) + 1) {
+    const std::int64_t newest = std::max(current_tick, announced_tick) + 1;
+    if (tick > newest + kEarlyWindowTicks) {
       reject(stats.rejected_future_tick, "future tick");
-      return false;
+      return TickCheck::kRejected;
     }
     // Realtime: an older sample is not an error (the newest one per UAV is kept).
-    return tick >= 0;
+    return tick > newest ? TickCheck::kEarly : TickCheck::kOk;
+  }
+  bool early_sample = false;  // set by tick_accepted: the last sample checked was early
+  bool tick_accepted(std::int64_t tick) {
+    const TickCheck c = tick_check(tick);
+    early_sample = c == TickCheck::kEarly;
+    return c == TickCheck::kOk;
+  }
+  template <class Sample>
+  void keep_early(std::vector<std::pair<Sample, GuidPrefix_t>>& kept, const Sample& s,
+                  const GuidPrefix_t& from) {
+    if (kept.size() >= kMaxEarly) {
+      validating(sample_topic, kept.front().first.uav_id(), kept.front().first.tick());
+      reject(stats.rejected_future_tick, "future tick (no TickInfo came for it)");
+      kept.erase(kept.begin());
+    }
+    kept.emplace_back(s, from);
+  }
+  // The sim announced a newer tick: validate again what was kept for it.
+  void retry_early() {
+    const std::int64_t newest = std::max(current_tick, announced_tick) + 1;
+    Early kept = std::move(early);
+    early = {};
+    for (const auto& [row, from] : kept.rows) {
+      if (row.tick() <= newest) {
+        on_distances_from(row, from);
+      } else {
+        early.rows.emplace_back(row, from);
+      }
+    }
+    for (const auto& [pose, from] : kept.poses) {
+      if (pose.tick() <= newest) {
+        on_pose_from(pose, from);
+      } else {
+        early.poses.emplace_back(pose, from);
+      }
+    }
   }
   bool id_ok(int id) {
     if (known_ids.count(id) == 0) {
@@ -222,9 +275,17 @@ struct SwarmAgent::Impl {
     if (s.run_id() != run_id) return;  // another run on this domain
     const GuidPrefix_t from = writer_participant(info);
     if (from == self) return;  // our own row, kept locally
+    on_distances_from(s, from);
+  }
+  // A row from participant `from`: accepted, kept (early, or its sender's READY still to
+  // come) or rejected. Caller holds m.
+  void on_distances_from(const msgs::TargetDistances& s, const GuidPrefix_t& from) {
     const std::uint64_t refused_before = stats.rejected_not_owner;
-    if (!accept_distances(s, from) && stats.rejected_not_owner != refused_before &&
-        not_owner_of(s.uav_id(), from)) {
+    early_sample = false;
+    if (accept_distances(s, from)) return;
+    if (early_sample) {
+      keep_early(early.rows, s, from);
+    } else if (stats.rejected_not_owner != refused_before && not_owner_of(s.uav_id(), from)) {
       hold(held_from_non_owner[from].rows, s);
     }
   }
@@ -257,7 +318,7 @@ struct SwarmAgent::Impl {
       reject(stats.rejected_malformed, "negative distance");
       return false;
     }
-    if (!tick_ok(s.tick())) return false;
+    if (!tick_accepted(s.tick())) return false;
     if (s.uav_id() == options.uav_id) {  // someone else speaking for this UAV
       reject(stats.rejected_not_owner, "not from the owner of that uav id");
       return false;
@@ -282,9 +343,16 @@ struct SwarmAgent::Impl {
     std::lock_guard lock(m);
     const GuidPrefix_t from = writer_participant(info);
     if (s.run_id() != run_id || from == self) return;
+    on_pose_from(s, from);
+  }
+  // As on_distances_from, for a pose. Caller holds m.
+  void on_pose_from(const msgs::Pose& s, const GuidPrefix_t& from) {
     const std::uint64_t refused_before = stats.rejected_not_owner;
-    if (!accept_pose(s, from) && stats.rejected_not_owner != refused_before &&
-        not_owner_of(s.uav_id(), from)) {
+    early_sample = false;
+    if (accept_pose(s, from)) return;
+    if (early_sample) {
+      keep_early(early.poses, s, from);
+    } else if (stats.rejected_not_owner != refused_before && not_owner_of(s.uav_id(), from)) {
       hold(held_from_non_owner[from].poses, s);
     }
   }
@@ -310,7 +378,7 @@ struct SwarmAgent::Impl {
       ++stats.poses_replayed;
       return false;
     }
-    if (!tick_ok(s.tick())) return false;
+    if (!tick_accepted(s.tick())) return false;
     if (!owner_ok(s.uav_id(), from)) return false;
     ++stats.poses_received;
     NeighbourBody body{s.uav_id(), {s.rx(), s.ry(), s.rz()}, {s.gamma_x(), s.gamma_y(), s.gamma_z()}};
@@ -349,7 +417,10 @@ struct SwarmAgent::Impl {
     if (s.run_id() != run_id) return;
     last_sim_activity = Clock::now();
     ++stats.tick_infos_received;
-    if (!s.finished()) announced_tick = std::max(announced_tick, s.tick());
+    if (!s.finished() && s.tick() > announced_tick) {
+      announced_tick = s.tick();
+      retry_early();
+    }
     if (s.finished()) {
       run_finished = true;
     } else if (s.tick() > latest_roster_tick ||
@@ -395,6 +466,7 @@ int SwarmAgent::run() {
   s.self = s.node->guid_prefix();
   spdlog::info("{} joining domain {} ({})", who, options_.transport.domain_id,
                describe(options_.transport));
+  if (auto warning = ephemeral_port_warning(options_.transport)) spdlog::warn("{} {}", who, *warning);
 
   // 1. The scenario (TRANSIENT_LOCAL: also for an agent started after the sim).
   s.scenario_listener.on_sample = [&s](const msgs::ScenarioInfo& info, const fdds::SampleInfo&) {

@@ -23,12 +23,22 @@
 // agent (so each agent's AgentStatus writer, asserted by the LivelinessKeeper every 0.15 s,
 // has N readers instead of 1).
 //
-// Pose fan-out (--pose-peers): which agents need whose pose. Default (no --pose-partitions):
-// as swarm-agent today, every Pose goes to every agent and each waits for its peers' only.
-// --pose-partitions: neighbour-only delivery by DDS partitions, the scheme planned for
-// swarm-agent: the Pose writer's publisher has partition "from/<own id>", an agent's Pose
-// reader's subscriber has "from/<j>" for each peer j.
+// Pose traffic. --scenario FILE (run only; the like-for-like baseline of BENCHMARKS.md):
+// replay that scenario's lockstep pose traffic exactly — N, ticks and targets come from the
+// scenario, and before the run bench/pose_schedule.cpp computes from its in-process run,
+// with swarm-agent's own calls, every agent's pose peers and Pose writer re-addressing tick
+// by tick (written to <logs>/pose_schedule.txt or a temp file, passed to the children as
+// --pose-schedule). Each agent then reads its Pose in partition pose_partition(id), writes
+// through a publisher in its recipients' partitions, re-addresses it when swarm-agent
+// would, writes its Pose when it has peers and waits for its peers' poses, as swarm-agent.
 //
+// Without --scenario, a fixed fan-out (--pose-peers): which agents need whose pose. Default
+// (no --pose-partitions): every Pose goes to every agent and each waits for its peers'
+// only. --pose-partitions: neighbour-only delivery by DDS partitions (an older scheme: the
+// Pose writer's publisher has partition "from/<own id>", an agent's Pose reader's
+// subscriber has "from/<j>" for each peer j).
+//
+//   bare_pattern run   --scenario bench/scenarios/lattice_10.yaml --status-mesh --domain 150
 //   bare_pattern run   --n 10 --ticks 301 --domain 150 [--pose-peers grid:5] [--pose-partitions]
 //   bare_pattern sim   --n 10 --ticks 301 --domain 150 --json out.json   (processes by hand)
 //   bare_pattern agent --id 3 --n 10 --domain 150

@@ -282,6 +282,7 @@ int SwarmSimApp::run() {
   spdlog::info("[swarm-sim] run {:x}: scenario {} ({} UAVs), {} mode, domain {} ({})", s.run_id,
                scenario.name, n, to_string(options_.mode), options_.transport.domain_id,
                describe(options_.transport));
+  if (auto warning = ephemeral_port_warning(options_.transport)) spdlog::warn("[swarm-sim] {}", *warning);
 
   // Every agent must join before tick 0.
   const auto join_start = Clock::now();
@@ -346,6 +347,11 @@ int SwarmSimApp::run() {
         std::this_thread::sleep_until(
             run_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
                             static_cast<double>(k) * scenario.params.dt)));
+      } else if (options_.max_rate > 0.0) {
+        // Paced lockstep (--max-rate): the same ticks, no sooner than k / rate after tick 0.
+        std::this_thread::sleep_until(
+            run_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                            static_cast<double>(k) / options_.max_rate)));
       }
       const auto tick_start = Clock::now();
       // Apply losses and rejoins noticed since the last tick.

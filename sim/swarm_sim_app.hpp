@@ -26,6 +26,8 @@ struct SimOptions {
   double join_timeout_s = 30.0;        ///< [s] every agent must be READY by then
   double stall_timeout_s = 30.0;       ///< [s] a lockstep tick with live agents but no progress
                                        ///< (tick 0: at least join_timeout_s)
+  double max_rate = 0.0;               ///< [ticks/s] lockstep: tick k starts no earlier than
+                                       ///< k / max_rate s after tick 0 (0 = no cap)
   bool quiet = false;
 };
 

@@ -31,10 +31,17 @@ int main(int argc, char** argv) {
   app.add_option("--stall-timeout", options.stall_timeout_s,
                  "Seconds a lockstep tick may wait for live agents before the run fails")
       ->check(CLI::PositiveNumber);
+  app.add_option("--max-rate", options.max_rate,
+                 "Lockstep: at most this many ticks per second (100 at dt = 0.01 = real time; "
+                 "default: as fast as the agents go)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--quiet,-q", options.quiet, "No progress output");
   try {
     app.parse(argc, argv);
     for (const std::string& s : sets) options.sets.push_back(swarm::parse_override(s));
+    if (options.max_rate > 0.0 && mode == "realtime") {
+      throw CLI::ValidationError("--max-rate", "is a lockstep option (realtime runs at 1 / dt)");
+    }
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : swarm::middleware::kSimBadInput;

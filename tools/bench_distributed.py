@@ -225,7 +225,7 @@ class Domains:
 
     def take(self):
         d = self.next
-        self.next = self.next + 1 if self.next < 198 else 100
+        self.next = self.next + 1 if self.next < 99 else 43
         return d
 
 
@@ -618,7 +618,7 @@ def main():
     ap.add_argument("--discovery-n", type=int, default=60)
     ap.add_argument("--variants-n", type=int, default=10)
     ap.add_argument("--rounds", type=int, default=3)
-    ap.add_argument("--domain-base", type=int, default=100)
+    ap.add_argument("--domain-base", type=int, default=43)
     ap.add_argument("--timeout", type=int, default=600, help="seconds one run may take")
     ap.add_argument("--join-timeout", type=float, default=120.0)
     ap.add_argument("--json", help="also write every figure to this file")
@@ -630,8 +630,8 @@ def main():
         for s in sections:
             if s not in ("lockstep", "realtime", "join", "discovery", "variants"):
                 raise ValueError("unknown section '%s'" % s)
-        if not 100 <= a.domain_base <= 198:
-            raise ValueError("--domain-base must be in 100..198")
+        if not 43 <= a.domain_base <= 99:
+            raise ValueError("--domain-base must be in 43..99")
         if a.rounds < 1:
             raise ValueError("--rounds must be >= 1")
         for n in set(a.ns + a.join_ns + ([a.discovery_n] if "discovery" in sections else []) +

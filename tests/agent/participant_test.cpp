@@ -200,6 +200,36 @@ TEST(TopicQos, HeartbeatsArePeriodicOnlyAndFollowTheSwarmSize) {
   }
 }
 
+TEST(ParticipantPorts, DomainsInsideTheEphemeralRangeAreWarnedAbout) {
+  const std::string range = (std::filesystem::temp_directory_path() /
+                             ("port_range_" + std::to_string(::getpid()))).string();
+  std::ofstream(range) << "32768\t60999\n";
+  TransportOptions o;
+  o.domain_id = 0;
+  EXPECT_EQ(participant_port_span(o).first, 7400u);
+  EXPECT_EQ(participant_port_span(o).last, 7400u + 11u + 2u * 119u);
+  EXPECT_FALSE(ephemeral_port_warning(o, range));
+  o.domain_id = 100;  // 32400 .. 32649
+  EXPECT_FALSE(ephemeral_port_warning(o, range));
+  o.domain_id = 101;  // 32650 .. 32899: overlaps 32768
+  const auto w = ephemeral_port_warning(o, range);
+  ASSERT_TRUE(w);
+  EXPECT_NE(w->find("DDS domain 101 uses UDP ports 32650-32899"), std::string::npos) << *w;
+  EXPECT_NE(w->find("32768-60999"), std::string::npos) << *w;
+  o.domain_id = 179;
+  EXPECT_TRUE(ephemeral_port_warning(o, range));
+  o.domain_id = 215;  // 61150 ..
+  EXPECT_FALSE(ephemeral_port_warning(o, range));
+  o.domain_id = 101;
+  o.max_participants_per_host = 10;  // 32650 .. 32679: clear
+  EXPECT_FALSE(ephemeral_port_warning(o, range));
+  EXPECT_FALSE(ephemeral_port_warning(o, range + ".missing"));  // unreadable: no warning
+  std::ofstream(range) << "garbage\n";
+  o.domain_id = 179;
+  EXPECT_FALSE(ephemeral_port_warning(o, range));
+  std::filesystem::remove(range);
+}
+
 TEST(ParticipantQos, SharedMemoryAddsOnlyShm) {
   TransportOptions o;
   o.shared_memory = true;

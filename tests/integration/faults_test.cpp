@@ -31,7 +31,9 @@ std::map<std::pair<double, int>, int> assignments(const std::filesystem::path& c
 
 TEST(Faults, KilledAgentIsDroppedItsTargetReassignedAndItRejoins) {
   LocalSwarm swarm("faults_kill", 20);
-  swarm.start_sim("paper_fig5", {}, {"--quiet"});
+  // Paced (400 ticks/s: the 8,001 ticks take >= 20 s): unpaced, the two remaining agents once
+  // finished the run 2 s after the loss, before the restarted agent had rejoined.
+  swarm.start_sim("paper_fig5", {}, {"--quiet", "--max-rate", "400"});
   for (int id : {1, 2, 3}) swarm.start_agent(id);
   const auto sim_log = swarm.dir() / "logs" / "sim.log";
   ASSERT_TRUE(wait_for_text(sim_log, "all 3 agents joined", 60s)) << read_file(sim_log);
@@ -103,11 +105,12 @@ TEST(Faults, SimKilledEveryAgentLeavesWithAClearMessage) {
 
 TEST(Faults, DuplicateIdIsRefusedAndTheFirstKeepsFlying) {
   // Long: the run must still be going when the duplicate has received the scenario and looked
-  // for a live agent with its id (~1-2 s). paper_fig5 runs at ~800 ticks/s here, so a 20 s
-  // run (2,000 ticks) once ended first; 60 s is 6,000 ticks.
+  // for a live agent with its id (~1-2 s). Unpaced, paper_fig5 runs at 800-2,000 ticks/s
+  // here, and a 20 s run (2,000 ticks) once ended first; 6,001 ticks at <= 400 ticks/s last
+  // >= 15 s.
   const std::vector<std::string> sets{"t_end=60"};
   LocalSwarm swarm("faults_duplicate", 22);
-  swarm.start_sim("paper_fig5", sets, {"--quiet"});
+  swarm.start_sim("paper_fig5", sets, {"--quiet", "--max-rate", "400"});
   for (int id : {1, 2, 3}) swarm.start_agent(id);
   const auto sim_log = swarm.dir() / "logs" / "sim.log";
   ASSERT_TRUE(wait_for_text(sim_log, "all 3 agents joined", 60s));

@@ -6,7 +6,7 @@ find_program(SWARM_BASH bash REQUIRED)
 
 add_test(NAME network_hygiene
   COMMAND ${SWARM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/network_hygiene.sh
-          $<TARGET_FILE_DIR:swarm-sim> ${CMAKE_CURRENT_BINARY_DIR}/network_hygiene 201)
+          $<TARGET_FILE_DIR:swarm-sim> ${CMAKE_CURRENT_BINARY_DIR}/network_hygiene 24)
 set_tests_properties(network_hygiene PROPERTIES
   LABELS "integration;network"
   TIMEOUT 240

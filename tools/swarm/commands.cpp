@@ -111,6 +111,7 @@ int run_distributed(const RunOptions& options, const Scenario& scenario,
   }
   launch.quiet = options.quiet;
   launch.join_timeout_s = options.join_timeout_s;
+  launch.max_rate = options.max_rate;
   std::vector<int> ids;
   for (const UavSpec& u : scenario.uavs) ids.push_back(u.id);
   return launch_swarm(launch, stop, std::move(ids));
@@ -151,6 +152,10 @@ int run_here(const RunOptions& options, const Scenario& scenario, const std::fil
 int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
   if (options.in_process && options.mode != "lockstep") {
     std::cerr << "error: --mode " << options.mode << " needs the swarm of processes (drop --in-process)\n";
+    return kExitBadInput;
+  }
+  if (options.max_rate > 0 && options.mode != "lockstep") {
+    std::cerr << "error: --max-rate is a lockstep option (realtime runs at 1 / dt)\n";
     return kExitBadInput;
   }
   if (!options.dds_interface.empty() && !options.dds_profile.empty()) {

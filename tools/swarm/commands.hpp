@@ -30,6 +30,7 @@ struct RunOptions {
   std::string dds_interface;        ///< --dds-interface IP (excludes dds_profile)
   std::string dds_profile;          ///< --dds-profile FILE
   double join_timeout_s = 0.0;      ///< > 0: --join-timeout for every process
+  double max_rate = 0.0;            ///< > 0: lockstep at most this many ticks/s (swarm-sim --max-rate)
   std::string dds_discovery;        ///< loopback: "simple" | "server"; empty = the processes' default
   std::uint32_t dds_socket_buffer = 0;  ///< > 0: --dds-socket-buffer for every process
 };

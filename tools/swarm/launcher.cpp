@@ -138,7 +138,10 @@ class LogRelay {
  private:
   void emit(std::string_view line) {
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.starts_with(kProgressPrefix)) std::cerr << line << "\n";
+    // Progress lines, and the sim's warnings (agents lost or leaving, a risky domain).
+    if (line.starts_with(kProgressPrefix) || line.find(" warning [swarm-sim] ") != std::string_view::npos) {
+      std::cerr << line << "\n";
+    }
   }
   bool enabled_;
   int fd_ = -1;
@@ -427,6 +430,7 @@ int run(const LaunchOptions& o, const std::atomic<bool>& stop, const std::vector
   sim_args.insert(sim_args.end(), {"--out", out.string(), "--every", std::to_string(o.every),
                                    "--mode", o.mode});
   sim_args.insert(sim_args.end(), common.begin(), common.end());
+  if (o.max_rate > 0) sim_args.insert(sim_args.end(), {"--max-rate", shortest(o.max_rate)});
   if (o.quiet) sim_args.push_back("--quiet");
 
   const DefaultSigchld sigchld;

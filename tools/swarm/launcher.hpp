@@ -29,6 +29,7 @@ struct LaunchOptions {
   std::vector<std::string> transport_args;  ///< e.g. {"--dds-interface", "10.0.0.2"}; verbatim to all
   bool quiet = false;                       ///< no progress relay, no start line, no summary
   double join_timeout_s = 0.0;              ///< > 0: --join-timeout forwarded to all; else default_join_timeout_s
+  double max_rate = 0.0;                    ///< > 0: --max-rate forwarded to swarm-sim
   std::string bin_dir;                      ///< empty = find_process_bin_dir()
 };
 

@@ -53,7 +53,11 @@ int main(int argc, char** argv) {
   auto* join = run_cmd->add_option("--join-timeout", run.join_timeout_s,
                                    "Seconds the processes wait for each other to join")
                    ->check(CLI::PositiveNumber);
-  for (auto* distributed_only : {domain, iface, profile, join, discovery, socket_buffer}) {
+  auto* max_rate = run_cmd->add_option("--max-rate", run.max_rate,
+                                       "Lockstep: at most this many ticks per second (100 at "
+                                       "dt = 0.01 = real time; default: as fast as it goes)")
+                       ->check(CLI::PositiveNumber);
+  for (auto* distributed_only : {domain, iface, profile, join, discovery, socket_buffer, max_rate}) {
     in_process->excludes(distributed_only);
   }
 
