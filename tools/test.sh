@@ -83,8 +83,8 @@ if [[ $asan -eq 1 ]]; then
   # scenario suites, the CLI, and the multi-process runs (every sim and agent process is
   # an ASan/UBSan build; the harness fails a test on any sanitizer report in a child's log).
   # The preset sets SWARM_TEST_SHORT=1: the swarm runs are shortened, not skipped.
-  # Not swarm_24x4 (25 processes): under ASan timing, Fast DDS 2.9.1 itself crashed once in
-  # a joining agent (SEGV in WLP::sub_liveliness_changed on its receive thread, before our
-  # code ran; README "Known limits"); the default build above runs it.
-  ctest --preset asan -j "$jobs" -L 'unit|scenario|tools|integration|network' -E 'swarm_24x4'
+  # swarm_24x4 (25 processes) is back in: Fast DDS 2.9.1 once crashed in a joining agent
+  # under ASan timing (SEGV in WLP::sub_liveliness_changed on its receive thread, README
+  # "Known limits"); with acknowledgements once per heartbeat period it passed 7 of 7.
+  ctest --preset asan -j "$jobs" -L 'unit|scenario|tools|integration|network'
 fi
