@@ -280,13 +280,22 @@ struct SwarmAgent::Impl {
   // A row from participant `from`: accepted, kept (early, or its sender's READY still to
   // come) or rejected. Caller holds m.
   void on_distances_from(const msgs::TargetDistances& s, const GuidPrefix_t& from) {
+    take_or_keep(s, from, &Impl::accept_distances, early.rows, &Held::rows);
+  }
+  // Accepts `s` (`accept`), or keeps it: until its tick is announced (early), or until its
+  // sender's READY arrives (refused as not from the owner). Caller holds m.
+  template <class Sample>
+  void take_or_keep(const Sample& s, const GuidPrefix_t& from,
+                    bool (Impl::*accept)(const Sample&, const GuidPrefix_t&),
+                    std::vector<std::pair<Sample, GuidPrefix_t>>& early_kept,
+                    std::vector<Sample> Held::*held_kind) {
     const std::uint64_t refused_before = stats.rejected_not_owner;
     early_sample = false;
-    if (accept_distances(s, from)) return;
+    if ((this->*accept)(s, from)) return;
     if (early_sample) {
-      keep_early(early.rows, s, from);
+      keep_early(early_kept, s, from);
     } else if (stats.rejected_not_owner != refused_before && not_owner_of(s.uav_id(), from)) {
-      hold(held_from_non_owner[from].rows, s);
+      hold(held_from_non_owner[from].*held_kind, s);
     }
   }
   // True when another participant than `from` owns `uav` (and it is not this agent's id).
@@ -347,14 +356,7 @@ struct SwarmAgent::Impl {
   }
   // As on_distances_from, for a pose. Caller holds m.
   void on_pose_from(const msgs::Pose& s, const GuidPrefix_t& from) {
-    const std::uint64_t refused_before = stats.rejected_not_owner;
-    early_sample = false;
-    if (accept_pose(s, from)) return;
-    if (early_sample) {
-      keep_early(early.poses, s, from);
-    } else if (stats.rejected_not_owner != refused_before && not_owner_of(s.uav_id(), from)) {
-      hold(held_from_non_owner[from].poses, s);
-    }
+    take_or_keep(s, from, &Impl::accept_pose, early.poses, &Held::poses);
   }
   // Validates and stores a pose; false if it was rejected or a replay. Caller holds m.
   bool accept_pose(const msgs::Pose& s, const GuidPrefix_t& from) {

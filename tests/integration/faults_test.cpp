@@ -125,6 +125,8 @@ TEST(Faults, DuplicateIdIsRefusedAndTheFirstKeepsFlying) {
   const nlohmann::json s = swarm.summary();
   EXPECT_EQ(s["distributed"]["losses"].size(), 0u);
   EXPECT_EQ(s["status"], "completed");
+  // --max-rate 400: tick k started no sooner than k / 400 s after tick 0.
+  EXPECT_LE(s["distributed"]["ticks_per_s"].get<double>(), 401.0) << s["distributed"].dump();
   const auto ref_dir = swarm.dir() / "in_process";
   run_in_process_reference("paper_fig5", sets, ref_dir);
   EXPECT_TRUE(trajectories_agree(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv", 1e-9));

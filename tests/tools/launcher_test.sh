@@ -184,7 +184,8 @@ YAML
   for args in "--domain 233" "--domain -1" "--mode bogus" "--dds-interface not.an.ip" \
               "--dds-interface 127.0.0.1 --dds-profile $dir/profile.xml" "--dds-profile $dir/nope.xml" \
               "--join-timeout 0" "--in-process --domain 3" "--in-process --mode realtime" \
-              "--set nonsense=1"; do
+              "--set nonsense=1" "--max-rate 0" "--max-rate 100 --mode realtime" \
+              "--in-process --max-rate 100"; do
     # shellcheck disable=SC2086
     run 20 run paper_fig5 --out "$dir/out" -q $args
     [[ $rc -eq 2 ]] || fail "'$args': exit $rc, wanted 2"
