@@ -12,9 +12,11 @@ swarm_add_library(swarm_pose_recipients SOURCES pose_recipients.cpp)
 # The stock agent's Pose addressing tick by tick (recipients ahead of need), without DDS.
 swarm_add_library(swarm_pose_addressing SOURCES pose_addressing.cpp
   DEPS swarm_agent_core swarm_pose_recipients)
+# Is another agent already flying this UAV? The joiner's verdict, without DDS.
+swarm_add_library(swarm_duplicate_check SOURCES duplicate_check.cpp)
 # SwarmAgent: joining, the tick protocol, validation, liveliness; a Policy decides.
 swarm_add_library(swarm_agent SOURCES swarm_agent.cpp
-  DEPS swarm_agent_core swarm_pose_addressing swarm_dds_node swarm_participant spdlog::spdlog)
+  DEPS swarm_agent_core swarm_pose_addressing swarm_duplicate_check swarm_dds_node swarm_participant spdlog::spdlog)
 
 add_executable(swarm-agent main.cpp)
 target_link_libraries(swarm-agent PRIVATE swarm_agent CLI11::CLI11 spdlog::spdlog)

@@ -13,6 +13,7 @@
 #include <set>
 
 #include "agent/dds_node.hpp"
+#include "agent/duplicate_check.hpp"
 #include "agent/pose_addressing.hpp"
 #include "agent/pose_recipients.hpp"
 #include "idl/swarm_msgs.h"
@@ -82,6 +83,7 @@ struct SwarmAgent::Impl {
   bool sim_lost = false;
   std::optional<Clock::time_point> sim_not_alive_since;  // TickInfo writer's lease expired
   bool duplicate_seen = false;
+  std::set<std::uint64_t> started_runs;  // run ids whose ScenarioInfo said started = true
   // The newest TickInfo's roster (for the duplicate check) and when it arrived.
   std::vector<std::int32_t> latest_roster;
   std::int64_t latest_roster_tick = -1;
@@ -473,6 +475,7 @@ int SwarmAgent::run() {
   // 1. The scenario (TRANSIENT_LOCAL: also for an agent started after the sim).
   s.scenario_listener.on_sample = [&s](const msgs::ScenarioInfo& info, const fdds::SampleInfo&) {
     std::lock_guard lock(s.m);
+    if (info.started()) s.started_runs.insert(info.run_id());
     s.scenario_info = info;
     s.cv.notify_all();
   };
@@ -561,43 +564,41 @@ int SwarmAgent::run() {
     return kAgentError;
   }
   {
-    // (a) another participant's READY for this id (fast, but only once the two agents have
-    // discovered each other: measured up to 2.3 s on a loaded host); (b) this id is still in
-    // the roster of a TickInfo that arrived after the sim would have dropped a dead agent
-    // (lease + its 0.6-lease confirmation): someone is flying this UAV. A restarted agent
-    // whose predecessor died waits here until the sim has declared that one lost.
+    // agent/duplicate_check.hpp: (a) another participant's READY for this id, or (b) this id
+    // still in the roster of a TickInfo that arrived after the sim would have dropped a dead
+    // agent. A restarted agent whose predecessor died waits here until the sim has declared
+    // that one lost.
     const auto start = Clock::now();
-    const auto check_until = start + std::chrono::duration<double>(options_.duplicate_check_s);
-    const auto join_until = start + std::chrono::duration<double>(options_.join_timeout_s);
-    const auto dead_dropped_by = start + std::chrono::duration<double>(1.6 * lease_s + 0.2);
+    const DuplicateDeadlines deadlines{
+        start + std::chrono::duration_cast<Clock::duration>(
+                    std::chrono::duration<double>(options_.duplicate_check_s)),
+        start + std::chrono::duration_cast<Clock::duration>(
+                    std::chrono::duration<double>(1.6 * lease_s + 0.2)),
+        start + std::chrono::duration_cast<Clock::duration>(
+                    std::chrono::duration<double>(options_.join_timeout_s))};
     std::unique_lock lock(s.m);
-    std::string why;
+    DuplicateVerdict verdict;
     while (!stop_.load()) {
-      if (s.duplicate_seen) {
-        why = "its AgentStatus is READY";
-        break;
-      }
-      const auto now = Clock::now();
-      if (now >= check_until) {
-        if (s.run_finished || s.latest_roster_tick < 0) break;  // over / not started yet
-        const bool in_roster = std::find(s.latest_roster.begin(), s.latest_roster.end(), id) !=
-                               s.latest_roster.end();
-        if (!in_roster) break;
-        if (s.latest_roster_at >= dead_dropped_by) {
-          why = "uav " + std::to_string(id) + " is still in the sim's roster of tick " +
-                std::to_string(s.latest_roster_tick);
-          break;
-        }
-        if (now >= join_until) break;  // the sim is stuck; the tick protocol will tell
-      }
+      DuplicateEvidence evidence;
+      evidence.uav_id = id;
+      evidence.ready_seen = s.duplicate_seen;
+      evidence.run_started = s.started_runs.count(s.run_id) > 0;
+      evidence.run_finished = s.run_finished;
+      evidence.roster_tick = s.latest_roster_tick;
+      evidence.in_roster = std::find(s.latest_roster.begin(), s.latest_roster.end(), id) !=
+                           s.latest_roster.end();
+      evidence.roster_at = s.latest_roster_at;
+      verdict = judge_duplicate(evidence, deadlines, Clock::now());
+      if (verdict.kind != DuplicateVerdict::Kind::kWait) break;
       s.cv.wait_for(lock, std::chrono::milliseconds(20));
     }
     if (stop_.load()) return kAgentStopped;
-    if (!why.empty()) {
+    if (verdict.kind == DuplicateVerdict::Kind::kRefuse) {
       spdlog::error("{} refused: an agent with uav id {} is already live in run {:x} ({})", who,
-                    id, s.run_id, why);
+                    id, s.run_id, verdict.why);
       return kAgentDuplicate;
     }
+    spdlog::debug("{} no other agent flies uav {}: {}", who, id, verdict.why);
   }
 
   // 3. Endpoints of the tick protocol.

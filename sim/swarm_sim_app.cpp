@@ -278,6 +278,7 @@ int SwarmSimApp::run() {
   info.mode(std::string(to_string(options_.mode)));
   info.num_uavs(n);
   info.liveliness_lease_s(lease_s);
+  info.started(false);
   scenario_writer->write(&info);
   spdlog::info("[swarm-sim] run {:x}: scenario {} ({} UAVs), {} mode, domain {} ({})", s.run_id,
                scenario.name, n, to_string(options_.mode), options_.transport.domain_id,
@@ -308,6 +309,10 @@ int SwarmSimApp::run() {
   }
   const double join_s = seconds_since(join_start);
   spdlog::info("[swarm-sim] all {} agents joined in {:.2f} s", n, join_s);
+  // Late joiners must know a run is under way before its first TickInfo reaches them
+  // (agent/duplicate_check.hpp). KEEP_LAST 1: they get only this sample.
+  info.started(true);
+  scenario_writer->write(&info);
 
   Plant plant(scenario);
   const std::int64_t steps = scenario.params.num_steps();

@@ -8,3 +8,5 @@ swarm_add_test(participant_test SOURCES participant_test.cpp
   DEPS swarm_participant swarm_topics CLI11::CLI11 LABELS unit)
 swarm_add_test(pose_addressing_test SOURCES pose_addressing_test.cpp
   DEPS swarm_pose_addressing swarm_plant swarm_swarm_guidance LABELS unit)
+swarm_add_test(duplicate_check_test SOURCES duplicate_check_test.cpp
+  DEPS swarm_duplicate_check LABELS unit)
