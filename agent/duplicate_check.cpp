@@ -3,24 +3,25 @@
 namespace swarm::middleware {
 
 DuplicateVerdict judge_duplicate(const DuplicateEvidence& e, const DuplicateDeadlines& d,
-                                 DuplicateEvidence::Clock::time_point now) {
+                                 DuplicateDeadlines::Clock::time_point now) {
   using Kind = DuplicateVerdict::Kind;
   if (e.ready_seen) return {Kind::kRefuse, "its AgentStatus is READY"};
   if (now < d.check_until) return {Kind::kWait, {}};
-  if (e.run_finished) return {Kind::kJoin, "the run is over"};
-  if (e.roster_tick < 0) {
-    // No TickInfo yet. Gathering agents: only (a) could tell, and it has had its time.
-    if (!e.run_started) return {Kind::kJoin, "the sim has not started the run"};
-    if (now >= d.join_until) return {Kind::kJoin, "no tick arrived before the join timeout"};
-    return {Kind::kWait, {}};  // under way: a TickInfo will say who flies
+  switch (e.phase) {
+    case RunPhaseSeen::kNone:
+      if (now >= d.join_until) return {Kind::kJoin, "no RunStatus arrived before the join timeout"};
+      return {Kind::kWait, {}};
+    case RunPhaseSeen::kFinished:
+      return {Kind::kJoin, "the run is over"};
+    case RunPhaseSeen::kGathering:
+    case RunPhaseSeen::kRunning:
+      break;
   }
-  if (!e.in_roster) return {Kind::kJoin, "not in the sim's roster"};
-  if (e.roster_at >= d.dead_dropped_by) {
-    return {Kind::kRefuse, "uav " + std::to_string(e.uav_id) + " is still in the sim's roster of tick " +
-                               std::to_string(e.roster_tick)};
+  if (!e.live_in_status) return {Kind::kJoin, "the sim counts no live agent for it"};
+  if (now >= d.dead_dropped_by) {
+    return {Kind::kRefuse, "the sim still counts a live agent for uav " + std::to_string(e.uav_id)};
   }
-  if (now >= d.join_until) return {Kind::kJoin, "the sim kept a dead agent past the join timeout"};
-  return {Kind::kWait, {}};  // in the roster: a predecessor that died is not dropped yet
+  return {Kind::kWait, {}};  // maybe a predecessor that died and is not dropped yet
 }
 
 }  // namespace swarm::middleware

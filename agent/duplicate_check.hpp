@@ -1,55 +1,51 @@
 #pragma once
 // Is another agent already flying this UAV? The joining agent's verdict — pure logic, no DDS.
 //
-// A second agent with a live agent's uav id must refuse to run (exit 3), and a restarted
-// agent whose predecessor died must wait until the sim has dropped that one, then rejoin.
-// Two pieces of evidence reach a joining agent, each only once discovery has matched it
-// with the right writer (measured: up to 2.3 s on a loaded 2-core host, sometimes more):
-//   (a) the other agent's AgentStatus READY for this id (TRANSIENT_LOCAL: it arrives as
-//       soon as the two participants have matched);
-//   (b) the sim's TickInfo roster: the id is still in the roster of a tick that arrived
-//       after the sim would have dropped a dead agent (lease + its 0.6-lease confirmation).
-// Absence of evidence is not evidence: before a TickInfo has arrived, the agent cannot
-// tell "no run yet" from "not matched yet" — unless the sim says so. It does: ScenarioInfo
-// is re-published with started = true just before tick 0, so a joiner that holds
-// started = false knows the sim is still gathering its agents (then only (a) can tell),
-// and one that holds started = true waits for a TickInfo (up to the join timeout).
+// A second agent with a live agent's uav id must refuse to run (exit 3); an agent restarted
+// after a crash must wait until the sim has dropped its dead predecessor, then rejoin.
+// Two pieces of evidence reach a joining agent, each once discovery has matched it with
+// the right writer (measured: seconds on a loaded 2-core host):
+//   (a) the other agent's AgentStatus READY for this id (TRANSIENT_LOCAL);
+//   (b) the sim's RunStatus (TRANSIENT_LOCAL, written whenever it changes): the phase of
+//       the run and the UAVs whose agent the sim counts as live. The sim writes one before
+//       anything else, so every joiner eventually holds one: until it does, it knows
+//       nothing and waits (absence of evidence is not evidence — a duplicate on a loaded CI
+//       host once matched no writer within a fixed 1 s wait and flew beside the first).
+// An id the sim still counts as live is taken only once the sim would have dropped a dead
+// agent (lease + its 0.6-lease confirmation after this agent started, + delivery margin).
 //
 // Inputs: the evidence gathered so far and the clock. Output: wait, join or refuse.
 
 #include <chrono>
-#include <cstdint>
 #include <string>
 
 namespace swarm::middleware {
 
+enum class RunPhaseSeen { kNone, kGathering, kRunning, kFinished };
+
 struct DuplicateEvidence {
-  using Clock = std::chrono::steady_clock;
   int uav_id = 0;
-  bool ready_seen = false;          ///< another participant's READY AgentStatus for this id
-  bool run_started = false;         ///< the run's ScenarioInfo said started = true
-  bool run_finished = false;        ///< a TickInfo with finished = true arrived
-  std::int64_t roster_tick = -1;    ///< tick of the newest TickInfo (-1: none yet)
-  bool in_roster = false;           ///< uav_id is in that TickInfo's roster
-  Clock::time_point roster_at{};    ///< when that TickInfo arrived
+  bool ready_seen = false;                   ///< another participant's READY for this id
+  RunPhaseSeen phase = RunPhaseSeen::kNone;  ///< the sim's latest RunStatus (kNone: none yet)
+  bool live_in_status = false;               ///< uav_id is among its live UAVs
 };
 
 struct DuplicateDeadlines {
   using Clock = std::chrono::steady_clock;
   Clock::time_point check_until;      ///< look for (a) at least this long
-  Clock::time_point dead_dropped_by;  ///< a dead predecessor is out of the roster by then
-  Clock::time_point join_until;       ///< give up waiting for evidence (the sim is stuck or
-                                      ///< unreachable: the tick protocol will tell)
+  Clock::time_point dead_dropped_by;  ///< a dead predecessor is out of RunStatus by then
+  Clock::time_point join_until;       ///< stop waiting for a RunStatus (the tick protocol
+                                      ///< then reports the unreachable sim)
 };
 
 struct DuplicateVerdict {
   enum class Kind { kWait, kJoin, kRefuse };
   Kind kind = Kind::kWait;
-  std::string why;  ///< kRefuse: what showed that the id is live; kJoin: why joining is safe
+  std::string why;  ///< what decided it (for the log)
 };
 
 /// The verdict at `now`. Never throws.
 DuplicateVerdict judge_duplicate(const DuplicateEvidence& e, const DuplicateDeadlines& d,
-                                 DuplicateEvidence::Clock::time_point now);
+                                 DuplicateDeadlines::Clock::time_point now);
 
 }  // namespace swarm::middleware

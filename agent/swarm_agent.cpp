@@ -73,6 +73,7 @@ struct SwarmAgent::Impl {
 
   // ---- inbox (guarded by m) ----
   std::optional<msgs::ScenarioInfo> scenario_info;
+  GuidPrefix_t scenario_from;  // the participant that wrote scenario_info
   std::map<std::int64_t, msgs::TickInfo> ticks;  // latest round of each tick
   std::map<std::int64_t, msgs::UavState> states;
   std::map<std::int64_t, std::map<int, DistanceRow>> rows;
@@ -83,13 +84,9 @@ struct SwarmAgent::Impl {
   bool sim_lost = false;
   std::optional<Clock::time_point> sim_not_alive_since;  // TickInfo writer's lease expired
   bool duplicate_seen = false;
-  std::set<std::uint64_t> started_runs;  // run ids whose ScenarioInfo said started = true
-  // The newest TickInfo's roster (for the duplicate check) and when it arrived.
-  std::vector<std::int32_t> latest_roster;
-  std::int64_t latest_roster_tick = -1;
-  std::int32_t latest_roster_round = -1;
-  Clock::time_point latest_roster_at{};
-  bool run_finished = false;
+  // The sim's latest RunStatus (the duplicate check) and the participant that may write it.
+  std::optional<msgs::RunStatus> run_status;
+  GuidPrefix_t sim_participant;  // the writer of the ScenarioInfo this agent joined
   std::map<int, GuidPrefix_t> owners;  // uav id -> participant of its READY agent
   // Rows and poses refused because another participant owned their uav id: kept (a few per
   // sender) in case that sender's READY is still on its way — a restarted agent's first row
@@ -134,6 +131,7 @@ struct SwarmAgent::Impl {
   SampleListener<msgs::TargetDistances> distances_listener;
   SampleListener<msgs::Pose> pose_listener;
   SampleListener<msgs::AgentStatus> status_listener;
+  SampleListener<msgs::RunStatus> run_status_listener;
   std::unique_ptr<DdsNode> node;
   std::unique_ptr<LivelinessKeeper> keeper;
   fdds::DataWriter* distances_writer = nullptr;
@@ -425,15 +423,6 @@ struct SwarmAgent::Impl {
       announced_tick = s.tick();
       retry_early();
     }
-    if (s.finished()) {
-      run_finished = true;
-    } else if (s.tick() > latest_roster_tick ||
-               (s.tick() == latest_roster_tick && s.round() >= latest_roster_round)) {
-      latest_roster_tick = s.tick();
-      latest_roster_round = s.round();
-      latest_roster.assign(s.roster().begin(), s.roster().end());
-      latest_roster_at = Clock::now();
-    }
     auto it = ticks.find(s.tick());
     if (it == ticks.end() || s.round() > it->second.round() || s.finished()) ticks[s.tick()] = s;
     cv.notify_all();
@@ -473,13 +462,15 @@ int SwarmAgent::run() {
   if (auto warning = ephemeral_port_warning(options_.transport)) spdlog::warn("{} {}", who, *warning);
 
   // 1. The scenario (TRANSIENT_LOCAL: also for an agent started after the sim).
-  s.scenario_listener.on_sample = [&s](const msgs::ScenarioInfo& info, const fdds::SampleInfo&) {
+  s.scenario_listener.on_sample = [&s](const msgs::ScenarioInfo& info, const fdds::SampleInfo& si) {
     std::lock_guard lock(s.m);
-    if (info.started()) s.started_runs.insert(info.run_id());
     s.scenario_info = info;
+    s.scenario_from = writer_participant(si);
     s.cv.notify_all();
   };
   const QosSizing one{1, RunMode::kLockstep, 8};
+  msgs::ScenarioInfo info;        // the run this agent joins
+  GuidPrefix_t sim_participant;   // and the sim that runs it
   fdds::DataReader* scenario_reader =
       s.node->make_reader(TopicId::kScenarioInfo, one, &s.scenario_listener);
   {
@@ -494,8 +485,9 @@ int SwarmAgent::run() {
                     options_.transport.domain_id, options_.join_timeout_s);
       return kAgentError;
     }
+    info = *s.scenario_info;
+    sim_participant = s.scenario_from;
   }
-  msgs::ScenarioInfo info = *s.scenario_info;
   try {
     s.scenario = parse_scenario(info.scenario_yaml(), "ScenarioInfo(" + info.name() + ")");
     s.mode = parse_run_mode(info.mode());
@@ -520,6 +512,7 @@ int SwarmAgent::run() {
   {
     std::lock_guard lock(s.m);
     s.run_id = info.run_id();
+    s.sim_participant = sim_participant;
     for (const UavSpec& u : scenario.uavs) s.known_ids.insert(u.id);
     s.num_targets = scenario.targets.size();
   }
@@ -542,9 +535,14 @@ int SwarmAgent::run() {
       s.cv.notify_all();
     }
   };
-  s.node->make_reader(TopicId::kAgentStatus, sizing, &s.status_listener);
-  // TickInfo before the check: its roster says whether the sim still has a live agent for
-  // this id (the second half of the check below).
+  // The sim's RunStatus: which UAVs it counts as live (only the sim of this run may say).
+  s.run_status_listener.on_sample = [&s](const msgs::RunStatus& st, const fdds::SampleInfo& si) {
+    std::lock_guard lock(s.m);
+    if (st.run_id() != s.run_id || writer_participant(si) != s.sim_participant) return;
+    s.run_status = st;
+    s.cv.notify_all();
+  };
+  // TickInfo before the check: it matches while the check runs.
   s.tick_listener.on_sample = [&s](const msgs::TickInfo& t, const fdds::SampleInfo& i) { s.on_tick(t, i); };
   // A lease that expires and does not come back within kSimGraceLeases means the sim is gone.
   // (A starved but living sim — 25 processes discovering each other on 2 cores — renews it.)
@@ -558,16 +556,18 @@ int SwarmAgent::run() {
     s.cv.notify_all();
   };
   try {
+    s.node->make_reader(TopicId::kAgentStatus, sizing, &s.status_listener);
+    s.node->make_reader(TopicId::kRunStatus, one, &s.run_status_listener);
     s.node->make_reader(TopicId::kTickInfo, sizing, &s.tick_listener);
   } catch (const std::exception& e) {
     spdlog::error("{} cannot create its DDS endpoints: {}", who, e.what());
     return kAgentError;
   }
   {
-    // agent/duplicate_check.hpp: (a) another participant's READY for this id, or (b) this id
-    // still in the roster of a TickInfo that arrived after the sim would have dropped a dead
-    // agent. A restarted agent whose predecessor died waits here until the sim has declared
-    // that one lost.
+    // agent/duplicate_check.hpp: (a) another participant's READY for this id, or (b) the
+    // sim's RunStatus still counting a live agent for it once a dead one would have been
+    // dropped. A restarted agent whose predecessor died waits here until the sim has
+    // declared that one lost.
     const auto start = Clock::now();
     const DuplicateDeadlines deadlines{
         start + std::chrono::duration_cast<Clock::duration>(
@@ -582,12 +582,15 @@ int SwarmAgent::run() {
       DuplicateEvidence evidence;
       evidence.uav_id = id;
       evidence.ready_seen = s.duplicate_seen;
-      evidence.run_started = s.started_runs.count(s.run_id) > 0;
-      evidence.run_finished = s.run_finished;
-      evidence.roster_tick = s.latest_roster_tick;
-      evidence.in_roster = std::find(s.latest_roster.begin(), s.latest_roster.end(), id) !=
-                           s.latest_roster.end();
-      evidence.roster_at = s.latest_roster_at;
+      if (s.run_status) {
+        switch (s.run_status->phase()) {
+          case msgs::RUN_GATHERING: evidence.phase = RunPhaseSeen::kGathering; break;
+          case msgs::RUN_RUNNING: evidence.phase = RunPhaseSeen::kRunning; break;
+          case msgs::RUN_FINISHED: evidence.phase = RunPhaseSeen::kFinished; break;
+        }
+        const auto& live = s.run_status->live_uavs();
+        evidence.live_in_status = std::find(live.begin(), live.end(), id) != live.end();
+      }
       verdict = judge_duplicate(evidence, deadlines, Clock::now());
       if (verdict.kind != DuplicateVerdict::Kind::kWait) break;
       s.cv.wait_for(lock, std::chrono::milliseconds(20));

@@ -31,6 +31,7 @@ struct TopicTraits {
 
 constexpr TopicTraits kTraits[] = {
     {TopicId::kScenarioInfo, kScenarioInfoTopic, "swarm::msgs::ScenarioInfo"},
+    {TopicId::kRunStatus, kRunStatusTopic, "swarm::msgs::RunStatus"},
     {TopicId::kTickInfo, kTickInfoTopic, "swarm::msgs::TickInfo"},
     {TopicId::kUavState, kUavStateTopic, "swarm::msgs::UavState"},
     {TopicId::kTargetDistances, kTargetDistancesTopic, "swarm::msgs::TargetDistances"},
@@ -82,6 +83,13 @@ Common common(TopicId id, const QosSizing& s) {
   switch (id) {
     case TopicId::kScenarioInfo:
       // One keyless sample per run, for late joiners: TRANSIENT_LOCAL + KEEP_LAST 1.
+      c.durability = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      c.depth = 1;
+      c.instances = 1;
+      c.liveliness = false;
+      break;
+    case TopicId::kRunStatus:
+      // Keyless, written only on change; a late joiner needs just the latest.
       c.durability = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
       c.depth = 1;
       c.instances = 1;
@@ -220,6 +228,7 @@ fdds::DataReaderQos reader_qos(TopicId id, const QosSizing& sizing) {
 
 void register_types(fdds::DomainParticipant& participant) {
   register_one<swarm::msgs::ScenarioInfoPubSubType>(participant, type_name(TopicId::kScenarioInfo));
+  register_one<swarm::msgs::RunStatusPubSubType>(participant, type_name(TopicId::kRunStatus));
   register_one<swarm::msgs::TickInfoPubSubType>(participant, type_name(TopicId::kTickInfo));
   register_one<swarm::msgs::UavStatePubSubType>(participant, type_name(TopicId::kUavState));
   register_one<swarm::msgs::TargetDistancesPubSubType>(participant,

@@ -5,6 +5,7 @@
 //
 //   topic                    type             from -> to        QoS (lockstep)                 why
 //   swarm/scenario_info      ScenarioInfo     sim -> all        RELIABLE, TRANSIENT_LOCAL, 1   late joiners get the run
+//   swarm/run_status         RunStatus        sim -> all        RELIABLE, TRANSIENT_LOCAL, 1   phase + live UAVs, written on change: joiners see a taken id
 //   swarm/tick_info          TickInfo         sim -> all        RELIABLE, KEEP_LAST 4, lease   every round counts; its lease tells agents the sim died
 //                                                               (lease: liveliness_lease_for(N), published in ScenarioInfo)
 //   swarm/uav_state/<id>     UavState         sim -> agent id   RELIABLE, KEEP_LAST 2          one topic per UAV: each agent gets only its own state
@@ -53,6 +54,7 @@ namespace swarm::middleware {
 
 enum class TopicId {
   kScenarioInfo,
+  kRunStatus,
   kTickInfo,
   kUavState,
   kTargetDistances,
@@ -61,13 +63,14 @@ enum class TopicId {
   kAgentStatus
 };
 
-inline constexpr TopicId kAllTopics[] = {TopicId::kScenarioInfo, TopicId::kTickInfo,
-                                         TopicId::kUavState,     TopicId::kTargetDistances,
-                                         TopicId::kPose,         TopicId::kControl,
-                                         TopicId::kAgentStatus};
+inline constexpr TopicId kAllTopics[] = {TopicId::kScenarioInfo, TopicId::kRunStatus,
+                                         TopicId::kTickInfo,     TopicId::kUavState,
+                                         TopicId::kTargetDistances, TopicId::kPose,
+                                         TopicId::kControl,      TopicId::kAgentStatus};
 
 /// DDS topic names.
 inline constexpr const char* kScenarioInfoTopic = "swarm/scenario_info";
+inline constexpr const char* kRunStatusTopic = "swarm/run_status";
 inline constexpr const char* kTickInfoTopic = "swarm/tick_info";
 inline constexpr const char* kUavStateTopic = "swarm/uav_state";  ///< prefix: swarm/uav_state/<id>
 inline constexpr const char* kTargetDistancesTopic = "swarm/target_distances";

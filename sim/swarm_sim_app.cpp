@@ -233,7 +233,8 @@ int SwarmSimApp::run() {
                                         ? std::filesystem::path("out") / scenario.name
                                         : std::filesystem::path(options_.out_dir);
 
-  fdds::DataWriter *scenario_writer = nullptr, *tick_writer = nullptr;
+  fdds::DataWriter *scenario_writer = nullptr, *run_status_writer = nullptr,
+                   *tick_writer = nullptr;
   std::vector<fdds::DataWriter*> state_writers;  // one per UAV, on swarm/uav_state/<id>
   try {
     TransportOptions transport = options_.transport;
@@ -249,6 +250,7 @@ int SwarmSimApp::run() {
       s.on_control_liveliness(st);
     };
     scenario_writer = s.node->make_writer(TopicId::kScenarioInfo, QosSizing{1, options_.mode, 8});
+    run_status_writer = s.node->make_writer(TopicId::kRunStatus, QosSizing{1, options_.mode, 8});
     tick_writer = s.node->make_writer(TopicId::kTickInfo, sizing);
     for (const UavSpec& u : scenario.uavs) {
       state_writers.push_back(s.node->make_writer(
@@ -278,8 +280,29 @@ int SwarmSimApp::run() {
   info.mode(std::string(to_string(options_.mode)));
   info.num_uavs(n);
   info.liveliness_lease_s(lease_s);
-  info.started(false);
   scenario_writer->write(&info);
+  // RunStatus: the phase and the UAVs with a live agent, written whenever either changes
+  // (idl/swarm_msgs.idl), so that a joiner can tell whether its id is taken.
+  msgs::RunStatus status;
+  status.run_id(s.run_id);
+  bool status_written = false;
+  auto publish_status = [&](msgs::RunPhase phase, std::int64_t k) {
+    std::vector<std::int32_t> live;
+    {
+      std::lock_guard lock(s.m);
+      for (std::size_t i = 0; i < s.seats.size(); ++i) {
+        if (s.seats[i].ready) live.push_back(scenario.uavs[i].id);
+      }
+    }
+    std::sort(live.begin(), live.end());
+    if (status_written && phase == status.phase() && live == status.live_uavs()) return;
+    status.phase(phase);
+    status.tick(k);
+    status.live_uavs(std::move(live));
+    run_status_writer->write(&status);
+    status_written = true;
+  };
+  publish_status(msgs::RUN_GATHERING, -1);
   spdlog::info("[swarm-sim] run {:x}: scenario {} ({} UAVs), {} mode, domain {} ({})", s.run_id,
                scenario.name, n, to_string(options_.mode), options_.transport.domain_id,
                describe(options_.transport));
@@ -295,6 +318,9 @@ int SwarmSimApp::run() {
     };
     while (!all_ready() && !stop_.load() && Clock::now() < deadline) {
       s.cv.wait_for(lock, std::chrono::milliseconds(50));
+      lock.unlock();
+      publish_status(msgs::RUN_GATHERING, -1);
+      lock.lock();
     }
     if (stop_.load()) return kSimInterrupted;
     if (!all_ready()) {
@@ -309,10 +335,6 @@ int SwarmSimApp::run() {
   }
   const double join_s = seconds_since(join_start);
   spdlog::info("[swarm-sim] all {} agents joined in {:.2f} s", n, join_s);
-  // Late joiners must know a run is under way before its first TickInfo reaches them
-  // (agent/duplicate_check.hpp). KEEP_LAST 1: they get only this sample.
-  info.started(true);
-  scenario_writer->write(&info);
 
   Plant plant(scenario);
   const std::int64_t steps = scenario.params.num_steps();
@@ -387,6 +409,7 @@ int SwarmSimApp::run() {
           if (v.status == VehicleStatus::kActive && s.seats[i].ready) roster.push_back(v.id);
         }
       }
+      publish_status(msgs::RUN_RUNNING, k);
       std::int32_t round = 0;
       publish_tick(k, round, roster, false);
       for (std::size_t i = 0; i < plant.vehicles().size(); ++i) {
@@ -435,6 +458,7 @@ int SwarmSimApp::run() {
               s.current_round = round;
               s.controls.clear();
               lock.unlock();
+              publish_status(msgs::RUN_RUNNING, k);
               publish_tick(k, round, roster, false);
               lock.lock();
               last_change = Clock::now();
@@ -534,10 +558,12 @@ int SwarmSimApp::run() {
     }
   } catch (const std::exception& e) {
     spdlog::error("[swarm-sim] run failed: {}", e.what());
+    publish_status(msgs::RUN_FINISHED, plant.tick());
     publish_tick(plant.tick(), 0, {}, true);
     return kSimFailure;
   }
   if (stop_.load()) return kSimInterrupted;
+  publish_status(msgs::RUN_FINISHED, steps + 1);
   publish_tick(steps + 1, 0, {}, true);
 
   const double wall = seconds_since(run_start);

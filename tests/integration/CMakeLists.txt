@@ -18,7 +18,7 @@ function(swarm_add_integration_test name)
 endfunction()
 
 swarm_add_integration_test(lockstep_equality_test)
-swarm_add_integration_test(faults_test)
+swarm_add_integration_test(faults_test swarm_dds_node swarm_idl)
 swarm_add_integration_test(wire_input_test swarm_dds_node swarm_idl)
 swarm_add_integration_test(custom_agent_test)
 add_dependencies(custom_agent_test custom_agent)

@@ -4,14 +4,86 @@
 // keeps flying) and agents that never join (the run fails clearly).
 #include <signal.h>
 
+#include <algorithm>
+#include <condition_variable>
 #include <fstream>
+#include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
+#include "agent/dds_node.hpp"
+#include "idl/swarm_msgs.h"
+#include "idl/swarm_msgsPubSubTypes.h"
 #include "tests/integration/swarm_test_support.hpp"
 
 namespace swarm::testing {
 namespace {
+
+namespace mw = swarm::middleware;
+namespace msgs = swarm::msgs;
+
+// The sim's RunStatus samples, as a participant that joins mid-run sees them; and when its
+// first TickInfo arrived (for the record: see README "Late joiners").
+class RunStatusObserver {
+ public:
+  explicit RunStatusObserver(int domain) {
+    tick_listener_.on_sample = [this](const msgs::TickInfo&,
+                                      const eprosima::fastdds::dds::SampleInfo&) {
+      std::lock_guard lock(m_);
+      if (!first_tick_at_) first_tick_at_ = std::chrono::steady_clock::now();
+    };
+    listener_.on_sample = [this](const msgs::RunStatus& st,
+                                 const eprosima::fastdds::dds::SampleInfo&) {
+      std::lock_guard lock(m_);
+      seen_.push_back(st);
+      cv_.notify_all();
+    };
+    mw::TransportOptions transport;
+    transport.domain_id = domain;
+    node_ = std::make_unique<mw::DdsNode>("run-status-observer", transport);
+    node_->make_reader(mw::TopicId::kRunStatus, mw::QosSizing{1, mw::RunMode::kLockstep, 8},
+                       &listener_);
+    mw::QosSizing sizing{3, mw::RunMode::kLockstep, 8};
+    sizing.liveliness_lease_s = mw::liveliness_lease_for(3);
+    node_->make_reader(mw::TopicId::kTickInfo, sizing, &tick_listener_);
+  }
+  std::optional<std::chrono::steady_clock::time_point> first_tick_at() {
+    std::lock_guard lock(m_);
+    return first_tick_at_;
+  }
+  // Waits up to `timeout` for a sample in `phase` with exactly these live UAVs.
+  bool wait_for(msgs::RunPhase phase, const std::vector<int>& live,
+                std::chrono::milliseconds timeout) {
+    std::unique_lock lock(m_);
+    return cv_.wait_for(lock, timeout, [&] {
+      return std::any_of(seen_.begin(), seen_.end(), [&](const msgs::RunStatus& st) {
+        return st.phase() == phase &&
+               std::vector<int>(st.live_uavs().begin(), st.live_uavs().end()) == live;
+      });
+    });
+  }
+  std::string dump() {
+    std::lock_guard lock(m_);
+    std::string out;
+    for (const auto& st : seen_) {
+      out += "phase " + std::to_string(static_cast<int>(st.phase())) + " tick " +
+             std::to_string(st.tick()) + " live";
+      for (int id : st.live_uavs()) out += " " + std::to_string(id);
+      out += "\n";
+    }
+    return out;
+  }
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::vector<msgs::RunStatus> seen_;
+  std::optional<std::chrono::steady_clock::time_point> first_tick_at_;
+  mw::SampleListener<msgs::RunStatus> listener_;  // the listeners outlive the node
+  mw::SampleListener<msgs::TickInfo> tick_listener_;
+  std::unique_ptr<mw::DdsNode> node_;
+};
 
 // Rows of trajectory.csv as (t, id) -> assigned target id.
 std::map<std::pair<double, int>, int> assignments(const std::filesystem::path& csv) {
@@ -42,12 +114,33 @@ TEST(Faults, KilledAgentIsDroppedItsTargetReassignedAndItRejoins) {
   EXPECT_EQ(swarm.agent(1).wait_for(5s), 128 + SIGKILL);
   ASSERT_TRUE(wait_for_text(sim_log, "agent 1 lost", 10s)) << read_file(sim_log);
 
+  // A participant that joins now, mid-run, learns at once who flies (what a restarted or
+  // duplicate agent decides on): the sim's RunStatus without UAV 1.
+  const auto observer_start = std::chrono::steady_clock::now();
+  RunStatusObserver observer(20);
+  EXPECT_TRUE(observer.wait_for(msgs::RUN_RUNNING, {2, 3}, 10s)) << observer.dump();
+  std::cout << "[ measured ] a participant joining mid-run had the RunStatus after "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - observer_start)
+                   .count()
+            << " s\n";
+
+  const double restarted_after_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - observer_start).count();
   swarm.start_agent(1, "swarm-agent", "_restarted");
   ASSERT_TRUE(wait_for_text(sim_log, "agent 1 rejoined", 30s)) << read_file(sim_log);
+  EXPECT_TRUE(observer.wait_for(msgs::RUN_RUNNING, {1, 2, 3}, 10s)) << observer.dump();
   const auto rc = swarm.wait_all(300s);
   ASSERT_EQ(rc, 0) << read_file(sim_log);
   for (int id : {2, 3}) EXPECT_EQ(swarm.agent(id).wait_for(1s), 0);
   EXPECT_EQ(swarm.agent(1).wait_for(1s), 0) << read_file(swarm.agent_log(1, "_restarted"));
+  EXPECT_TRUE(observer.wait_for(msgs::RUN_FINISHED, {1, 2, 3}, 5s)) << observer.dump();
+  // Not asserted (Fast DDS behaviour, README "Late joiners"): a TickInfo reader that matched
+  // mid-run typically got its first sample only when the sim paused — for the rejoin.
+  if (const auto first_tick = observer.first_tick_at()) {
+    std::cout << "[ measured ] its first TickInfo came "
+              << std::chrono::duration<double>(*first_tick - observer_start).count()
+              << " s after it joined (agent 1 restarted " << restarted_after_s << " s after)\n";
+  }
 
   const nlohmann::json s = swarm.summary();
   ASSERT_EQ(s["distributed"]["losses"].size(), 1u) << s["distributed"].dump();
