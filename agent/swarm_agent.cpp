@@ -103,7 +103,8 @@ struct SwarmAgent::Impl {
   // each writer's history separately — seen: a restarted agent got the rows of ticks
   // 2604-2605 before the TickInfo of 2603-2605, refused them as "future", and the swarm
   // stalled at tick 2605 for good (a reliable sample refused is never sent again).
-  // Further ahead than kEarlyWindowTicks is refused at once (counted as a future tick).
+  // Further ahead than kEarlyWindowTicks is refused at once (counted as a future tick),
+  // except before the agent is in a tick's roster (tick_check).
   struct Early {
     std::vector<std::pair<msgs::TargetDistances, GuidPrefix_t>> rows;
     std::vector<std::pair<msgs::Pose, GuidPrefix_t>> poses;
@@ -113,6 +114,7 @@ struct SwarmAgent::Impl {
   static constexpr std::size_t kMaxEarly = 512;  // per kind; the oldest is dropped (counted)
   AgentStats stats;
   std::int64_t current_tick = -1;
+  bool in_swarm = false;  // this agent has been in a tick's roster (takes part in the run)
   std::int64_t announced_tick = -1;  // newest tick the sim has announced (TickInfo)
   Clock::time_point last_sim_activity = Clock::now();
 
@@ -177,7 +179,12 @@ struct SwarmAgent::Impl {
     // Measured from the announcement, not from our own tick: a rejoining agent catching up
     // must still accept the rows of the tick the swarm is at.
     const std::int64_t newest = std::max(current_tick, announced_tick) + 1;
-    if (tick > newest + kEarlyWindowTicks) {
+    // Until it is in a tick's roster a (re)joining agent's newest TickInfo may be far behind
+    // the swarm: a TickInfo reader that matched mid-run gets nothing while the sim writes
+    // flat out (README "Late joiners"; seen twice: announced 1961 while the rows of
+    // 2027-2046 came, and announced ~2150 with rows of 2219-2220 — all refused as "future",
+    // and the rejoin tick stalled for good). Until then it keeps them all.
+    if (tick > newest + kEarlyWindowTicks && in_swarm) {
       reject(stats.rejected_future_tick, "future tick");
       return TickCheck::kRejected;
     }
@@ -735,6 +742,7 @@ int SwarmAgent::run() {
     }
     const auto& roster = tick.roster();
     const bool in_roster = std::binary_search(roster.begin(), roster.end(), id);
+    s.in_swarm = s.in_swarm || in_roster;
     if (!in_roster || tick.round() <= done_round) {
       s.cv.wait_for(lock, std::chrono::milliseconds(100));
       continue;
