@@ -526,7 +526,6 @@ int SwarmAgent::run() {
   const double lease_s = info.liveliness_lease_s();
   QosSizing sizing{static_cast<int>(scenario.uavs.size()), s.mode, 8};
   sizing.liveliness_lease_s = lease_s;
-  sizing.heartbeat_period_s = heartbeat_period_for(sizing.num_uavs);
 
   // 2. Is an agent with this id already live? (AgentStatus is TRANSIENT_LOCAL with a lease.)
   s.status_listener.on_sample = [&s, id](const msgs::AgentStatus& st, const fdds::SampleInfo& si) {

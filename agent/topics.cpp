@@ -61,8 +61,9 @@ struct Common {
 Common common(TopicId id, const QosSizing& s) {
   if (s.num_uavs < 1) throw std::invalid_argument("QosSizing::num_uavs must be >= 1");
   if (!(s.liveliness_lease_s > 0.0) || !std::isfinite(s.liveliness_lease_s) ||
-      !(s.heartbeat_period_s > 0.0) || !std::isfinite(s.heartbeat_period_s)) {
-    throw std::invalid_argument("QosSizing: lease and heartbeat period must be finite and > 0");
+      !(s.heartbeat_period_s >= 0.0) || !std::isfinite(s.heartbeat_period_s)) {
+    throw std::invalid_argument(
+        "QosSizing: lease must be finite and > 0, heartbeat period finite and >= 0");
   }
   const bool lockstep = s.mode == RunMode::kLockstep;
   const auto best_effort_in_realtime =
@@ -208,7 +209,7 @@ fdds::DataWriterQos writer_qos(TopicId id, const QosSizing& sizing) {
   const Common c = common(id, sizing);
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply_common(q, c);
-  q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(sizing.heartbeat_period_s);
+  q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(sizing.heartbeat_period());
   q.reliable_writer_qos().disable_heartbeat_piggyback = true;  // see kHeartbeatPeriodS
   // SYNCHRONOUS publishing (the default): write() sends from the calling thread, the
   // lowest latency for the lockstep round trip.

@@ -142,8 +142,14 @@ struct QosSizing {
   int num_uavs = 1;                ///< UAVs of the scenario (= keyed instances), >= 1
   RunMode mode = RunMode::kLockstep;
   int spare_readers = 8;           ///< extra filtered readers (monitors, tests) per writer
-  double heartbeat_period_s = kHeartbeatPeriodS;  ///< [s] reliable writers' heartbeat period
+  /// [s] reliable writers' heartbeat period; 0 (the default): heartbeat_period_for(num_uavs)
+  double heartbeat_period_s = 0.0;
   double liveliness_lease_s = kLivelinessLeaseS;  ///< [s] lease of the topics that have one
+
+  /// [s] The period writers use: heartbeat_period_s, or the swarm's if that is 0.
+  double heartbeat_period() const {
+    return heartbeat_period_s == 0.0 ? heartbeat_period_for(num_uavs) : heartbeat_period_s;
+  }
 };
 
 /// History depth per instance (KEEP_LAST). Lockstep never has more than one tick in flight

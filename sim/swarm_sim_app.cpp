@@ -227,7 +227,6 @@ int SwarmSimApp::run() {
   const double lease_s = liveliness_lease_for(n);
   QosSizing sizing{n, options_.mode, 8};
   sizing.liveliness_lease_s = lease_s;
-  sizing.heartbeat_period_s = heartbeat_period_for(n);
   s.loss_confirm_s = kLossConfirmFraction * lease_s;
   const std::filesystem::path out = options_.out_dir.empty()
                                         ? std::filesystem::path("out") / scenario.name
@@ -586,7 +585,7 @@ int SwarmSimApp::run() {
         {"run_id", s.run_id},
         {"domain", options_.transport.domain_id},
         {"liveliness_lease_s", lease_s},
-        {"heartbeat_period_s", sizing.heartbeat_period_s},
+        {"heartbeat_period_s", sizing.heartbeat_period()},
         {"agents", n},
         {"join_s", join_s},
         {"wall_s", wall},

@@ -190,8 +190,15 @@ TEST(TopicQos, HeartbeatsArePeriodicOnlyAndFollowTheSwarmSize) {
   EXPECT_EQ(heartbeat_period_for(10), kHeartbeatPeriodS);
   EXPECT_DOUBLE_EQ(heartbeat_period_for(30), 0.3);
   EXPECT_DOUBLE_EQ(heartbeat_period_for(100), 1.0);
+  // The default (0) is the swarm's period; an explicit one wins.
   QosSizing sizing{30, RunMode::kLockstep, 8};
-  sizing.heartbeat_period_s = heartbeat_period_for(30);
+  EXPECT_DOUBLE_EQ(sizing.heartbeat_period(), 0.3);
+  QosSizing faster = sizing;
+  faster.heartbeat_period_s = 0.05;
+  EXPECT_EQ(writer_qos(TopicId::kControl, faster).reliable_writer_qos().times.heartbeatPeriod,
+            Duration_t(0.05));
+  faster.heartbeat_period_s = -1.0;
+  EXPECT_THROW(writer_qos(TopicId::kControl, faster), std::invalid_argument);
   for (TopicId id : {TopicId::kTickInfo, TopicId::kUavState, TopicId::kTargetDistances,
                      TopicId::kPose, TopicId::kControl, TopicId::kAgentStatus}) {
     const auto w = writer_qos(id, sizing);
