@@ -16,6 +16,7 @@
 #include "agent/duplicate_check.hpp"
 #include "agent/pose_addressing.hpp"
 #include "agent/pose_recipients.hpp"
+#include "agent/tick_window.hpp"
 #include "idl/swarm_msgs.h"
 #include "idl/swarm_msgsPubSubTypes.h"
 
@@ -98,24 +99,22 @@ struct SwarmAgent::Impl {
   };
   std::map<GuidPrefix_t, Held> held_from_non_owner;
   static constexpr std::size_t kMaxHeldPerSender = 8;
-  // Rows and poses a little ahead of the newest TickInfo: kept until the sim announces their
-  // tick, then validated again. Why: topics are not ordered, and a (re)joining agent receives
-  // each writer's history separately — seen: a restarted agent got the rows of ticks
-  // 2604-2605 before the TickInfo of 2603-2605, refused them as "future", and the swarm
-  // stalled at tick 2605 for good (a reliable sample refused is never sent again).
-  // Further ahead than kEarlyWindowTicks is refused at once (counted as a future tick),
-  // except before the agent is in a tick's roster (tick_check).
+  // Rows and poses ahead of the newest TickInfo (TickWindow kEarly): kept until the sim
+  // announces their tick, then validated again. Why: topics are not ordered, and a
+  // (re)joining agent receives each writer's history separately — seen: a restarted agent
+  // got the rows of ticks 2604-2605 before the TickInfo of 2603-2605, refused them as
+  // "future", and the swarm stalled at tick 2605 for good (a reliable sample refused is
+  // never sent again); and, under load, rows of 2219-2220 while its newest TickInfo was
+  // ~2150 (3 of 5 restarts stalled before the window was lifted until the agent is in a
+  // roster).
   struct Early {
     std::vector<std::pair<msgs::TargetDistances, GuidPrefix_t>> rows;
     std::vector<std::pair<msgs::Pose, GuidPrefix_t>> poses;
   };
   Early early;
-  static constexpr std::int64_t kEarlyWindowTicks = 64;
   static constexpr std::size_t kMaxEarly = 512;  // per kind; the oldest is dropped (counted)
   AgentStats stats;
-  std::int64_t current_tick = -1;
-  bool in_swarm = false;  // this agent has been in a tick's roster (takes part in the run)
-  std::int64_t announced_tick = -1;  // newest tick the sim has announced (TickInfo)
+  TickWindow window;  // current / newest announced tick, in a roster yet (mode: set on join)
   Clock::time_point last_sim_activity = Clock::now();
 
   // ---- run constants (set once the scenario is known, before endpoints exist) ----
@@ -165,31 +164,17 @@ struct SwarmAgent::Impl {
     }
   }
 
-  // Tick-range rule for per-tick samples: the current tick and the next one are fine;
-  // kEarly: a little further ahead, to be kept until the sim announces that tick.
+  // Tick-range rule for per-tick samples (agent/tick_window.hpp).
   enum class TickCheck { kOk, kRejected, kEarly };
   TickCheck tick_check(std::int64_t tick) {
-    if (tick < 0) return TickCheck::kRejected;  // not counted: never written by a sane peer
-    if (current_tick < 0 && announced_tick < 0) return TickCheck::kOk;
-    if (tick < current_tick && mode == RunMode::kLockstep) {
-      reject(stats.rejected_stale_tick, "stale tick");
-      return TickCheck::kRejected;
+    switch (window.classify(tick)) {
+      case TickVerdict::kOk: return TickCheck::kOk;
+      case TickVerdict::kEarly: return TickCheck::kEarly;
+      case TickVerdict::kStale: reject(stats.rejected_stale_tick, "stale tick"); break;
+      case TickVerdict::kFuture: reject(stats.rejected_future_tick, "future tick"); break;
+      case TickVerdict::kInvalid: break;  // not counted: never written by a sane peer
     }
-    // Future: beyond what the sim has announced (+1: a peer may already be one tick on).
-    // Measured from the announcement, not from our own tick: a rejoining agent catching up
-    // must still accept the rows of the tick the swarm is at.
-    const std::int64_t newest = std::max(current_tick, announced_tick) + 1;
-    // Until it is in a tick's roster a (re)joining agent's newest TickInfo may be far behind
-    // the swarm: a TickInfo reader that matched mid-run gets nothing while the sim writes
-    // flat out (README "Late joiners"; seen twice: announced 1961 while the rows of
-    // 2027-2046 came, and announced ~2150 with rows of 2219-2220 — all refused as "future",
-    // and the rejoin tick stalled for good). Until then it keeps them all.
-    if (tick > newest + kEarlyWindowTicks && in_swarm) {
-      reject(stats.rejected_future_tick, "future tick");
-      return TickCheck::kRejected;
-    }
-    // Realtime: an older sample is not an error (the newest one per UAV is kept).
-    return tick > newest ? TickCheck::kEarly : TickCheck::kOk;
+    return TickCheck::kRejected;
   }
   bool early_sample = false;  // set by tick_accepted: the last sample checked was early
   bool tick_accepted(std::int64_t tick) {
@@ -209,7 +194,7 @@ struct SwarmAgent::Impl {
   }
   // The sim announced a newer tick: validate again what was kept for it.
   void retry_early() {
-    const std::int64_t newest = std::max(current_tick, announced_tick) + 1;
+    const std::int64_t newest = window.newest_usable();
     Early kept = std::move(early);
     early = {};
     for (const auto& [row, from] : kept.rows) {
@@ -382,7 +367,7 @@ struct SwarmAgent::Impl {
     // recipients (a partition change) it is sent the writer's history, whose older ticks are
     // a replay, not an error.
     const auto owner = owners.find(s.uav_id());
-    if (mode == RunMode::kLockstep && current_tick >= 0 && s.tick() < current_tick &&
+    if (mode == RunMode::kLockstep && window.current_tick >= 0 && s.tick() < window.current_tick &&
         owner != owners.end() && owner->second == from) {
       ++stats.poses_replayed;
       return false;
@@ -426,8 +411,8 @@ struct SwarmAgent::Impl {
     if (s.run_id() != run_id) return;
     last_sim_activity = Clock::now();
     ++stats.tick_infos_received;
-    if (!s.finished() && s.tick() > announced_tick) {
-      announced_tick = s.tick();
+    if (!s.finished() && s.tick() > window.announced_tick) {
+      window.announced_tick = s.tick();
       retry_early();
     }
     auto it = ticks.find(s.tick());
@@ -498,6 +483,7 @@ int SwarmAgent::run() {
   try {
     s.scenario = parse_scenario(info.scenario_yaml(), "ScenarioInfo(" + info.name() + ")");
     s.mode = parse_run_mode(info.mode());
+    s.window.lockstep = s.mode == RunMode::kLockstep;
     if (!(info.liveliness_lease_s() > 0.0) || !(info.liveliness_lease_s() <= 3600.0)) {
       throw std::invalid_argument("liveliness lease " + std::to_string(info.liveliness_lease_s()) +
                                   " s is not in (0, 3600]");
@@ -717,7 +703,7 @@ int SwarmAgent::run() {
                                     ? k + 1
                                     : s.ticks.rbegin()->first;
       k = next;
-      s.current_tick = k;
+      s.window.current_tick = k;
       done_round = -1;
       row_sent = false;
       pose_sent = false;
@@ -741,7 +727,7 @@ int SwarmAgent::run() {
     }
     const auto& roster = tick.roster();
     const bool in_roster = std::binary_search(roster.begin(), roster.end(), id);
-    s.in_swarm = s.in_swarm || in_roster;
+    s.window.in_swarm = s.window.in_swarm || in_roster;
     if (!in_roster || tick.round() <= done_round) {
       s.cv.wait_for(lock, std::chrono::milliseconds(100));
       continue;

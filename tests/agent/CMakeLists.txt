@@ -10,3 +10,5 @@ swarm_add_test(pose_addressing_test SOURCES pose_addressing_test.cpp
   DEPS swarm_pose_addressing swarm_plant swarm_swarm_guidance LABELS unit)
 swarm_add_test(duplicate_check_test SOURCES duplicate_check_test.cpp
   DEPS swarm_duplicate_check LABELS unit)
+swarm_add_test(tick_window_test SOURCES tick_window_test.cpp
+  DEPS swarm_tick_window LABELS unit)
