@@ -461,8 +461,7 @@ int SwarmAgent::run() {
     s.cv.notify_all();
   };
   const QosSizing one{1, RunMode::kLockstep, 8};
-  msgs::ScenarioInfo info;        // the run this agent joins
-  GuidPrefix_t sim_participant;   // and the sim that runs it
+  msgs::ScenarioInfo info;  // the run this agent joins
   fdds::DataReader* scenario_reader =
       s.node->make_reader(TopicId::kScenarioInfo, one, &s.scenario_listener);
   {
@@ -478,7 +477,7 @@ int SwarmAgent::run() {
       return kAgentError;
     }
     info = *s.scenario_info;
-    sim_participant = s.scenario_from;
+    s.sim_participant = s.scenario_from;  // the sim of that run (its RunStatus counts)
   }
   try {
     s.scenario = parse_scenario(info.scenario_yaml(), "ScenarioInfo(" + info.name() + ")");
@@ -505,7 +504,6 @@ int SwarmAgent::run() {
   {
     std::lock_guard lock(s.m);
     s.run_id = info.run_id();
-    s.sim_participant = sim_participant;
     for (const UavSpec& u : scenario.uavs) s.known_ids.insert(u.id);
     s.num_targets = scenario.targets.size();
   }
@@ -561,13 +559,13 @@ int SwarmAgent::run() {
     // dropped. A restarted agent whose predecessor died waits here until the sim has
     // declared that one lost.
     const auto start = Clock::now();
-    const DuplicateDeadlines deadlines{
-        start + std::chrono::duration_cast<Clock::duration>(
-                    std::chrono::duration<double>(options_.duplicate_check_s)),
-        start + std::chrono::duration_cast<Clock::duration>(
-                    std::chrono::duration<double>(1.6 * lease_s + 0.2)),
-        start + std::chrono::duration_cast<Clock::duration>(
-                    std::chrono::duration<double>(options_.join_timeout_s))};
+    auto after = [start](double seconds) {
+      return start + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(seconds));
+    };
+    const DuplicateDeadlines deadlines{after(options_.duplicate_check_s),
+                                       after(1.6 * lease_s + 0.2),  // lease + 0.6 lease + margin
+                                       after(options_.join_timeout_s)};
     std::unique_lock lock(s.m);
     DuplicateVerdict verdict;
     while (!stop_.load()) {

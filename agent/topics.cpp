@@ -83,14 +83,9 @@ Common common(TopicId id, const QosSizing& s) {
   c.durability = durable_in_lockstep;
   switch (id) {
     case TopicId::kScenarioInfo:
-      // One keyless sample per run, for late joiners: TRANSIENT_LOCAL + KEEP_LAST 1.
-      c.durability = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-      c.depth = 1;
-      c.instances = 1;
-      c.liveliness = false;
-      break;
     case TopicId::kRunStatus:
-      // Keyless, written only on change; a late joiner needs just the latest.
+      // Keyless, written once (ScenarioInfo) or only on change (RunStatus); a late joiner
+      // needs just the latest: TRANSIENT_LOCAL + KEEP_LAST 1.
       c.durability = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
       c.depth = 1;
       c.instances = 1;
