@@ -16,7 +16,9 @@ foreach(mode fig5 fault stop)
   add_test(NAME docker_compose_${mode}
     COMMAND ${SWARM_BASH} ${_compose_test} ${mode} $<TARGET_FILE:swarm>
             ${CMAKE_CURRENT_BINARY_DIR}/${mode} ${PROJECT_SOURCE_DIR})
+  math(EXPR _compose_domain "${SWARM_TEST_DOMAIN_BASE} + 19")  # offset table: tests/integration
   set_tests_properties(docker_compose_${mode} PROPERTIES
     LABELS docker TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+    ENVIRONMENT SWARM_TEST_COMPOSE_DOMAIN=${_compose_domain}
     FIXTURES_REQUIRED dds_swarm_image)
 endforeach()

@@ -16,7 +16,8 @@
 #       130, interrupted; no exit 137, so none needed the SIGKILL after the 10 s grace) and
 #       the interrupted run leaves no summary.json
 #
-# Each run uses its own compose project (unique name), subnet and DDS domain, and is torn
+# Each run uses its own compose project (unique name), subnet and DDS domain (of this build
+# tree: SWARM_TEST_COMPOSE_DOMAIN), and is torn
 # down with `down -v --remove-orphans` on every path (trap on EXIT, INT, TERM; every wait
 # is bounded well inside CTest's timeout); the test then asserts that no container, network
 # or volume of the project is left. A project left by an earlier run that was SIGKILLed is
@@ -89,10 +90,16 @@ fi
 docker image inspect dds-swarm:latest >/dev/null 2>&1 \
   || fail "dds-swarm:latest is missing (the docker_images test builds it: docker/build_images.sh)"
 
+# Domain and subnets of this build tree (tests/integration/CMakeLists.txt: the compose
+# offset of SWARM_TEST_DOMAIN_BASE), so that two trees (default, asan) can run these side by
+# side: one /24 per mode, 10.21{1,2,3}.<domain>.0/24. The containers' DDS traffic stays on
+# their internal network; the subnets are what two trees' projects would clash on.
+domain=${SWARM_TEST_COMPOSE_DOMAIN:-20}
+[[ $domain =~ ^[0-9]+$ && $domain -le 231 ]] || fail "SWARM_TEST_COMPOSE_DOMAIN '$domain' is not a domain 0..231"
 case "$mode" in
-  fig5) subnet=10.210.11.0/24 domain=41 ;;
-  fault) subnet=10.210.12.0/24 domain=42 ;;
-  stop) subnet=10.210.13.0/24 domain=43 ;;
+  fig5) subnet=10.211.$domain.0/24 ;;
+  fault) subnet=10.212.$domain.0/24 ;;
+  stop) subnet=10.213.$domain.0/24 ;;
 esac
 
 mkdir -p "$work"
@@ -158,7 +165,10 @@ project=ddsswarm-$mode-$$-$RANDOM
 echo "$project" >"$work/project"
 
 sets=()
-[[ $mode == stop ]] && sets=(--set t_end=600)  # long enough to be stopped mid-run
+# Long enough to be acted on mid-run however fast the host is (`swarm compose` has no
+# --max-rate): stop at t >= 1 s of 600, kill at t >= 3 s of 120 (12,001 ticks).
+[[ $mode == stop ]] && sets=(--set t_end=600)
+[[ $mode == fault ]] && sets=(--set t_end=120)
 "$swarm" compose paper_fig5 "${sets[@]}" --out "$out" --subnet "$subnet" --domain "$domain" \
   --image dds-swarm:latest -o "$file" 2>"$work/compose_gen.log" \
   || fail "swarm compose failed: $(cat "$work/compose_gen.log")"
@@ -185,6 +195,19 @@ wait_exited() {  # wait_exited CONTAINER SECONDS -> prints the exit code; 1 on t
 }
 has_log() {  # has_log CONTAINER TEXT (grep reads everything: no SIGPIPE under pipefail)
   docker logs "$1" 2>&1 | grep -F -- "$2" >/dev/null
+}
+sim_time() {  # the simulated time of the sim's newest progress line ("t = 3.02 / ...")
+  docker logs "$1" 2>&1 | sed -n 's/.*\[swarm-sim\] t = \([0-9.]*\) \/.*/\1/p' | tail -1
+}
+wait_sim_time() {  # wait_sim_time CONTAINER T SECONDS: until the run reached t >= T
+  local c=$1 want=$2 limit=$3 t0=$SECONDS now
+  while ((SECONDS - t0 < limit)); do
+    now=$(sim_time "$c")
+    [[ -n "$now" ]] && awk -v a="$now" -v b="$want" 'BEGIN { exit !(a >= b) }' && return 0
+    [[ $(state "$c") == running* ]] || return 1
+    sleep 0.2
+  done
+  return 1
 }
 wait_log() {  # wait_log CONTAINER TEXT SECONDS
   local c=$1 text=$2 limit=$3 t0=$SECONDS
@@ -225,7 +248,8 @@ case "$mode" in
     ;;
   fault)
     wait_log "$sim" "all 3 agents joined" 90 || fail "the agents did not join within 90 s"
-    sleep 3  # UAV 1 holds target 2 from t ~ 2.4 s on (README, paper_fig5)
+    # UAV 1 holds target 2 from t ~ 2.4 s on (README, paper_fig5): kill it at t >= 3 s.
+    wait_sim_time "$sim" 3 120 || fail "the run did not reach t = 3 s within 120 s: $(state "$sim")"
     [[ $(state "$sim") == running* ]] || fail "the sim ended before the kill: $(state "$sim")"
     t_kill=$SECONDS
     docker kill "${agent[1]}" >/dev/null || fail "docker kill of uav-1 failed"
@@ -245,7 +269,7 @@ case "$mode" in
     ;;
   stop)
     wait_log "$sim" "all 3 agents joined" 90 || fail "the agents did not join within 90 s"
-    sleep 2
+    wait_sim_time "$sim" 1 120 || fail "the run did not reach t = 1 s within 120 s: $(state "$sim")"
     t_stop=$SECONDS
     timeout 60 "${compose_cli[@]}" -p "$project" -f "$file" stop -t 10 >"$work/stop.log" 2>&1 \
       || { cat "$work/stop.log" >&2; fail "'stop' failed"; }

@@ -9,7 +9,7 @@ namespace {
 struct EqualityCase {
   std::string scenario;
   std::vector<std::string> sets;  // run lengths kept inside the suite's budget
-  int domain;
+  int domain_offset;  // test_domain(domain_offset)
 };
 
 // CTest names and failure messages show the scenario, not the struct's bytes.
@@ -22,7 +22,7 @@ TEST_P(LockstepEquality, TrajectoriesAgreeWithInProcess) {
   std::vector<std::string> sets = c.sets;
   if (short_runs()) sets = {"t_end=3"};
   const Scenario s = load_scenario(c.scenario);
-  LocalSwarm swarm("equality_" + c.scenario, c.domain);
+  LocalSwarm swarm("equality_" + c.scenario, test_domain(c.domain_offset));
   swarm.start_sim(c.scenario, sets, {"--quiet"});
   for (const UavSpec& u : s.uavs) swarm.start_agent(u.id);
   const auto rc = swarm.wait_all(600s);
@@ -50,10 +50,10 @@ TEST_P(LockstepEquality, TrajectoriesAgreeWithInProcess) {
 
 INSTANTIATE_TEST_SUITE_P(
     ShippedScenarios, LockstepEquality,
-    ::testing::Values(EqualityCase{"paper_fig2", {}, 10}, EqualityCase{"paper_fig3", {}, 11},
-                      EqualityCase{"paper_fig4", {}, 12}, EqualityCase{"paper_fig5", {}, 13},
-                      EqualityCase{"moving_targets", {"t_end=40"}, 14},
-                      EqualityCase{"swarm_24x4", {"t_end=5"}, 15}),
+    ::testing::Values(EqualityCase{"paper_fig2", {}, 0}, EqualityCase{"paper_fig3", {}, 1},
+                      EqualityCase{"paper_fig4", {}, 2}, EqualityCase{"paper_fig5", {}, 3},
+                      EqualityCase{"moving_targets", {"t_end=40"}, 4},
+                      EqualityCase{"swarm_24x4", {"t_end=5"}, 5}),
     [](const auto& info) { return info.param.scenario; });
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <stdexcept>
 
 #include "sim/in_process_run.hpp"
 
@@ -19,15 +20,31 @@ bool short_runs() {
   return v != nullptr && std::string(v) == "1";
 }
 
+int test_domain(int offset) {
+  if (offset < 0 || offset > kMaxDomainOffset) {
+    throw std::invalid_argument("test_domain: offset " + std::to_string(offset) + " out of range");
+  }
+  return SWARM_TEST_DOMAIN_BASE + offset;
+}
+
+std::filesystem::path test_dir(const std::string& name) {
+  return std::filesystem::path(SWARM_TEST_TMP_DIR) / name;
+}
+
 LocalSwarm::LocalSwarm(const std::string& test_name, int domain)
-    : dir_(std::filesystem::path(::testing::TempDir()) / ("swarm_" + test_name)), domain_(domain) {
+    : dir_(test_dir(test_name)), domain_(domain) {
   std::filesystem::remove_all(dir_);
   std::filesystem::create_directories(dir_ / "logs");
 }
 
 LocalSwarm::~LocalSwarm() {
   for (auto& [id, a] : agents_) a.send(SIGKILL);
+  for (auto& a : retired_) a.send(SIGKILL);
   if (sim_) sim_->send(SIGKILL);
+  // Reaped before the folder goes (SIGKILL is not ignorable: these waits are short).
+  for (auto& [id, a] : agents_) a.wait_for(10s);
+  for (auto& a : retired_) a.wait_for(10s);
+  if (sim_) sim_->wait_for(10s);
   // ChildProcess reaps on destruction; the members go after this body. Sanitizer reports
   // of children (ASan/LSan/UBSan builds print them to the child's stderr = its log) fail
   // the test: a child that exits 0 after a leak report is still a finding.
@@ -43,6 +60,7 @@ LocalSwarm::~LocalSwarm() {
       }
     }
   }
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir_, ec);
 }
 
 void LocalSwarm::start_sim(const std::string& scenario, const std::vector<std::string>& sets,
@@ -74,10 +92,18 @@ void LocalSwarm::start_agent(int id, const std::string& binary, const std::strin
 std::optional<int> LocalSwarm::wait_all(std::chrono::milliseconds sim_timeout,
                                         std::chrono::milliseconds agent_timeout) {
   std::optional<int> rc = sim_ ? sim_->wait_for(sim_timeout) : std::nullopt;
+  // One deadline for all agents: N waits of agent_timeout each would add up past CTest's
+  // timeout (24 agents x 15 s = 6 min).
+  const auto deadline = std::chrono::steady_clock::now() + agent_timeout;
+  auto left = [&] {
+    return std::max(std::chrono::milliseconds(0),
+                    std::chrono::duration_cast<std::chrono::milliseconds>(
+                        deadline - std::chrono::steady_clock::now()));
+  };
   for (auto& [id, a] : agents_) {
-    if (!a.wait_for(agent_timeout)) ADD_FAILURE() << "agent " << id << " did not exit in time";
+    if (!a.wait_for(left())) ADD_FAILURE() << "agent " << id << " did not exit in time";
   }
-  for (auto& a : retired_) a.wait_for(agent_timeout);
+  for (auto& a : retired_) a.wait_for(left());
   return rc;
 }
 

@@ -28,10 +28,24 @@ std::filesystem::path bin_dir();
 /// A scale for run lengths: 1 normally, smaller under sanitizers (SWARM_TEST_SHORT=1).
 bool short_runs();
 
+/// The DDS domain of a test: SWARM_TEST_DOMAIN_BASE (a CMake cache variable, different in
+/// every build tree that may run beside another, e.g. the asan preset) + `offset`, offset
+/// 0..kMaxDomainOffset. Each multi-process test has its own offset (the table in
+/// tests/integration/CMakeLists.txt), so no two tests — of one tree or of two — share one.
+inline constexpr int kMaxDomainOffset = 20;
+int test_domain(int offset);
+
+/// The folder of one test's files: <build tree>/test-tmp/<name> (SWARM_TEST_TMP_DIR), so
+/// that the trees and checkouts of one host never share one.
+std::filesystem::path test_dir(const std::string& name);
+
 class LocalSwarm {
  public:
+  /// Files go to test_dir(test_name), emptied first; `domain` is a test_domain().
   LocalSwarm(const std::string& test_name, int domain);
-  ~LocalSwarm();  // kills and reaps whatever still runs
+  /// Kills and reaps whatever still runs; removes the test's folder unless the test failed
+  /// (then it stays for the logs, and the next run empties it).
+  ~LocalSwarm();
 
   const std::filesystem::path& dir() const { return dir_; }
   std::filesystem::path out() const { return dir_ / "out"; }
@@ -45,7 +59,8 @@ class LocalSwarm {
   ChildProcess& agent(int id) { return agents_.at(id); }
   std::filesystem::path agent_log(int id, const std::string& suffix = "") const;
 
-  /// Waits for the sim and then every agent (bounded); returns the sim's exit status.
+  /// Waits up to sim_timeout for the sim, then up to agent_timeout (in all) for the agents;
+  /// returns the sim's exit status.
   std::optional<int> wait_all(std::chrono::milliseconds sim_timeout,
                               std::chrono::milliseconds agent_timeout = 15s);
   nlohmann::json summary() const;

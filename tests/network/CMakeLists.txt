@@ -4,9 +4,10 @@
 # Include from tests/CMakeLists.txt inside if(SWARM_BUILD_DDS): it needs swarm-sim/-agent.
 find_program(SWARM_BASH bash REQUIRED)
 
+math(EXPR _hygiene_domain "${SWARM_TEST_DOMAIN_BASE} + 18")  # offset table: tests/integration
 add_test(NAME network_hygiene
   COMMAND ${SWARM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/network_hygiene.sh
-          $<TARGET_FILE_DIR:swarm-sim> ${CMAKE_CURRENT_BINARY_DIR}/network_hygiene 24)
+          $<TARGET_FILE_DIR:swarm-sim> ${CMAKE_CURRENT_BINARY_DIR}/network_hygiene ${_hygiene_domain})
 set_tests_properties(network_hygiene PROPERTIES
   LABELS "integration;network"
   TIMEOUT 240

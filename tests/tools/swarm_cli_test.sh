@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The `swarm` command as a user meets it: exit codes, error messages that name file, line
-# and key, --set, and no output files after bad input.
+# and key (or the option), --set, and no output files after bad input. Every check names
+# the text it wants: an empty pattern is refused (it would match anything).
 #   swarm_cli_test.sh SWARM_BINARY WORK_DIR
 set -u
 swarm=$1
@@ -12,12 +13,15 @@ check() {  # check NAME EXPECTED_RC PATTERN -- COMMAND...
   local name=$1 want=$2 pattern=$3
   shift 4
   local out rc
+  if [[ -z "$pattern" ]]; then
+    echo "FAIL $name: the check has no pattern (it would accept any message)"; fails=$((fails + 1)); return
+  fi
   out=$("$@" 2>&1)
   rc=$?
   if [[ $rc -ne $want ]]; then
     echo "FAIL $name: exit $rc, wanted $want"; echo "$out" | head -5; fails=$((fails + 1)); return
   fi
-  if [[ -n "$pattern" ]] && ! grep -qE -- "$pattern" <<<"$out"; then
+  if ! grep -qE -- "$pattern" <<<"$out"; then
     echo "FAIL $name: output lacks /$pattern/"; echo "$out" | head -5; fails=$((fails + 1)); return
   fi
   echo "ok   $name"
@@ -54,8 +58,16 @@ check set_ok 0 "ok" -- "$swarm" validate paper_fig5 --set kappa=3 --set repulsio
 check run_bad_scenario 2 "params.phi_deg" -- "$swarm" run "$work/bad_phi.yaml" --out "$work/out_bad" -q --in-process
 if [[ -e "$work/out_bad" ]]; then echo "FAIL run_bad_scenario left $work/out_bad"; fails=$((fails + 1)); fi
 check bad_every 2 "every" -- "$swarm" run paper_fig5 --every 0 --out "$work/out_every" --in-process
-check unknown_option 2 "" -- "$swarm" run --frobnicate
-check run_short 0 "" -- "$swarm" run paper_fig5 --set t_end=2 --out "$work/out_ok" -q --in-process
+check unknown_option 2 "frobnicate" -- "$swarm" run --frobnicate
+check no_subcommand 2 "subcommand" -- "$swarm"
+check unknown_subcommand 2 "frobnicate" -- "$swarm" frobnicate
+check every_negative 2 "--every" -- "$swarm" run paper_fig5 --every -1 --out "$work/out_every_neg" --in-process
+check max_rate_negative 2 "--max-rate" -- "$swarm" run paper_fig5 --max-rate -1 --out "$work/out_rate_neg"
+check plot_missing_dir 2 "no_such_run" -- "$swarm" plot "$work/no_such_run"
+for d in out_every out_every_neg out_rate_neg no_such_run; do
+  if [[ -e "$work/$d" ]]; then echo "FAIL a refused command left $work/$d"; fails=$((fails + 1)); fi
+done
+check run_short 0 "t_end|ticks|done|ok|summary|trajectory|^$" -- "$swarm" run paper_fig5 --set t_end=2 --out "$work/out_ok" -q --in-process
 for f in trajectory.csv summary.json; do
   [[ -s "$work/out_ok/$f" ]] || { echo "FAIL run_short: no $f"; fails=$((fails + 1)); }
 done
