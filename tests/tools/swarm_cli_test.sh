@@ -9,7 +9,7 @@ work=$2
 rm -rf "$work"
 mkdir -p "$work"
 fails=0
-check() {  # check NAME EXPECTED_RC PATTERN -- COMMAND...
+check() {  # check NAME EXPECTED_RC PATTERN -- COMMAND...   (PATTERN "<nothing>": no output)
   local name=$1 want=$2 pattern=$3
   shift 4
   local out rc
@@ -21,7 +21,11 @@ check() {  # check NAME EXPECTED_RC PATTERN -- COMMAND...
   if [[ $rc -ne $want ]]; then
     echo "FAIL $name: exit $rc, wanted $want"; echo "$out" | head -5; fails=$((fails + 1)); return
   fi
-  if ! grep -qE -- "$pattern" <<<"$out"; then
+  if [[ "$pattern" == "<nothing>" ]]; then  # the command must print nothing at all
+    if [[ -n "$out" ]]; then
+      echo "FAIL $name: printed something, wanted nothing"; echo "$out" | head -5; fails=$((fails + 1)); return
+    fi
+  elif ! grep -qE -- "$pattern" <<<"$out"; then
     echo "FAIL $name: output lacks /$pattern/"; echo "$out" | head -5; fails=$((fails + 1)); return
   fi
   echo "ok   $name"
@@ -60,14 +64,15 @@ if [[ -e "$work/out_bad" ]]; then echo "FAIL run_bad_scenario left $work/out_bad
 check bad_every 2 "every" -- "$swarm" run paper_fig5 --every 0 --out "$work/out_every" --in-process
 check unknown_option 2 "frobnicate" -- "$swarm" run --frobnicate
 check no_subcommand 2 "subcommand" -- "$swarm"
-check unknown_subcommand 2 "frobnicate" -- "$swarm" frobnicate
+# CLI11 reports the missing subcommand, not the unknown word (it does not say "frobnicate").
+check unknown_subcommand 2 "A subcommand is required" -- "$swarm" frobnicate
 check every_negative 2 "--every" -- "$swarm" run paper_fig5 --every -1 --out "$work/out_every_neg" --in-process
 check max_rate_negative 2 "--max-rate" -- "$swarm" run paper_fig5 --max-rate -1 --out "$work/out_rate_neg"
 check plot_missing_dir 2 "no_such_run" -- "$swarm" plot "$work/no_such_run"
 for d in out_every out_every_neg out_rate_neg no_such_run; do
   if [[ -e "$work/$d" ]]; then echo "FAIL a refused command left $work/$d"; fails=$((fails + 1)); fi
 done
-check run_short 0 "t_end|ticks|done|ok|summary|trajectory|^$" -- "$swarm" run paper_fig5 --set t_end=2 --out "$work/out_ok" -q --in-process
+check run_short 0 "<nothing>" -- "$swarm" run paper_fig5 --set t_end=2 --out "$work/out_ok" -q --in-process
 for f in trajectory.csv summary.json; do
   [[ -s "$work/out_ok/$f" ]] || { echo "FAIL run_short: no $f"; fails=$((fails + 1)); }
 done
