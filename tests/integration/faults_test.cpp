@@ -100,9 +100,10 @@ class RunStatusObserver {
 constexpr double kMargin = 3.0;
 constexpr double kLossDetectedS = 0.8;     // lost 0.65-0.8 s after its last control (L = 0.5 s)
 constexpr double kAgentsLeaveS = 1.5;      // every agent gone within L + 2 L after the sim died
-constexpr double kRunStatusS = 0.3;        // a mid-run joiner has the RunStatus (0.03-0.09 s
-                                           // measured; the bound also covers the joiner's own
-                                           // participant start-up)
+constexpr double kRunStatusS = 0.5;        // a mid-run joiner has the RunStatus "at once":
+                                           // 0.02-0.09 s alone, 0.69 s in a ctest pass (the
+                                           // joiner's own participant start-up and discovery
+                                           // included); its first TickInfo took 1.7-4.7 s
 
 double seconds_between(std::chrono::steady_clock::time_point a,
                        std::chrono::steady_clock::time_point b) {
@@ -178,7 +179,7 @@ TEST(Faults, KilledAgentIsDroppedItsTargetReassignedAndItRejoins) {
   const double run_status_s = seconds_between(observer_start, std::chrono::steady_clock::now());
   std::cout << "[ measured ] a participant joining mid-run had the RunStatus after "
             << run_status_s << " s\n";
-  EXPECT_LT(run_status_s, kMargin * kRunStatusS) << "claimed: at once (0.03-0.09 s)";
+  EXPECT_LT(run_status_s, kMargin * kRunStatusS) << "claimed: at once (README: 0.03-0.09 s)";
 
   const double restarted_after_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - observer_start).count();

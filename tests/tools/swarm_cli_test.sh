@@ -79,4 +79,5 @@ done
 check progress_shown 0 "ticks/s" -- "$swarm" run paper_fig5 --set t_end=1 --out "$work/out_p" --in-process
 
 echo "$fails failed"
-[[ $fails -eq 0 ]]
+[[ $fails -eq 0 ]] || exit 1
+rm -rf "$work"  # kept only when something failed
