@@ -5,4 +5,6 @@ swarm_add_test(controller_test SOURCES controller_test.cpp
 swarm_add_test(repulsion_test SOURCES repulsion_test.cpp
   DEPS swarm_repulsion swarm_neighbour_grid swarm_neighbour_candidates swarm_footprint_output LABELS unit)
 swarm_add_test(target_motion_test SOURCES target_motion_test.cpp DEPS swarm_target_motion LABELS unit)
+# summary.json's metrics against hand-worked ticks, the closest pair against brute force.
+swarm_add_test(run_metrics_test SOURCES run_metrics_test.cpp DEPS swarm_run_metrics LABELS unit)
 include(scenario_tests.cmake)
