@@ -54,19 +54,42 @@ TEST(SearchArea, LengthIsAlongXAndWidthAlongY) {
 
 TEST(SearchArea, MembershipIsTheLiteralAbsoluteDifferenceForm) {
   // Wherever |x - cx| <= l/2 (as MODEL.md writes it) and the bounds form cx - l/2 <= x <=
-  // cx + l/2 disagree by a rounding, the literal form decides.
+  // cx + l/2 disagree by a rounding, the literal form decides. Both axes are probed: a
+  // point on the x edge (cx + l/2) with an interior y, and one on the y edge (cy + w/2) with
+  // an interior x, each judged against the literal form of BOTH coordinates.
   std::mt19937_64 rng(12345);
-  std::uniform_real_distribution<double> centre(-1000.0, 1000.0), extent(0.0, 100.0);
-  int disagreements = 0;
+  std::uniform_real_distribution<double> centre(-1000.0, 1000.0), extent(0.0, 100.0),
+      fraction(-0.49, 0.49);
+  auto literal = [](const SearchArea& a, double x, double y) {
+    return std::abs(x - a.cx) <= a.l / 2 && std::abs(y - a.cy) <= a.w / 2;
+  };
+  auto bounds_x = [](const SearchArea& a, double x) {
+    return a.cx - a.l / 2 <= x && x <= a.cx + a.l / 2;
+  };
+  auto bounds_y = [](const SearchArea& a, double y) {
+    return a.cy - a.w / 2 <= y && y <= a.cy + a.w / 2;
+  };
+  int disagreements_x = 0, disagreements_y = 0, outside_x = 0, outside_y = 0;
   for (int k = 0; k < 10000; ++k) {
     const SearchArea a{centre(rng), centre(rng), extent(rng), extent(rng)};
-    const double x = a.cx + a.l / 2;
-    const bool literal = std::abs(x - a.cx) <= a.l / 2 && std::abs(a.cy - a.cy) <= a.w / 2;
-    const bool bounds = a.cx - a.l / 2 <= x && x <= a.cx + a.l / 2;
-    disagreements += literal != bounds;
-    ASSERT_EQ(a.contains(x, a.cy), literal) << k;
+    // On the x edge, y strictly inside.
+    const double x_edge = a.cx + a.l / 2, y_in = a.cy + fraction(rng) * a.w;
+    ASSERT_TRUE(std::abs(y_in - a.cy) < a.w / 2 || a.w == 0.0) << k;
+    disagreements_x += literal(a, x_edge, y_in) != (bounds_x(a, x_edge) && bounds_y(a, y_in));
+    outside_x += !literal(a, x_edge, y_in);
+    ASSERT_EQ(a.contains(x_edge, y_in), literal(a, x_edge, y_in)) << k;
+    // On the y edge, x strictly inside.
+    const double x_in = a.cx + fraction(rng) * a.l, y_edge = a.cy + a.w / 2;
+    disagreements_y += literal(a, x_in, y_edge) != (bounds_x(a, x_in) && bounds_y(a, y_edge));
+    outside_y += !literal(a, x_in, y_edge);
+    ASSERT_EQ(a.contains(x_in, y_edge), literal(a, x_in, y_edge)) << k;
   }
-  EXPECT_GT(disagreements, 0);  // the two forms do differ, so this test can tell them apart
+  // The two forms do differ on each axis, and some edge points fall outside on each axis,
+  // so this test can tell the forms apart and would see a y test that was dropped or swapped.
+  EXPECT_GT(disagreements_x, 0);
+  EXPECT_GT(disagreements_y, 0);
+  EXPECT_GT(outside_x, 0);
+  EXPECT_GT(outside_y, 0);
 }
 
 TEST(SearchArea, ZeroExtentIsADegenerateSegment) {

@@ -168,7 +168,7 @@ TEST(NeighbourCandidates, NeverMissesANeighbourAndIsSymmetric) {
   std::uniform_real_distribution<double> xy(-40, 40), z(2, 60), ang(-3.14, 3.14);
   const SensorGeometry g = SensorGeometry::from_phi_deg(40);  // long look-ahead: L ~ 1.2 rz
   const double cutoff = 27.0;
-  int neighbours = 0, candidates = 0;
+  int neighbours = 0, far = 0, far_kept = 0, excluded = 0;
   for (int n = 0; n < 20000; ++n) {
     StateVector a, b;
     a << xy(rng), xy(rng), ang(rng), 0, 0, z(rng), 0;
@@ -180,10 +180,21 @@ TEST(NeighbourCandidates, NeverMissesANeighbourAndIsSymmetric) {
       ++neighbours;
       EXPECT_TRUE(cand);
     }
-    candidates += cand;
+    // The header's bound: footprints further apart than cutoff + L_a + L_b (beyond the
+    // 1e-9 relative rounding margin) cannot hold neighbours and must be excluded.
+    const double reach = cutoff + g.c * ga.z() + g.c * gb.z();
+    if ((ga - gb).norm() > reach * (1 + 1e-6)) {
+      ++far;
+      far_kept += cand;
+    }
+    excluded += !cand;
   }
   EXPECT_GT(neighbours, 100);
-  EXPECT_LT(candidates, 20000);  // it does exclude far pairs
+  // Far pairs are common in this sample, so "it does exclude far pairs" is a real test: a
+  // filter that excluded only a handful would fail.
+  EXPECT_GT(far, 2000);
+  EXPECT_EQ(far_kept, 0) << "of " << far << " pairs beyond cutoff + L_a + L_b";
+  EXPECT_GE(excluded, far);
   EXPECT_FALSE(may_be_neighbours({0, 0, 20}, {0, 0, 20}, 0.1, 0.0));
 }
 

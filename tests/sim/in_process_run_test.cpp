@@ -11,6 +11,8 @@
 
 #include "common/rk4.hpp"
 #include "sim/in_process_run.hpp"
+#include "tests/support/csv.hpp"
+#include "tests/support/test_dir.hpp"
 
 namespace swarm {
 namespace {
@@ -25,29 +27,17 @@ targets:
   - {id: 1, x: 0, y: 0}
 )";
 
-std::filesystem::path temp_dir(const std::string& name) {
-  auto dir = std::filesystem::path(testing::TempDir()) / name;
-  std::filesystem::remove_all(dir);
-  return dir;
-}
+using swarm::testing::TestDir;
 
-std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
+void write_file(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream out(p);
+  out << text;
 }
 
 TEST(InProcessRun, TimeIsKTimesDtAndEachStepIsHeldRk4) {
   const Scenario s = parse_scenario(kTwoUavs, "two_uavs.yaml");
-  RunRecorder recorder(s, temp_dir("ticks"), 1);
+  const TestDir dir;
+  RunRecorder recorder(s, dir.path(), 1);
   std::vector<TickRecord> ticks;
   run_in_process(s, recorder, nullptr, {}, [&](const TickRecord& r) { ticks.push_back(r); });
   ASSERT_EQ(ticks.size(), 201u);
@@ -66,30 +56,41 @@ TEST(InProcessRun, TimeIsKTimesDtAndEachStepIsHeldRk4) {
 
 TEST(InProcessRun, TrajectoryHasEveryKthTickPlusLastAndRoundTripsExactly) {
   const Scenario s = parse_scenario(kTwoUavs, "two_uavs.yaml", {{"t_end", "1.05"}});
-  const auto dir = temp_dir("csv");
-  RunRecorder recorder(s, dir, 10);
+  const TestDir dir;
+  RunRecorder recorder(s, dir.path(), 10);
   std::vector<TickRecord> ticks;
   run_in_process(s, recorder, nullptr, {}, [&](const TickRecord& r) { ticks.push_back(r); });
   recorder.finish();
-  const auto rows = read_csv(dir / "trajectory.csv");
-  ASSERT_EQ(rows[0].size(), 15u);
-  EXPECT_EQ(rows[0][0], "t");
-  EXPECT_EQ(rows[0][14], "assigned");
-  // ticks 0, 10, ..., 100 and the last, 105: 12 ticks x 2 UAVs
-  ASSERT_EQ(rows.size(), 1u + 12 * 2);
-  const auto& last = rows.back();
-  EXPECT_EQ(std::stod(last[0]), ticks.back().t);
-  for (int i = 0; i < 7; ++i) EXPECT_EQ(std::stod(last[2 + i]), ticks.back().uavs[1].x[i]);
+  const auto csv = testing::read_csv(dir / "trajectory.csv");
+  EXPECT_EQ(csv.header, (std::vector<std::string>{"t", "id", "rx", "ry", "theta", "v", "omega",
+                                                  "rz", "vz", "gamma_x", "gamma_y", "ref_x",
+                                                  "ref_y", "ref_z", "assigned"}));
+  // ticks 0, 10, ..., 100 and the last, 105: 12 ticks x 2 UAVs, in id order
+  ASSERT_EQ(csv.rows.size(), 12u * 2);
+  const std::vector<std::size_t> recorded{0, 10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 105};
+  for (std::size_t n = 0; n < csv.rows.size(); ++n) {
+    const TickRecord& tick = ticks.at(recorded[n / 2]);
+    const UavTickRecord& u = tick.uavs.at(n % 2);
+    // Every cell parses back to exactly the double that was recorded.
+    EXPECT_EQ(csv.number(n, 0), tick.t) << "row " << n;
+    EXPECT_EQ(csv.integer(n, 1), u.id) << "row " << n;
+    for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(csv.number(n, 2 + i), u.x[static_cast<int>(i)]) << "row " << n;
+    EXPECT_EQ(csv.number(n, 9), u.gamma.x()) << "row " << n;
+    EXPECT_EQ(csv.number(n, 10), u.gamma.y()) << "row " << n;
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(csv.number(n, 11 + i), u.ref[static_cast<int>(i)]) << "row " << n;
+    EXPECT_EQ(csv.integer(n, 14), u.target_index == kCentroid ? -1 : 1) << "row " << n;
+  }
   EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
   EXPECT_FALSE(std::filesystem::exists(dir / "trajectory.csv.partial"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json.partial"));
 }
 
 TEST(InProcessRun, InterruptedRunLeavesNoCompleteLookingOutput) {
   const Scenario s = parse_scenario(kTwoUavs, "two_uavs.yaml");
-  const auto dir = temp_dir("interrupted");
+  const TestDir dir;
   std::atomic<bool> stop{false};
   {
-    RunRecorder recorder(s, dir, 1);
+    RunRecorder recorder(s, dir.path(), 1);
     int n = 0;
     EXPECT_THROW(run_in_process(s, recorder, &stop, [&](const RunProgress&) {
       if (++n == 50) stop = true;
@@ -101,6 +102,51 @@ TEST(InProcessRun, InterruptedRunLeavesNoCompleteLookingOutput) {
   EXPECT_FALSE(std::filesystem::exists(dir / "trajectory.csv.partial"));
 }
 
+// README "Outputs": outputs of an earlier run in the same folder are removed when a run
+// starts, so a run that then fails leaves nothing from the earlier one behind.
+TEST(RunRecorder, RemovesAnEarlierRunsOutputsWhenItStarts) {
+  const Scenario s = parse_scenario(kTwoUavs, "two_uavs.yaml");
+  const TestDir dir;
+  write_file(dir / "trajectory.csv", "t,id\n99,99\n");
+  write_file(dir / "summary.json", "{\"stale\": true}\n");
+  write_file(dir / "notes.txt", "not an output\n");
+  {
+    RunRecorder recorder(s, dir.path(), 1);
+    // Gone as soon as the recorder exists, before any tick is recorded...
+    EXPECT_FALSE(std::filesystem::exists(dir / "trajectory.csv"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+  }  // ... and not back after a run that never finished.
+  EXPECT_FALSE(std::filesystem::exists(dir / "trajectory.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "trajectory.csv.partial"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json.partial"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "notes.txt"));  // other files are left alone
+}
+
+TEST(RunRecorder, ACompletedRunReplacesAnEarlierRunsOutputs) {
+  const Scenario s = parse_scenario(kTwoUavs, "two_uavs.yaml", {{"t_end", "0.5"}});
+  const TestDir dir;
+  write_file(dir / "trajectory.csv", "t,id\n99,99\n");
+  write_file(dir / "summary.json", "{\"stale\": true}\n");
+  RunRecorder recorder(s, dir.path(), 1);
+  run_in_process(s, recorder);
+  recorder.finish();
+  const auto csv = testing::read_csv(dir / "trajectory.csv");
+  EXPECT_EQ(csv.header.size(), 15u);
+  EXPECT_EQ(csv.rows.size(), 51u * 2);
+  const auto summary = nlohmann::json::parse(testing::read_text(dir / "summary.json"));
+  EXPECT_FALSE(summary.contains("stale"));
+  EXPECT_EQ(summary["scenario"], "two_uavs");
+}
+
+TEST(RunRecorder, BadArgumentsThrow) {
+  const Scenario s = parse_scenario(kTwoUavs, "two_uavs.yaml");
+  const TestDir dir;
+  EXPECT_THROW(RunRecorder(s, dir.path(), 0), std::invalid_argument);
+  write_file(dir / "file", "x");  // a file where the output folder should be
+  EXPECT_THROW(RunRecorder(s, dir / "file" / "out", 1), std::runtime_error);
+}
+
 TEST(InProcessRun, UavOrderInTheFileDoesNotMatter) {
   std::string swapped = kTwoUavs;
   const auto a = swapped.find("  - {id: 7");
@@ -109,7 +155,8 @@ TEST(InProcessRun, UavOrderInTheFileDoesNotMatter) {
   swapped = swapped.substr(0, a) + swapped.substr(b, e - b) + swapped.substr(a, b - a) + swapped.substr(e);
   auto final_states = [](const std::string& text) {
     const Scenario s = parse_scenario(text, "x.yaml");
-    RunRecorder recorder(s, temp_dir("order"), 50);
+    const TestDir dir;  // one run after the other
+    RunRecorder recorder(s, dir.path(), 50);
     TickRecord last;
     run_in_process(s, recorder, nullptr, {}, [&](const TickRecord& r) { last = r; });
     return last;
@@ -128,12 +175,13 @@ std::pair<std::vector<TickRecord>, nlohmann::json> run_recorded(const Scenario& 
 }
 
 // A UAV plunging at 100 m/s overshoots below the floor: it faults, is frozen there, the
-// control never goes NaN, and the other UAV flies on.
+// control never goes NaN, and the other UAV flies on to the target.
 TEST(InProcessRun, AltitudeFloorFaultIsReportedAndVehicleFrozen) {
   std::string text = kTwoUavs;
   text.replace(text.find("theta_deg: 0, v: 10}"), 20, "theta_deg: 0, v: 10, vz: -100}");
-  const Scenario s = parse_scenario(text, "fault.yaml", {{"t_end", "3"}});
-  const auto [ticks, summary] = run_recorded(s, temp_dir("fault"));
+  const Scenario s = parse_scenario(text, "fault.yaml", {{"t_end", "20"}});
+  const TestDir dir;
+  const auto [ticks, summary] = run_recorded(s, dir.path());
   EXPECT_EQ(summary["status"], "completed_with_faults");
   ASSERT_EQ(summary["events"].size(), 1u);
   EXPECT_EQ(summary["events"][0]["uav"], 7);
@@ -157,8 +205,18 @@ TEST(InProcessRun, AltitudeFloorFaultIsReportedAndVehicleFrozen) {
     }
   }
   EXPECT_TRUE(frozen_seen);
-  // The healthy UAV still converges on the target.
-  EXPECT_LT(ticks.back().uavs[0].x.head<2>().norm(), 60.0);
+  // The healthy UAV 3 (50 m out at t = 0) flies on and converges on the target at (0, 0):
+  // its footprint ends on its reference, the target, and stays within converge_tol (1 m)
+  // from some time on. A UAV that stopped with the faulted one would be ~50 m off.
+  const auto& healthy = ticks.back().uavs[0];
+  ASSERT_EQ(healthy.id, 3);
+  EXPECT_EQ(healthy.status, VehicleStatus::kActive);
+  EXPECT_EQ(healthy.target_index, 0);
+  EXPECT_EQ(healthy.ref.head<2>(), Eigen::Vector2d(0, 0));
+  EXPECT_LT((healthy.gamma.head<2>() - healthy.ref.head<2>()).norm(), 1e-3);
+  EXPECT_LT(summary["uavs"][0]["final_error_xy"].get<double>(), 1e-3);
+  ASSERT_TRUE(summary["uavs"][0]["convergence_time"].is_number());
+  EXPECT_LT(summary["uavs"][0]["convergence_time"].get<double>(), 15.0);
 }
 
 // The paper's linear law asked to reverse towards a target 940 m behind: ~940 m/s^2 under
@@ -173,8 +231,8 @@ uavs:
 targets:
   - {id: 1, x: -1000, y: 0}
 )", "runaway.yaml");
-  const auto dir = temp_dir("runaway");
-  const auto [ticks, summary] = run_recorded(s, dir);
+  const TestDir dir;
+  const auto [ticks, summary] = run_recorded(s, dir.path());
   EXPECT_EQ(summary["status"], "completed_with_faults");
   ASSERT_EQ(summary["events"].size(), 1u);
   EXPECT_EQ(summary["events"][0]["event"], "fault_diverged");
