@@ -11,6 +11,7 @@
 
 #include "common/rk4.hpp"
 #include "sim/in_process_run.hpp"
+#include "tests/support/compare.hpp"
 #include "tests/support/csv.hpp"
 #include "tests/support/test_dir.hpp"
 
@@ -100,6 +101,39 @@ TEST(InProcessRun, InterruptedRunLeavesNoCompleteLookingOutput) {
   EXPECT_FALSE(std::filesystem::exists(dir / "trajectory.csv"));
   EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
   EXPECT_FALSE(std::filesystem::exists(dir / "trajectory.csv.partial"));
+}
+
+// The in-process run is deterministic to the byte: the same scenario run twice writes the
+// same trajectory.csv and summary.json, and a file recorded every 10th tick holds exactly
+// the lines of the every-tick file at those ticks (and the last).
+TEST(InProcessRun, RepeatedRunsAreByteIdentical) {
+  const Scenario s = load_scenario("paper_fig5", {{"t_end", "10.05"}});
+  const TestDir a("a"), b("b"), thinned("thinned");
+  for (const auto* dir : {&a, &b}) {
+    RunRecorder recorder(s, dir->path(), 1);
+    run_in_process(s, recorder);
+    recorder.finish();
+  }
+  EXPECT_TRUE(testing::files_identical(a / "trajectory.csv", b / "trajectory.csv"));
+  EXPECT_TRUE(testing::files_identical(a / "summary.json", b / "summary.json"));
+  {
+    RunRecorder recorder(s, thinned.path(), 10);
+    run_in_process(s, recorder);
+    recorder.finish();
+  }
+  const std::string every = testing::read_text(a / "trajectory.csv");
+  std::string expected;
+  std::size_t start = 0, line = 0;
+  const std::size_t uavs = s.uavs.size(), last_tick = static_cast<std::size_t>(s.params.num_steps());
+  while (start < every.size()) {
+    const std::size_t end = every.find('\n', start) + 1;
+    const std::size_t tick = line == 0 ? 0 : (line - 1) / uavs;
+    if (line == 0 || tick % 10 == 0 || tick == last_tick) expected += every.substr(start, end - start);
+    start = end;
+    ++line;
+  }
+  EXPECT_EQ(line, 1 + (last_tick + 1) * uavs);
+  EXPECT_EQ(testing::read_text(thinned / "trajectory.csv"), expected);
 }
 
 // README "Outputs": outputs of an earlier run in the same folder are removed when a run
