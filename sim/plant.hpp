@@ -18,7 +18,7 @@ struct PlantVehicle {
   VehicleStatus status = VehicleStatus::kActive;
 };
 
-/// Fault policy (README "Faults"): a vehicle whose altitude reaches rz <= rz_min after a step
+/// Fault policy (docs/faults.md): a vehicle whose altitude reaches rz <= rz_min after a step
 /// becomes kFaultMinAltitude and is frozen at that state for the rest of the run; it leaves
 /// the assignment table and the repulsion of the others and is not stepped again.
 /// A kLost vehicle (distributed mode) is frozen likewise until set back to kActive.

@@ -1,5 +1,5 @@
 #pragma once
-// Output files of a run (formats in README "Outputs"):
+// Output files of a run (formats in docs/outputs.md):
 //   trajectory.csv — t,id,rx,ry,theta,v,omega,rz,vz,gamma_x,gamma_y,ref_x,ref_y,ref_z,assigned
 //                    every `every`-th tick plus the last; floats in shortest round-trip form.
 //   summary.json   — RunMetrics::summary() plus whatever the caller adds.

@@ -84,7 +84,7 @@ if [[ $asan -eq 1 ]]; then
   # an ASan/UBSan build; the harness fails a test on any sanitizer report in a child's log).
   # The preset sets SWARM_TEST_SHORT=1: the swarm runs are shortened, not skipped.
   # swarm_24x4 (25 processes) is back in: Fast DDS 2.9.1 once crashed in a joining agent
-  # under ASan timing (SEGV in WLP::sub_liveliness_changed on its receive thread, README
-  # "Known limits"); with acknowledgements once per heartbeat period it passed 7 of 7.
+  # under ASan timing (SEGV in WLP::sub_liveliness_changed on its receive thread,
+  # docs/faults.md "Known limits"); with acknowledgements once per heartbeat period it passed 7 of 7.
   ctest --preset asan -j "$jobs" -L 'unit|scenario|tools|integration|network'
 fi
