@@ -22,7 +22,8 @@ constexpr double kTwoDecimals = 0.005;
 
 // Runs builtin `name` in process with every tick recorded, in the test's own folder. The
 // summary.json read back from disk must equal what finish() returned, and the metrics
-// recomputed from trajectory.csv must equal it (1e-12 relative; times, ids exactly).
+// recomputed from trajectory.csv must equal it (1e-12 relative; times, ids exactly); every
+// row's footprint and reference must be the model's.
 nlohmann::json run_checked(const std::string& name, const std::vector<ParamOverride>& sets = {}) {
   const Scenario s = load_scenario(name, sets);
   const TestDir dir(name);
@@ -33,9 +34,10 @@ nlohmann::json run_checked(const std::string& name, const std::vector<ParamOverr
   EXPECT_EQ(summary, returned) << name;
   // The recomputation assumes every UAV active at every tick.
   EXPECT_TRUE(summary.at("events").empty()) << name << ": " << summary["events"].dump();
-  const auto recomputed =
-      testing::recompute_metrics(s, testing::read_trajectory(dir / "trajectory.csv"));
-  EXPECT_TRUE(testing::metrics_match_summary(recomputed, summary, 1e-12)) << name;
+  const auto rows = testing::read_trajectory(dir / "trajectory.csv");
+  EXPECT_TRUE(testing::trajectory_consistent(s, rows, 1e-12)) << name;
+  EXPECT_TRUE(testing::metrics_match_summary(testing::recompute_metrics(s, rows), summary, 1e-12))
+      << name;
   return summary;
 }
 

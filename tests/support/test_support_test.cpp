@@ -329,5 +329,44 @@ TEST_F(Recompute, RejectsAThinnedOrMalformedTrajectory) {
   EXPECT_THROW(read_trajectory(dir_ / "bad.csv"), std::runtime_error);
 }
 
+TEST(TrajectoryConsistent, FootprintReferenceAndTimeFollowTheModel) {
+  // phi = 45 deg: c = 1, the footprint lies rz ahead along the heading.
+  const Scenario s = parse_scenario(R"(name: consistent
+params: {phi_deg: 45, dt: 0.5, t_end: 0.5, altitude: 20, D: {l: 40, w: 40}}
+uavs:
+  - {id: 1, x: 0, y: 0, z: 20}
+  - {id: 3, x: 5, y: 0, z: 20, altitude_cmd: 25}
+targets:
+  - {id: 2, x: 10, y: 0}
+  - {id: 4, x: -10, y: 4}
+)", "consistent.yaml");
+  const double pi = std::acos(-1.0);
+  std::vector<TrajectoryRow> rows{
+      {0.0, 1, {0, 0, 0, 10, 0, 20, 0}, 20, 0, 10, 0, 20, 2},
+      {0.0, 3, {5, 0, pi / 2, 10, 0, 10, 0}, 5, 10, 0, 2, 25, -1},  // centroid (0, 2)
+      {0.5, 1, {5, 0, 0, 10, 0, 20, 0}, 25, 0, -10, 4, 20, 4},
+      {0.5, 3, {5, 5, pi, 10, 0, 10, 0}, -5, 5, 0, 2, 25, -1},
+  };
+  EXPECT_TRUE(trajectory_consistent(s, rows, 1e-12));
+  auto broken = rows;
+  broken[2].gamma_x = 25.001;
+  EXPECT_FALSE(trajectory_consistent(s, broken, 1e-9));
+  broken = rows;
+  broken[0].assigned = 4;  // the reference is target 2's
+  EXPECT_FALSE(trajectory_consistent(s, broken, 1e-9));
+  broken = rows;
+  broken[1].ref_z = 20;  // UAV 3 is commanded to 25 m
+  EXPECT_FALSE(trajectory_consistent(s, broken, 1e-9));
+  broken = rows;
+  broken[3].t = 1.0;
+  EXPECT_FALSE(trajectory_consistent(s, broken, 1e-9));
+  broken = rows;
+  std::swap(broken[2].id, broken[3].id);
+  EXPECT_FALSE(trajectory_consistent(s, broken, 1e-9));
+  broken = rows;
+  broken[0].gamma_y = kNaN;
+  EXPECT_FALSE(trajectory_consistent(s, broken, 1e300));
+}
+
 }  // namespace
 }  // namespace swarm::testing

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -245,6 +246,48 @@ RecomputedMetrics recompute_metrics(const Scenario& scenario,
             });
   m.footprint_spread = spreads(scenario, ticks.back());
   return m;
+}
+
+::testing::AssertionResult trajectory_consistent(const Scenario& scenario,
+                                                 const std::vector<TrajectoryRow>& rows,
+                                                 double tol) {
+  const double c = 1.0 / std::tan(scenario.params.phi_deg * std::numbers::pi / 180.0);
+  const std::size_t n = scenario.uavs.size();
+  std::ostringstream out;
+  int differences = 0;
+  auto check = [&](std::size_t row, const char* what, double got, double want) {
+    if (values_agree(got, want, tol) || ++differences > 10) return;
+    out << "\n  row " << row + 1 << " " << what << ": " << numbers_agree(got, want, tol).message();
+  };
+  if (n == 0 || rows.size() % n != 0) {
+    return ::testing::AssertionFailure() << rows.size() << " rows for " << n << " UAVs";
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const TrajectoryRow& r = rows[i];
+    const UavSpec& spec = scenario.uavs[i % n];
+    if (r.id != spec.id && ++differences <= 10) out << "\n  row " << i + 1 << ": id " << r.id;
+    check(i, "t", r.t, static_cast<double>(i / n) * scenario.params.dt);
+    const double L = c * r.x[5];
+    check(i, "gamma_x", r.gamma_x, r.x[0] + L * std::cos(r.x[2]));
+    check(i, "gamma_y", r.gamma_y, r.x[1] + L * std::sin(r.x[2]));
+    Point centroid;
+    const std::vector<Point> targets = targets_at(scenario, r.t, &centroid);
+    Point want = centroid;
+    if (r.assigned != -1) {
+      const auto it = std::find_if(scenario.targets.begin(), scenario.targets.end(),
+                                   [&](const TargetSpec& t) { return t.id == r.assigned; });
+      if (it == scenario.targets.end()) {
+        if (++differences <= 10) out << "\n  row " << i + 1 << ": unknown target " << r.assigned;
+        continue;
+      }
+      want = targets[static_cast<std::size_t>(it - scenario.targets.begin())];
+    }
+    check(i, "ref_x", r.ref_x, want.x);
+    check(i, "ref_y", r.ref_y, want.y);
+    check(i, "ref_z", r.ref_z, spec.altitude_cmd);
+  }
+  if (differences == 0) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << differences << " differences from the model:" << out.str();
 }
 
 namespace {

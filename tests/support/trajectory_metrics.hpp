@@ -82,6 +82,15 @@ struct RecomputedMetrics {
 RecomputedMetrics recompute_metrics(const Scenario& scenario,
                                     const std::vector<TrajectoryRow>& rows);
 
+/// Checks every row against the model, independently of the code that wrote it: the
+/// footprint Γxy = (rx + c rz cos θ, ry + c rz sin θ) with c = cot φ; the reference
+/// R = (position at t of the assigned target, or of the centroid for -1; the UAV's commanded
+/// altitude); t = k dt at the k-th recorded tick (every = 1); ids as in the scenario. Numbers
+/// with values_agree(tol). The failure lists the first 10 differences.
+::testing::AssertionResult trajectory_consistent(const Scenario& scenario,
+                                                 const std::vector<TrajectoryRow>& rows,
+                                                 double tol);
+
 /// Compares recomputed metrics with a summary.json document: ids, assignments, switches,
 /// pairs, tick counts and times exactly; distances and costs with values_agree(tol). Every
 /// difference is listed in the failure message.
