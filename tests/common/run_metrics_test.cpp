@@ -25,7 +25,8 @@ std::vector<NeighbourBody> random_bodies(std::mt19937& rng, int n, double extent
     NeighbourBody b;
     b.id = ids[static_cast<std::size_t>(i)];
     // On a coarse integer grid many distances tie exactly and many x coincide.
-    b.p = grid ? Eigen::Vector3d(cell(rng), cell(rng), 20) : Eigen::Vector3d(xy(rng), xy(rng), z(rng));
+    b.p = grid ? Eigen::Vector3d(cell(rng), cell(rng), 20)
+               : Eigen::Vector3d(xy(rng), xy(rng), z(rng));
     out.push_back(b);
   }
   return out;
@@ -136,7 +137,8 @@ class RunMetricsTest : public ::testing::Test {
   RunMetricsTest() : scenario_(parse_scenario(kScenario, "metrics.yaml")), metrics_(scenario_) {}
   nlohmann::json run(bool sample_costs, int ticks = 4) {
     const auto all = hand_worked_ticks();
-    for (int k = 0; k < ticks; ++k) metrics_.observe(all[static_cast<std::size_t>(k)], sample_costs);
+    for (int k = 0; k < ticks; ++k)
+      metrics_.observe(all[static_cast<std::size_t>(k)], sample_costs);
     return metrics_.summary();
   }
   Scenario scenario_;
@@ -242,8 +244,8 @@ TEST_F(RunMetricsTest, StatusChangesBecomeEventsAndTheRunHasFaults) {
   const auto s = run(false);
   EXPECT_EQ(s["status"], "completed_with_faults");
   EXPECT_TRUE(metrics_.any_vehicle_fault());
-  EXPECT_EQ(s["events"], nlohmann::json::parse(
-                             R"([{"t": 3.0, "uav": 5, "event": "fault_min_altitude"}])"));
+  EXPECT_EQ(s["events"],
+            nlohmann::json::parse(R"([{"t": 3.0, "uav": 5, "event": "fault_min_altitude"}])"));
 }
 
 TEST_F(RunMetricsTest, ARejoinedVehicleIsAnEventAndCleanRunsAreCompleted) {

@@ -117,13 +117,12 @@ TEST(PaperScenarios, Fig5Uav1TakesTarget2Uav2Target1Uav3TheCentroid) {
   }
 }
 
-TEST(PaperScenarios, ShippedScenariosAllComplete) {
+// Every shipped scenario, 5 s of it: completes without faults, and its summary.json and
+// trajectory.csv pass the same independent checks as the paper figures.
+TEST(PaperScenarios, ShippedScenariosAllCompleteAndCheckOut) {
   for (const std::string& name : builtin_scenario_names()) {
     const Scenario s = load_scenario(name, {{"t_end", "5"}});
-    const TestDir dir(name);
-    RunRecorder recorder(s, dir.path(), 100);
-    run_in_process(s, recorder);
-    const auto summary = recorder.finish();
+    const auto summary = run_checked(name, {{"t_end", "5"}});
     EXPECT_EQ(summary["status"], "completed") << name;
     EXPECT_EQ(summary["ticks"].get<long long>(), s.params.num_steps() + 1) << name;
     for (const auto& u : summary["uavs"]) {

@@ -42,8 +42,8 @@ bool values_agree(double a, double b, double tol) {
   }
   if (ta.header != tb.header) return ::testing::AssertionFailure() << "headers differ";
   if (ta.rows.size() != tb.rows.size()) {
-    return ::testing::AssertionFailure() << "row counts differ: " << ta.rows.size() << " vs "
-                                         << tb.rows.size();
+    return ::testing::AssertionFailure()
+           << "row counts differ: " << ta.rows.size() << " vs " << tb.rows.size();
   }
   double worst = 0.0;
   for (std::size_t i = 0; i < ta.rows.size(); ++i) {
@@ -55,7 +55,8 @@ bool values_agree(double a, double b, double tol) {
       } catch (const std::exception& e) {
         return ::testing::AssertionFailure() << "row " << i + 1 << ": " << e.what();
       }
-      const auto cell = numbers_agree(x, y, tol, "row " + std::to_string(i + 1) + " column " + ta.header[j]);
+      const auto cell =
+          numbers_agree(x, y, tol, "row " + std::to_string(i + 1) + " column " + ta.header[j]);
       if (!cell) return cell;
       if (x != y) worst = std::max(worst, std::abs(x - y));
     }
@@ -67,8 +68,8 @@ namespace {
 
 // Line `n` (1-based) of `text` and the number of the line holding byte `offset`.
 std::size_t line_of(const std::string& text, std::size_t offset) {
-  return 1 + static_cast<std::size_t>(std::count(text.begin(),
-                                                 text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+  return 1 + static_cast<std::size_t>(std::count(
+                 text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
 }
 
 std::string line_text(const std::string& text, std::size_t n) {
@@ -100,8 +101,8 @@ std::string line_text(const std::string& text, std::size_t n) {
   const std::size_t line = line_of(ta, at);
   return ::testing::AssertionFailure()
          << a << " (" << ta.size() << " bytes) and " << b << " (" << tb.size()
-         << " bytes) differ from byte " << at << ", line " << line << ":\n  "
-         << line_text(ta, line) << "\n  " << line_text(tb, line);
+         << " bytes) differ from byte " << at << ", line " << line << ":\n  " << line_text(ta, line)
+         << "\n  " << line_text(tb, line);
 }
 
 }  // namespace swarm::testing

@@ -49,8 +49,8 @@ double CsvTable::number(std::size_t row, std::size_t col) const {
   try {
     return parse_double(cell);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("row " + std::to_string(row) + " column " + header.at(col) +
-                                ": " + e.what());
+    throw std::invalid_argument("row " + std::to_string(row) + " column " + header.at(col) + ": " +
+                                e.what());
   }
 }
 
@@ -59,8 +59,8 @@ long long CsvTable::integer(std::size_t row, std::size_t col) const {
   try {
     return parse_whole<long long>(cell, "an integer");
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("row " + std::to_string(row) + " column " + header.at(col) +
-                                ": " + e.what());
+    throw std::invalid_argument("row " + std::to_string(row) + " column " + header.at(col) + ": " +
+                                e.what());
   }
 }
 

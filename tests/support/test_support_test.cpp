@@ -155,7 +155,8 @@ TEST(FilesIdentical, ComparesBytesNotValues) {
 TEST(TestDir, PerTestFolderInTheBuildTreeEmptiedAndRemoved) {
   std::filesystem::path where;
   {
-    const std::filesystem::path expected = test_tmp_root() / "TestDir.PerTestFolderInTheBuildTreeEmptiedAndRemoved";
+    const std::filesystem::path expected =
+        test_tmp_root() / "TestDir.PerTestFolderInTheBuildTreeEmptiedAndRemoved";
     std::filesystem::create_directories(expected);
     write(expected / "stale", "from an earlier run");
     TestDir dir;
@@ -200,17 +201,21 @@ TEST(WaitUntil, ReturnsAsSoonAsTheConditionHolds) {
 TEST(WaitUntil, GivesUpAtTheDeadline) {
   int calls = 0;
   const auto start = std::chrono::steady_clock::now();
-  EXPECT_FALSE(wait_until([&] { ++calls; return false; }, std::chrono::milliseconds(100),
-                          std::chrono::milliseconds(20)));
+  EXPECT_FALSE(wait_until(
+      [&] {
+        ++calls;
+        return false;
+      },
+      std::chrono::milliseconds(100), std::chrono::milliseconds(20)));
   const auto elapsed = std::chrono::steady_clock::now() - start;
   EXPECT_GE(elapsed, std::chrono::milliseconds(100));
   EXPECT_LT(elapsed, std::chrono::seconds(5));
   EXPECT_GE(calls, 2);
   EXPECT_THROW(wait_until([] { return true; }, std::chrono::milliseconds(-1)),
                std::invalid_argument);
-  EXPECT_THROW(wait_until([] { return true; }, std::chrono::milliseconds(1),
-                          std::chrono::milliseconds(0)),
-               std::invalid_argument);
+  EXPECT_THROW(
+      wait_until([] { return true; }, std::chrono::milliseconds(1), std::chrono::milliseconds(0)),
+      std::invalid_argument);
 }
 
 // Three UAVs, two targets at (10, 0) (id 2) and (-10, 0) (id 4), centroid (0, 0), D 40 x 40,
@@ -305,7 +310,8 @@ TEST_F(Recompute, AnyDifferenceIsReported) {
   };
   expect_caught("min_pair_distance.value",
                 [](nlohmann::json& s) { s["min_pair_distance"]["value"] = 0.5 + 1e-8; });
-  expect_caught("min_pair_distance.t", [](nlohmann::json& s) { s["min_pair_distance"]["t"] = 2.0; });
+  expect_caught("min_pair_distance.t",
+                [](nlohmann::json& s) { s["min_pair_distance"]["t"] = 2.0; });
   expect_caught("uavs[0].final_error_xy",
                 [](nlohmann::json& s) { s["uavs"][0]["final_error_xy"] = kNaN; });
   expect_caught("uavs[0].final_assignment", [](nlohmann::json& s) {
@@ -339,7 +345,8 @@ uavs:
 targets:
   - {id: 2, x: 10, y: 0}
   - {id: 4, x: -10, y: 4}
-)", "consistent.yaml");
+)",
+                                    "consistent.yaml");
   const double pi = std::acos(-1.0);
   std::vector<TrajectoryRow> rows{
       {0.0, 1, {0, 0, 0, 10, 0, 20, 0}, 20, 0, 10, 0, 20, 2},

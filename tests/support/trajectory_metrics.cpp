@@ -1,6 +1,7 @@
 #include "tests/support/trajectory_metrics.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -17,9 +18,9 @@ namespace swarm::testing {
 
 namespace {
 
-const std::vector<std::string> kColumns{"t",     "id",      "rx",      "ry",    "theta",
-                                        "v",     "omega",   "rz",      "vz",    "gamma_x",
-                                        "gamma_y", "ref_x", "ref_y",   "ref_z", "assigned"};
+const std::vector<std::string> kColumns{"t",       "id",    "rx",    "ry",    "theta",
+                                        "v",       "omega", "rz",    "vz",    "gamma_x",
+                                        "gamma_y", "ref_x", "ref_y", "ref_z", "assigned"};
 
 double hypot2(double dx, double dy) { return std::sqrt(dx * dx + dy * dy); }
 
@@ -72,24 +73,32 @@ double greedy_cost(const Table& dist, std::size_t targets) {
   return cost;
 }
 
-// Minimum total over every way of giving `need` more pairs to UAVs i.. (each at most one
-// target, each target at most once).
-double best_cost(const Table& dist, std::size_t i, std::size_t need, std::vector<bool>& taken) {
-  if (need == 0) return 0.0;
-  if (dist.size() - i < need) return std::numeric_limits<double>::infinity();
-  double best = best_cost(dist, i + 1, need, taken);  // UAV i gets no target
-  for (std::size_t j = 0; j < taken.size(); ++j) {
-    if (taken[j]) continue;
-    taken[j] = true;
-    best = std::min(best, dist[i][j] + best_cost(dist, i + 1, need - 1, taken));
-    taken[j] = false;
-  }
-  return best;
-}
-
+// Minimum total over every assignment of min(#inside, #targets) pairs, by dynamic
+// programming over the set of targets taken (exhaustive, O(#inside 2^targets targets)):
+// best[mask] is the least cost of giving exactly the targets in `mask` to distinct UAVs
+// among those seen so far.
 double optimal_cost(const Table& dist, std::size_t targets) {
-  std::vector<bool> taken(targets, false);
-  return best_cost(dist, 0, std::min(dist.size(), targets), taken);
+  const std::size_t full = std::size_t{1} << targets;
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> best(full, inf);
+  best[0] = 0.0;
+  for (const auto& row : dist) {
+    std::vector<double> next = best;  // this UAV takes no target
+    for (std::size_t mask = 0; mask < full; ++mask) {
+      if (best[mask] == inf) continue;
+      for (std::size_t j = 0; j < targets; ++j) {
+        const std::size_t bit = std::size_t{1} << j;
+        if ((mask & bit) == 0) next[mask | bit] = std::min(next[mask | bit], best[mask] + row[j]);
+      }
+    }
+    best = std::move(next);
+  }
+  const auto pairs = static_cast<int>(std::min(dist.size(), targets));
+  double out = inf;
+  for (std::size_t mask = 0; mask < full; ++mask) {
+    if (std::popcount(mask) == pairs) out = std::min(out, best[mask]);
+  }
+  return out;
 }
 
 // Rows grouped by tick; every tick must list the same UAVs.
@@ -99,7 +108,8 @@ std::vector<std::vector<TrajectoryRow>> group_ticks(const Scenario& s,
   for (const TrajectoryRow& r : rows) {
     if (ticks.empty() || ticks.back().front().t != r.t) {
       if (!ticks.empty() && !(r.t > ticks.back().front().t)) {
-        throw std::invalid_argument("trajectory times not increasing at t = " + std::to_string(r.t));
+        throw std::invalid_argument("trajectory times not increasing at t = " +
+                                    std::to_string(r.t));
       }
       ticks.emplace_back();
     }
@@ -152,9 +162,7 @@ std::pair<double, double> tick_costs(const Scenario& s, const std::vector<Trajec
     for (const Point& p : targets) row.push_back(hypot2(r.gamma_x - p.x, r.gamma_y - p.y));
     dist.push_back(std::move(row));
   }
-  if (dist.size() > 8 || targets.size() > 8) {
-    throw std::invalid_argument("too many UAVs inside D or targets for the enumeration");
-  }
+  if (targets.size() > 16) throw std::invalid_argument("more than 16 targets");
   return {greedy_cost(dist, targets.size()), optimal_cost(dist, targets.size())};
 }
 
@@ -287,7 +295,8 @@ RecomputedMetrics recompute_metrics(const Scenario& scenario,
     check(i, "ref_z", r.ref_z, spec.altitude_cmd);
   }
   if (differences == 0) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << differences << " differences from the model:" << out.str();
+  return ::testing::AssertionFailure()
+         << differences << " differences from the model:" << out.str();
 }
 
 namespace {
@@ -316,10 +325,13 @@ class Differences {
   template <typename T>
   void exact(const std::string& what, const T& recomputed, const nlohmann::json& reported) {
     if (reported != nlohmann::json(recomputed)) {
-      add(what, "reported " + reported.dump() + ", recomputed " + nlohmann::json(recomputed).dump());
+      add(what,
+          "reported " + reported.dump() + ", recomputed " + nlohmann::json(recomputed).dump());
     }
   }
-  void add(const std::string& what, const std::string& text) { out_ << "\n  " << what << ": " << text; }
+  void add(const std::string& what, const std::string& text) {
+    out_ << "\n  " << what << ": " << text;
+  }
   std::string text() const { return out_.str(); }
 
  private:

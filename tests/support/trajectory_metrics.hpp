@@ -1,8 +1,8 @@
 #pragma once
 // An independent check of summary.json: its metrics recomputed from the columns of
-// trajectory.csv by plain brute force (all pairs at every tick, every assignment enumerated),
-// sharing no code with common/run_metrics.* or allocator/. Only the target positions come
-// from the library (common/target_motion, unit-tested on its own).
+// trajectory.csv by plain brute force (all pairs at every tick, the optimal assignment by
+// exhaustive search), sharing no code with common/run_metrics.* or allocator/. Only the target
+// positions come from the library (common/target_motion, unit-tested on its own).
 //
 // Preconditions of the recomputation (trajectory.csv does not carry them, so they are the
 // caller's promise): the run was recorded with every = 1 (every tick in the file — checked),
@@ -41,7 +41,7 @@ struct RecomputedMetrics {
   struct Uav {
     int id = 0;
     int final_assignment = -1;
-    double final_error_xy = 0.0;            ///< [m] |Γxy - Rxy| at the last tick
+    double final_error_xy = 0.0;             ///< [m] |Γxy - Rxy| at the last tick
     std::optional<double> convergence_time;  ///< first t from which the error stays < tol
     int assignment_switches = 0;
   };
@@ -75,10 +75,10 @@ struct RecomputedMetrics {
 
 /// Recomputes the metrics of `scenario`'s run from its trajectory rows (preconditions
 /// above). Greedy is the literal MODEL.md §5 rule (smallest distance among free pairs, ties to
-/// the lower UAV id, then lower target id); the optimum is found by enumerating every
-/// assignment of min(#inside D, #targets) pairs. Throws std::invalid_argument if the rows do
-/// not hold ticks 0 .. num_steps with the same UAVs at each, or if a tick has more than 8 UAVs
-/// inside D or more than 8 targets (the enumeration's bound).
+/// the lower UAV id, then lower target id); the optimum is exhaustive over every assignment
+/// of min(#inside D, #targets) pairs (dynamic programming over target subsets). Throws
+/// std::invalid_argument if the rows do not hold ticks 0 .. num_steps with the same UAVs at
+/// each, or if the scenario has more than 16 targets (the subset table's bound).
 RecomputedMetrics recompute_metrics(const Scenario& scenario,
                                     const std::vector<TrajectoryRow>& rows);
 
