@@ -18,15 +18,15 @@ set(SWARM_TEST_DOMAIN_BASE 1 CACHE STRING
 if(NOT SWARM_TEST_DOMAIN_BASE MATCHES "^[0-9]+$" OR SWARM_TEST_DOMAIN_BASE GREATER 211)
   message(FATAL_ERROR "SWARM_TEST_DOMAIN_BASE must be 0..211 (domains up to BASE + 20 <= 231)")
 endif()
-# Per-tree scratch folder of the tests (each test a subfolder, removed when it passes).
-set(SWARM_TEST_TMP_DIR ${CMAKE_BINARY_DIR}/test-tmp)
 
 add_library(swarm_test_support STATIC child_process.cpp swarm_test_support.cpp)
-target_link_libraries(swarm_test_support PUBLIC swarm_in_process_run GTest::gtest
-  nlohmann_json::nlohmann_json)
+# Scratch folders: swarm_test_support_lib's per-tree test-tmp/ (each test a subfolder,
+# removed when it passes).
+target_link_libraries(swarm_test_support PUBLIC swarm_in_process_run swarm_test_support_lib
+  GTest::gtest nlohmann_json::nlohmann_json)
 target_include_directories(swarm_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(swarm_test_support PUBLIC SWARM_BIN_DIR="${PROJECT_BINARY_DIR}"
-  SWARM_TEST_DOMAIN_BASE=${SWARM_TEST_DOMAIN_BASE} SWARM_TEST_TMP_DIR="${SWARM_TEST_TMP_DIR}")
+  SWARM_TEST_DOMAIN_BASE=${SWARM_TEST_DOMAIN_BASE})
 swarm_warnings(swarm_test_support)
 
 # The probe: a test's own participant that watches a run and can stand in for one agent.

@@ -24,6 +24,7 @@
 #include "sim/plant.hpp"
 #include "tests/integration/swarm_probe.hpp"
 #include "tests/integration/swarm_test_support.hpp"
+#include "tests/support/csv.hpp"
 
 namespace swarm::testing {
 namespace {
@@ -110,18 +111,11 @@ double seconds_between(std::chrono::steady_clock::time_point a,
   return std::chrono::duration<double>(b - a).count();
 }
 
-// trajectory.csv as rows of cells (header first).
+// trajectory.csv as rows of cells, the header first (tests/support/csv.hpp).
 std::vector<std::vector<std::string>> csv_rows(const std::filesystem::path& csv) {
-  std::vector<std::vector<std::string>> rows;
-  std::ifstream in(csv);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> c;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) c.push_back(cell);
-    rows.push_back(std::move(c));
-  }
+  CsvTable t = read_csv(csv);
+  std::vector<std::vector<std::string>> rows{std::move(t.header)};
+  for (auto& r : t.rows) rows.push_back(std::move(r));
   return rows;
 }
 

@@ -10,6 +10,8 @@
 #include <stdexcept>
 
 #include "sim/in_process_run.hpp"
+#include "tests/support/csv.hpp"
+#include "tests/support/test_dir.hpp"
 
 namespace swarm::testing {
 
@@ -27,9 +29,7 @@ int test_domain(int offset) {
   return SWARM_TEST_DOMAIN_BASE + offset;
 }
 
-std::filesystem::path test_dir(const std::string& name) {
-  return std::filesystem::path(SWARM_TEST_TMP_DIR) / name;
-}
+std::filesystem::path test_dir(const std::string& name) { return test_tmp_root() / name; }
 
 LocalSwarm::LocalSwarm(const std::string& test_name, int domain)
     : dir_(test_dir(test_name)), domain_(domain) {
@@ -124,43 +124,30 @@ nlohmann::json run_in_process_reference(const std::string& scenario,
   return recorder.finish({{"mode", "in-process"}});
 }
 
-namespace {
-std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
-}
-}  // namespace
 
 ::testing::AssertionResult trajectories_agree(const std::filesystem::path& a,
                                               const std::filesystem::path& b, double tol) {
-  const auto ra = read_csv(a), rb = read_csv(b);
-  if (ra.empty()) return ::testing::AssertionFailure() << a << " is empty or missing";
-  if (ra.size() != rb.size()) {
-    return ::testing::AssertionFailure() << "row counts differ: " << ra.size() << " vs " << rb.size();
+  CsvTable ta, tb;
+  try {
+    ta = read_csv(a);
+    tb = read_csv(b);
+  } catch (const std::exception& e) {
+    return ::testing::AssertionFailure() << e.what();
+  }
+  if (ta.header != tb.header) return ::testing::AssertionFailure() << "headers differ";
+  if (ta.rows.size() != tb.rows.size()) {
+    return ::testing::AssertionFailure() << "row counts differ: " << ta.rows.size() << " vs "
+                                         << tb.rows.size();
   }
   double worst = 0.0;
-  for (std::size_t i = 0; i < ra.size(); ++i) {
-    if (ra[i].size() != rb[i].size()) return ::testing::AssertionFailure() << "row " << i << " width";
-    for (std::size_t j = 0; j < ra[i].size(); ++j) {
-      if (i == 0) {
-        if (ra[i][j] != rb[i][j]) return ::testing::AssertionFailure() << "header differs";
-        continue;
-      }
-      const double x = std::stod(ra[i][j]), y = std::stod(rb[i][j]);
+  for (std::size_t i = 0; i < ta.rows.size(); ++i) {
+    for (std::size_t j = 0; j < ta.header.size(); ++j) {
+      const double x = ta.number(i, j), y = tb.number(i, j);
       const double d = std::abs(x - y);
       worst = std::max(worst, d);
-      if (d > tol * std::max(1.0, std::abs(x))) {
-        return ::testing::AssertionFailure() << "row " << i << " column " << rb[0][j] << ": " << x
-                                             << " vs " << y;
+      if (!(d <= tol * std::max(1.0, std::abs(x)))) {  // NaN fails too
+        return ::testing::AssertionFailure() << "row " << i + 1 << " column " << ta.header[j]
+                                             << ": " << x << " vs " << y;
       }
     }
   }

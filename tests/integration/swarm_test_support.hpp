@@ -35,8 +35,8 @@ bool short_runs();
 inline constexpr int kMaxDomainOffset = 20;
 int test_domain(int offset);
 
-/// The folder of one test's files: <build tree>/test-tmp/<name> (SWARM_TEST_TMP_DIR), so
-/// that the trees and checkouts of one host never share one.
+/// The folder of one test's files: test_tmp_root() / name (tests/support/test_dir.hpp:
+/// <build tree>/test-tmp), so that the trees and checkouts of one host never share one.
 std::filesystem::path test_dir(const std::string& name);
 
 class LocalSwarm {
