@@ -303,16 +303,23 @@ TEST(Faults, BriefStopIsALeaseFlapNotALoss) {
   ProbedSwarm ps("faults_flap", 10, sets, {"--quiet", "--max-rate", "200"});
   LocalSwarm& swarm = ps.swarm;
   ASSERT_TRUE(ps.probe->wait_for_tick(200, 60s)) << read_file(ps.sim_log());
-  const auto stopped_at = std::chrono::steady_clock::now();
-  swarm.agent(2).send(SIGSTOP);
-  const auto expired = ps.probe->wait_for_lease_expiry(2, stopped_at, 10s);
-  // Give the sim's own lease timer (same lease, same last assertion) a moment to fire too;
-  // its loss confirmation comes 0.3 s after it.
-  std::this_thread::sleep_for(100ms);
-  swarm.agent(2).send(SIGCONT);
-  ASSERT_TRUE(expired.has_value()) << "UAV 2's Control lease never expired while stopped";
-  std::cout << "[ measured ] lease expired " << seconds_between(stopped_at, *expired)
-            << " s after SIGSTOP\n";
+  const std::string came_back = "agent 2: liveliness lease expired and came back";
+  // Up to 3 stops: should the sim's lease timer fire later than the probe's by more than the
+  // 0.1 s below, the agent is back before the sim noticed (no flap: stop again).
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    const auto stopped_at = std::chrono::steady_clock::now();
+    swarm.agent(2).send(SIGSTOP);
+    const auto expired = ps.probe->wait_for_lease_expiry(2, stopped_at, 10s);
+    // Give the sim's own lease timer (same lease, same last assertion) a moment to fire
+    // too; its loss confirmation comes 0.3 s after it.
+    std::this_thread::sleep_for(100ms);
+    swarm.agent(2).send(SIGCONT);
+    ASSERT_TRUE(expired.has_value()) << "UAV 2's Control lease never expired while stopped";
+    std::cout << "[ measured ] lease expired " << seconds_between(stopped_at, *expired)
+              << " s after SIGSTOP (stop " << attempt << ")\n";
+    if (wait_for_text(ps.sim_log(), came_back, 2s)) break;
+    ASSERT_TRUE(swarm.sim().running()) << "the run ended before the sim saw a flap";
+  }
   ASSERT_EQ(swarm.wait_all(300s), 0) << read_file(ps.sim_log());
   for (int id : {1, 2, 3}) EXPECT_EQ(swarm.agent(id).wait_for(1s), 0) << read_file(swarm.agent_log(id));
   const nlohmann::json s = swarm.summary();
@@ -320,8 +327,7 @@ TEST(Faults, BriefStopIsALeaseFlapNotALoss) {
   EXPECT_EQ(s["distributed"]["losses"].size(), 0u) << s["distributed"].dump();
   EXPECT_EQ(s["status"], "completed");
   EXPECT_TRUE(s["events"].empty()) << s["events"].dump();
-  EXPECT_NE(read_file(ps.sim_log()).find("agent 2: liveliness lease expired and came back"),
-            std::string::npos) << read_file(ps.sim_log());
+  EXPECT_NE(read_file(ps.sim_log()).find(came_back), std::string::npos) << read_file(ps.sim_log());
   const auto ref_dir = swarm.dir() / "in_process";
   run_in_process_reference("paper_fig5", sets, ref_dir);
   EXPECT_TRUE(trajectories_agree(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv", 1e-9));
