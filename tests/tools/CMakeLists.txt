@@ -38,6 +38,7 @@ set_tests_properties(swarm_launcher PROPERTIES LABELS "tools;integration" TIMEOU
 # `swarm compose`: the generated Docker Compose file parsed back with yaml-cpp (N = 1..60
 # services on an internal network, unique addresses, static peers), and the command's
 # errors and exit codes. Needs no Docker.
-swarm_add_test(compose_test SOURCES compose_test.cpp DEPS swarm_compose yaml-cpp LABELS "unit;tools")
+swarm_add_test(compose_test SOURCES compose_test.cpp DEPS swarm_compose yaml-cpp swarm_test_support_lib
+  LABELS "unit;tools")
 target_compile_definitions(compose_test PRIVATE SWARM_EXECUTABLE="$<TARGET_FILE:swarm>")
 add_dependencies(compose_test swarm)

@@ -14,12 +14,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "common/scenario.hpp"
+#include "tests/support/test_dir.hpp"
 #include "tools/swarm/compose.hpp"
 
 namespace swarm::cli {
@@ -174,8 +176,7 @@ TEST(Compose, OptionsReachTheServices) {
 }
 
 TEST(Compose, ScenarioFileIsMountedReadOnlyIntoTheSim) {
-  const fs::path dir = fs::temp_directory_path() / ("compose_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const swarm::testing::TestDir dir;  // <build tree>/test-tmp/<test>, removed afterwards
   const fs::path file = dir / "my scenario.yaml";
   std::ofstream(file) << scenario_text(4);
   const Scenario sc = load_scenario(file.string());
@@ -189,7 +190,6 @@ TEST(Compose, ScenarioFileIsMountedReadOnlyIntoTheSim) {
   EXPECT_TRUE(sim["volumes"][1]["read_only"].as<bool>());
   // Default output folder: out/<scenario name>, absolute.
   EXPECT_EQ(sim["volumes"][0]["source"].as<std::string>(), (fs::current_path() / "out/swarm_n4").string());
-  fs::remove_all(dir);
 }
 
 TEST(Compose, ExternalNetworkOnlyWhenAskedAndNeverInternalThen) {
@@ -274,11 +274,11 @@ Result run_swarm(const std::string& args, const fs::path& work) {
 class ComposeCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    work_ = fs::temp_directory_path() / ("compose_cli_" + std::to_string(::getpid()));
-    fs::remove_all(work_);
-    fs::create_directories(work_);
+    dir_ = std::make_unique<swarm::testing::TestDir>();  // per tree and test, removed after
+    work_ = dir_->path();
   }
-  void TearDown() override { fs::remove_all(work_); }
+  void TearDown() override { dir_.reset(); }
+  std::unique_ptr<swarm::testing::TestDir> dir_;
   fs::path work_;
 };
 
