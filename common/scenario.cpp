@@ -22,6 +22,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "common/scenario_params.hpp"
 #include "scenarios/builtin_scenarios.hpp"
 
 namespace swarm {
@@ -88,12 +89,6 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::string format_number(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 std::string join(std::span<const std::string_view> items, std::string_view sep = ", ") {
   std::string out;
   for (std::size_t i = 0; i < items.size(); ++i) {
@@ -141,17 +136,8 @@ std::string suggestion(std::string_view name, std::span<const std::string_view> 
 // Keys
 // ---------------------------------------------------------------------------------------
 
+// The keys under `params:` come from the parameter table (common/scenario_params.hpp).
 constexpr std::string_view kTopKeys[] = {"name", "description", "params", "uavs", "targets"};
-constexpr std::string_view kParamKeys[] = {
-    "m",   "J",    "phi_deg",  "k1", "k2", "K",        "repulsion", "kappa",
-    "rs",  "psi",  "psi_mode", "S",  "dt", "t_end",    "altitude",  "D",
-    "collision_radius", "rz_min", "converge_tol", "assignment"};
-constexpr std::string_view kAreaKeys[] = {"l", "w"};
-/// Names accepted by --set: the params keys, with D spelled out as D.l and D.w.
-constexpr std::string_view kOverrideKeys[] = {
-    "m",   "J",   "phi_deg",  "k1", "k2", "K",     "repulsion", "kappa",
-    "rs",  "psi", "psi_mode", "S",  "dt", "t_end", "altitude",  "D.l",
-    "D.w", "collision_radius", "rz_min", "converge_tol", "assignment"};
 constexpr std::string_view kUavKeys[] = {"id", "x", "y", "z", "theta_deg",
                                          "v",  "omega", "vz", "altitude_cmd"};
 constexpr std::string_view kTargetKeys[] = {"id", "x", "y", "z", "motion"};
@@ -289,18 +275,23 @@ class Context {
     return f.node.Scalar();
   }
 
-  template <typename E>
-  E enumeration(const Field& f, std::span<const std::pair<std::string_view, E>> values) const {
-    std::vector<std::string_view> names;
-    for (const auto& [name, value] : values) names.push_back(name);
+  /// The index in `names` of the scalar `f`; anything else fails, listing the names.
+  std::size_t choice(const Field& f, std::span<const std::string_view> names) const {
     if (f.node.IsScalar()) {
-      for (const auto& [name, value] : values) {
-        if (f.node.Scalar() == name) return value;
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        if (f.node.Scalar() == names[i]) return i;
       }
     }
     std::string msg = "must be one of " + join(names) + "; got " + describe(f.node);
     if (f.node.IsScalar()) msg += suggestion(f.node.Scalar(), names);
     fail(f, msg);
+  }
+
+  template <typename E>
+  E enumeration(const Field& f, std::span<const std::pair<std::string_view, E>> values) const {
+    std::vector<std::string_view> names;
+    for (const auto& [name, value] : values) names.push_back(name);
+    return values[choice(f, names)].second;
   }
 
  private:
@@ -377,12 +368,6 @@ Field element(const Field& seq, std::size_t i) {
 // Parameters
 // ---------------------------------------------------------------------------------------
 
-constexpr std::pair<std::string_view, RepulsionProfile> kRepulsionNames[] = {
-    {"none", RepulsionProfile::kNone},
-    {"gaussian3d", RepulsionProfile::kGaussian3d},
-    {"altitude", RepulsionProfile::kAltitude}};
-constexpr std::pair<std::string_view, PsiMode> kPsiModeNames[] = {
-    {"paper", PsiMode::kPaper}, {"antisymmetric", PsiMode::kAntisymmetric}};
 constexpr std::pair<std::string_view, TargetMotionSpec::Type> kMotionNames[] = {
     {"static", TargetMotionSpec::Type::kStatic},
     {"constant_velocity", TargetMotionSpec::Type::kConstantVelocity},
@@ -435,62 +420,55 @@ Eigen::Matrix3d parse_matrix(const Context& ctx, const Field& f) {
   return K;
 }
 
+void read_param(const Context& ctx, const ParamDescriptor& d, const Field& f,
+                ScenarioParams& p) {
+  switch (d.type) {
+    case ParamType::kNumber: p.*d.number = ctx.number(f); break;
+    case ParamType::kChoice: d.choice->set(p, ctx.choice(f, d.choice->names)); break;
+    case ParamType::kVector3: {
+      const auto v = number_list(ctx, f, 3, "3 numbers [x, y, z]");
+      p.*d.vector3 = {v[0], v[1], v[2]};
+      break;
+    }
+    case ParamType::kMatrix3: p.*d.matrix3 = parse_matrix(ctx, f); break;
+  }
+}
+
+/// Nested parameter mappings already read (and their keys checked), by parent key ("D").
+using Groups = std::map<std::string, MapReader, std::less<>>;
+
+/// The field of table key `key` ("kappa", "D.l") if the file gives it. A nested key's
+/// parent mapping is read the first time one of its keys is asked for (one level only).
+std::optional<Field> given_field(const Context& ctx, const MapReader& top, Groups& groups,
+                                 std::string_view key) {
+  const std::size_t dot = key.find('.');
+  if (dot == std::string_view::npos) return top.get(key);
+  const std::string_view parent = key.substr(0, dot);
+  auto it = groups.find(parent);
+  if (it == groups.end()) {
+    const std::optional<Field> pf = top.get(parent);
+    if (!pf) return std::nullopt;
+    const std::vector<std::string_view> keys = param_keys_under(parent);
+    it = groups.emplace(std::string(parent), MapReader(ctx, *pf, keys, join(keys, " and ")))
+             .first;
+  }
+  return it->second.get(key.substr(dot + 1));
+}
+
+/// Every parameter of the table that the `params:` mapping gives, in table order.
 ParsedParams parse_params(const Context& ctx, const std::optional<Field>& field) {
   ParsedParams out;
-  ScenarioParams& p = out.params;
   if (!field) return out;
   out.params_field = *field;
   if (field->node.IsNull()) return out;  // "params:" with nothing under it: all defaults
 
-  const MapReader m(ctx, *field, kParamKeys, "parameters");
-  for (const auto& [name, f] : m.entries()) out.fields.emplace(name, f);
-
-  const auto num = [&](std::string_view key, double& dst) {
-    if (auto f = m.get(key)) dst = ctx.number(*f);
-  };
-  num("m", p.m);
-  num("J", p.J);
-  num("phi_deg", p.phi_deg);
-  num("k1", p.k1);
-  num("k2", p.k2);
-  if (auto f = m.get("K")) p.K = parse_matrix(ctx, *f);
-  if (auto f = m.get("repulsion")) {
-    p.repulsion = ctx.enumeration<RepulsionProfile>(*f, kRepulsionNames);
-  }
-  num("kappa", p.kappa);
-  num("rs", p.rs);
-  if (auto f = m.get("psi")) {
-    const auto v = number_list(ctx, *f, 3, "3 numbers [x, y, z]");
-    p.psi = {v[0], v[1], v[2]};
-  }
-  if (auto f = m.get("psi_mode")) p.psi_mode = ctx.enumeration<PsiMode>(*f, kPsiModeNames);
-  num("S", p.S);
-  num("dt", p.dt);
-  num("t_end", p.t_end);
-  num("altitude", p.altitude);
-  if (auto f = m.get("D")) {
-    const MapReader d(ctx, *f, kAreaKeys, "l and w");
-    if (auto l = d.get("l")) {
-      p.D_l = ctx.number(*l);
-      out.fields.emplace("D.l", *l);
-    }
-    if (auto w = d.get("w")) {
-      p.D_w = ctx.number(*w);
-      out.fields.emplace("D.w", *w);
-    }
-  }
-  num("collision_radius", p.collision_radius);
-  num("rz_min", p.rz_min);
-  num("converge_tol", p.converge_tol);
-  if (auto f = m.get("assignment")) {
-    static constexpr std::string_view kNames[] = {"greedy", "optimal"};
-    const std::string name = f->node.IsScalar() ? f->node.Scalar() : std::string();
-    try {
-      if (!f->node.IsScalar()) throw std::invalid_argument("not a scalar");
-      p.assignment = parse_assignment_method(name);
-    } catch (const std::invalid_argument&) {
-      ctx.fail(*f, "must be one of " + join(kNames) + "; got " + describe(f->node) +
-                       (f->node.IsScalar() ? suggestion(name, kNames) : std::string()));
+  const MapReader top(ctx, *field, param_keys_under(""), "parameters");
+  for (const auto& [name, f] : top.entries()) out.fields.emplace(name, f);
+  Groups groups;
+  for (const ParamDescriptor& d : scenario_param_table()) {
+    if (const std::optional<Field> f = given_field(ctx, top, groups, d.key)) {
+      read_param(ctx, d, *f, out.params);
+      out.fields.emplace(std::string(d.key), *f);
     }
   }
   return out;
@@ -507,82 +485,71 @@ Field blame(const Context& ctx, const ParsedParams& pp, std::string_view a, std:
   return fa;
 }
 
+void check_hurwitz(const Context& ctx, const Field& f, const Eigen::Matrix3d& K) {
+  const Eigen::EigenSolver<Eigen::Matrix3d> solver(K, /*computeEigenvectors=*/false);
+  if (solver.info() != Eigen::Success) ctx.fail(f, "eigenvalues could not be computed");
+  const Eigen::Vector3cd ev = solver.eigenvalues();
+  std::string list;
+  bool hurwitz = true;
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    const std::complex<double> l = ev(i);
+    if (!(l.real() < 0.0)) hurwitz = false;
+    if (i > 0) list += ", ";
+    list += shortest_number(l.real());
+    if (l.imag() != 0.0) {
+      list += (l.imag() > 0 ? "+" : "-") + shortest_number(std::abs(l.imag())) + "i";
+    }
+  }
+  if (!hurwitz) {
+    ctx.fail(f, "must be Hurwitz (every eigenvalue with a negative real part); eigenvalues are " +
+                    list);
+  }
+}
+
+/// The check of `d`'s rule on its value alone, e.g. "must be > 0 kg, got 0".
+void check_rule(const Context& ctx, const ParsedParams& pp, const ParamDescriptor& d) {
+  const ScenarioParams& p = pp.params;
+  if (d.rule == ParamRule::kAny) return;
+  if (d.rule == ParamRule::kHurwitz) {
+    if (const auto& K = p.*d.matrix3) check_hurwitz(ctx, pp.at(d.key), *K);
+    return;
+  }
+  const double v = p.*d.number;
+  const bool ok = d.rule == ParamRule::kPositive      ? v > 0.0
+                  : d.rule == ParamRule::kNonNegative ? v >= 0.0
+                                                      : (v > d.lo && v < d.hi);
+  if (ok) return;
+  const std::string unit = d.unit == "deg" ? "degrees" : std::string(d.unit);
+  ctx.fail(pp.at(d.key), std::string(d.rule == ParamRule::kOpenRange ? "must lie in " : "must be ") +
+                             param_rule_text(d) + (unit.empty() ? "" : " " + unit) +
+                             std::string(d.why) + ", got " + shortest_number(v));
+}
+
+/// Every row's own rule in table order, then the checks that involve two parameters.
 void validate_params(const Context& ctx, const ParsedParams& pp) {
   const ScenarioParams& p = pp.params;
-  const auto got = [](double v) { return ", got " + format_number(v); };
-  const auto positive = [&](std::string_view key, double v, std::string_view unit) {
-    if (!(v > 0.0)) {
-      ctx.fail(pp.at(key), "must be > 0" + std::string(unit) + got(v));
-    }
-  };
-  const auto non_negative = [&](std::string_view key, double v, std::string_view unit) {
-    if (!(v >= 0.0)) {
-      ctx.fail(pp.at(key), "must be >= 0" + std::string(unit) + got(v));
-    }
-  };
-
-  positive("m", p.m, " kg");
-  positive("J", p.J, " kg m^2");
-  if (!(p.phi_deg > 0.0 && p.phi_deg < 90.0)) {
-    ctx.fail(pp.at("phi_deg"), "must lie in (0, 90) degrees" + got(p.phi_deg));
-  }
-  positive("k1", p.k1, " 1/s");
-  if (!(p.k2 > 0.0)) {
-    ctx.fail(pp.at("k2"), "must be > 0 1/s, so that K = -k2 I is Hurwitz" + got(p.k2));
-  }
-  if (p.K) {
-    const Eigen::EigenSolver<Eigen::Matrix3d> solver(*p.K, /*computeEigenvectors=*/false);
-    if (solver.info() != Eigen::Success) {
-      ctx.fail(pp.at("K"), "eigenvalues could not be computed");
-    }
-    const Eigen::Vector3cd ev = solver.eigenvalues();
-    std::string list;
-    bool hurwitz = true;
-    for (Eigen::Index i = 0; i < 3; ++i) {
-      const std::complex<double> l = ev(i);
-      if (!(l.real() < 0.0)) hurwitz = false;
-      if (i > 0) list += ", ";
-      list += format_number(l.real());
-      if (l.imag() != 0.0) {
-        list += (l.imag() > 0 ? "+" : "-") + format_number(std::abs(l.imag())) + "i";
-      }
-    }
-    if (!hurwitz) {
-      ctx.fail(pp.at("K"),
-               "must be Hurwitz (every eigenvalue with a negative real part); eigenvalues are " +
-                   list);
-    }
-  }
-  non_negative("kappa", p.kappa, " 1/s^2");
-  positive("rs", p.rs, " m");
-  non_negative("S", p.S, " m");
-  positive("dt", p.dt, " s");
-  positive("t_end", p.t_end, " s");
-  positive("D.l", p.D_l, " m");
-  positive("D.w", p.D_w, " m");
-  non_negative("collision_radius", p.collision_radius, " m");
-  non_negative("rz_min", p.rz_min, " m");
-  positive("converge_tol", p.converge_tol, " m");
+  const auto got = [](double v) { return ", got " + shortest_number(v); };
+  for (const ParamDescriptor& d : scenario_param_table()) check_rule(ctx, pp, d);
 
   if (!(p.altitude > p.rz_min)) {
     const Field f = blame(ctx, pp, "altitude", "rz_min");
     if (f.path == "params.rz_min") {
-      ctx.fail(f, "must be below the commanded altitude " + format_number(p.altitude) +
+      ctx.fail(f, "must be below the commanded altitude " + shortest_number(p.altitude) +
                       " m" + got(p.rz_min));
     }
-    ctx.fail(f, "must be above rz_min = " + format_number(p.rz_min) + " m" + got(p.altitude));
+    ctx.fail(f, "must be above rz_min = " + shortest_number(p.rz_min) + " m" + got(p.altitude));
   }
 
   const double ratio = p.t_end / p.dt;
   const double steps = std::round(ratio);
   if (!(ratio <= 1e12)) {
     ctx.fail(blame(ctx, pp, "t_end", "dt"),
-             "t_end / dt = " + format_number(ratio) + " steps is too many (at most 1e12)");
+             "t_end / dt = " + shortest_number(ratio) + " steps is too many (at most 1e12)");
   }
   if (steps < 1.0 || std::abs(ratio - steps) > 1e-9 * ratio) {
     ctx.fail(blame(ctx, pp, "t_end", "dt"),
-             "t_end = " + format_number(p.t_end) + " s must be a whole number of steps of dt = " +
-                 format_number(p.dt) + " s (t_end / dt = " + format_number(ratio) + ")");
+             "t_end = " + shortest_number(p.t_end) + " s must be a whole number of steps of dt = " +
+                 shortest_number(p.dt) + " s (t_end / dt = " + shortest_number(ratio) + ")");
   }
 }
 
@@ -623,13 +590,13 @@ std::vector<UavSpec> parse_uavs(const Context& ctx, const MapReader& root,
     if (auto f = m.get("altitude_cmd")) {
       u.altitude_cmd = ctx.number(*f);
       if (!(u.altitude_cmd > p.rz_min)) {
-        ctx.fail(*f, "commanded altitude must be above rz_min = " + format_number(p.rz_min) +
-                         " m, got " + format_number(u.altitude_cmd));
+        ctx.fail(*f, "commanded altitude must be above rz_min = " + shortest_number(p.rz_min) +
+                         " m, got " + shortest_number(u.altitude_cmd));
       }
     }
     if (!(u.z > p.rz_min)) {
-      ctx.fail(z, "starting altitude must be above rz_min = " + format_number(p.rz_min) +
-                      " m, got " + format_number(u.z));
+      ctx.fail(z, "starting altitude must be above rz_min = " + shortest_number(p.rz_min) +
+                      " m, got " + shortest_number(u.z));
     }
     if (auto [it, fresh] = ids.emplace(u.id, id); !fresh) {
       ctx.fail(id, "duplicate UAV id " + std::to_string(u.id) + " (also used by " +
@@ -679,7 +646,7 @@ TargetMotionSpec parse_motion(const Context& ctx, const Field& field) {
       const Field radius = m.require("radius");
       motion.radius = ctx.number(radius);
       if (!(motion.radius >= 0.0)) {
-        ctx.fail(radius, "circle radius must be >= 0 m, got " + format_number(motion.radius));
+        ctx.fail(radius, "circle radius must be >= 0 m, got " + shortest_number(motion.radius));
       }
       motion.omega = ctx.number(m.require("omega"));
       if (auto f = m.get("phase_deg")) motion.phase_deg = ctx.number(*f);
@@ -759,54 +726,66 @@ std::vector<YAML::Node> override_list(const ParamOverride& o, const std::string&
   return out;
 }
 
+/// The YAML value of override `o` for parameter `d` (path `path`, for errors).
+YAML::Node override_value(const ParamDescriptor& d, const ParamOverride& o,
+                          const std::string& path) {
+  YAML::Node value;
+  if (d.type == ParamType::kVector3) {
+    for (const YAML::Node& item : override_list(o, path)) value.push_back(item);
+  } else if (d.type == ParamType::kMatrix3) {
+    const std::vector<YAML::Node> items = override_list(o, path);
+    if (items.size() != 9) {
+      override_error(o, path, "expected 9 comma-separated numbers (row-major), got " +
+                                  std::to_string(items.size()));
+    }
+    for (std::size_t r = 0; r < 3; ++r) {
+      YAML::Node row;
+      for (std::size_t c = 0; c < 3; ++c) row.push_back(items[3 * r + c]);
+      value.push_back(row);
+    }
+  } else {
+    value = override_scalar(o, path, o.value);
+  }
+  return value;
+}
+
+/// Sets root.params.KEY (a dotted key is nested) to `value`, making missing or null
+/// mappings on the way. False, changing nothing more, when something on the way is not a
+/// mapping: the parser then reports that against the file.
+bool put_param(YAML::Node& root, std::string_view key, const YAML::Node& value) {
+  if (!root["params"] || root["params"].IsNull()) {
+    root["params"] = YAML::Node(YAML::NodeType::Map);
+  }
+  YAML::Node node = root["params"];
+  for (std::size_t dot = key.find('.'); dot != std::string_view::npos; dot = key.find('.')) {
+    if (!node.IsMap()) return false;
+    const std::string part(key.substr(0, dot));
+    if (!node[part] || node[part].IsNull()) node[part] = YAML::Node(YAML::NodeType::Map);
+    node.reset(node[part]);  // rebinds; assignment would overwrite the value
+    key.remove_prefix(dot + 1);
+  }
+  if (!node.IsMap()) return false;
+  node[std::string(key)] = value;
+  return true;
+}
+
 /// Writes every override into root.params; returns key path -> "key=value" of each.
 std::map<std::string, std::string> apply_overrides(YAML::Node& root,
                                                    const std::vector<ParamOverride>& overrides) {
   std::map<std::string, std::string> applied;
   for (const ParamOverride& o0 : overrides) {
-    ParamOverride o{std::string(trim(o0.key)), std::string(trim(o0.value))};
+    const ParamOverride o{std::string(trim(o0.key)), std::string(trim(o0.value))};
     std::string name = o.key;
     if (name.rfind("params.", 0) == 0) name = name.substr(7);
-    if (std::find(std::begin(kOverrideKeys), std::end(kOverrideKeys), name) ==
-        std::end(kOverrideKeys)) {
+    const ParamDescriptor* d = find_param(name);
+    if (d == nullptr) {
+      const std::vector<std::string_view> known = param_override_keys();
       throw ScenarioError(kSetSource, 0, o.key,
-                          "unknown parameter '" + o.key + "'" + suggestion(name, kOverrideKeys) +
-                              "; known: " + join(kOverrideKeys));
+                          "unknown parameter '" + o.key + "'" + suggestion(name, known) +
+                              "; known: " + join(known));
     }
     const std::string path = "params." + name;
-
-    YAML::Node value;
-    if (name == "psi") {
-      for (const YAML::Node& item : override_list(o, path)) value.push_back(item);
-    } else if (name == "K") {
-      const std::vector<YAML::Node> items = override_list(o, path);
-      if (items.size() != 9) {
-        override_error(o, path, "expected 9 comma-separated numbers (row-major), got " +
-                                    std::to_string(items.size()));
-      }
-      for (std::size_t r = 0; r < 3; ++r) {
-        YAML::Node row;
-        for (std::size_t c = 0; c < 3; ++c) row.push_back(items[3 * r + c]);
-        value.push_back(row);
-      }
-    } else {
-      value = override_scalar(o, path, o.value);
-    }
-
-    if (!root["params"] || root["params"].IsNull()) {
-      root["params"] = YAML::Node(YAML::NodeType::Map);
-    }
-    YAML::Node params = root["params"];
-    if (!params.IsMap()) continue;  // reported by the parser, against the file
-    if (name == "D.l" || name == "D.w") {
-      if (!params["D"] || params["D"].IsNull()) params["D"] = YAML::Node(YAML::NodeType::Map);
-      YAML::Node d = params["D"];
-      if (!d.IsMap()) continue;  // reported by the parser, against the file
-      d[name.substr(2)] = value;
-    } else {
-      params[name] = value;
-    }
-    applied[path] = o.key + "=" + o.value;
+    if (put_param(root, name, override_value(*d, o, path))) applied[path] = o.key + "=" + o.value;
   }
   return applied;
 }

@@ -1,17 +1,12 @@
 #include "common/scenario_yaml.hpp"
 
-#include <charconv>
+#include <cstdio>
 #include <sstream>
+
+#include "common/scenario_params.hpp"
 
 namespace swarm {
 namespace {
-
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, r.ptr);
-  return s;
-}
 
 // YAML double-quoted scalar: escape backslash, quote and control characters.
 std::string quoted(const std::string& text) {
@@ -41,32 +36,40 @@ const char* motion_name(TargetMotionSpec::Type t) {
   return "static";
 }
 
+std::string num(double v) { return shortest_number(v); }
+
+/// The `params:` block from the parameter table: one line per key, a nested group
+/// (D.l, D.w: adjacent rows) as one flow mapping, an unset optional left out.
+void write_params(std::ostringstream& y, const ScenarioParams& p) {
+  const auto table = scenario_param_table();
+  for (std::size_t i = 0; i < table.size();) {
+    const std::string_view key = table[i].key;
+    const std::size_t dot = key.find('.');
+    if (dot == std::string_view::npos) {
+      const std::string value = param_value_yaml(table[i], p);
+      if (!value.empty()) y << "  " << key << ": " << value << "\n";
+      ++i;
+      continue;
+    }
+    const std::string_view parent = key.substr(0, dot + 1);  // "D."
+    y << "  " << key.substr(0, dot) << ": {";
+    for (bool first = true; i < table.size() && table[i].key.starts_with(parent); ++i) {
+      y << (first ? "" : ", ") << table[i].key.substr(parent.size()) << ": "
+        << param_value_yaml(table[i], p);
+      first = false;
+    }
+    y << "}\n";
+  }
+}
+
 }  // namespace
 
 std::string scenario_to_yaml(const Scenario& s) {
-  const ScenarioParams& p = s.params;
   std::ostringstream y;
   y << "name: " << quoted(s.name) << "\n";
   y << "description: " << quoted(s.description) << "\n";
   y << "params:\n";
-  y << "  m: " << num(p.m) << "\n  J: " << num(p.J) << "\n  phi_deg: " << num(p.phi_deg) << "\n";
-  y << "  k1: " << num(p.k1) << "\n  k2: " << num(p.k2) << "\n";
-  if (p.K) {
-    y << "  K: [";
-    for (int r = 0; r < 3; ++r) {
-      y << (r ? ", " : "") << "[" << num((*p.K)(r, 0)) << ", " << num((*p.K)(r, 1)) << ", "
-        << num((*p.K)(r, 2)) << "]";
-    }
-    y << "]\n";
-  }
-  y << "  repulsion: " << to_string(p.repulsion) << "\n  kappa: " << num(p.kappa)
-    << "\n  rs: " << num(p.rs) << "\n  psi: [" << num(p.psi[0]) << ", " << num(p.psi[1]) << ", "
-    << num(p.psi[2]) << "]\n  psi_mode: " << to_string(p.psi_mode) << "\n  S: " << num(p.S)
-    << "\n  dt: " << num(p.dt) << "\n  t_end: " << num(p.t_end)
-    << "\n  altitude: " << num(p.altitude) << "\n  D: {l: " << num(p.D_l) << ", w: " << num(p.D_w)
-    << "}\n  collision_radius: " << num(p.collision_radius) << "\n  rz_min: " << num(p.rz_min)
-    << "\n  converge_tol: " << num(p.converge_tol) << "\n  assignment: " << to_string(p.assignment)
-    << "\n";
+  write_params(y, s.params);
   y << "uavs:\n";
   for (const UavSpec& u : s.uavs) {
     y << "  - {id: " << u.id << ", x: " << num(u.x) << ", y: " << num(u.y) << ", z: " << num(u.z)

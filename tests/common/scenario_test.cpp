@@ -9,12 +9,16 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <numbers>
 #include <set>
 #include <stdexcept>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "common/scenario_params.hpp"
+#include "tests/common/scenario_compare.hpp"
 
 namespace swarm {
 namespace {
@@ -129,62 +133,7 @@ std::string replace_first(std::string text, const std::string& from, const std::
   }
 }
 
-void expect_same(const Scenario& a, const Scenario& b) {
-  EXPECT_EQ(a.name, b.name);
-  EXPECT_EQ(a.description, b.description);
-  const ScenarioParams &p = a.params, &q = b.params;
-  EXPECT_EQ(p.m, q.m);
-  EXPECT_EQ(p.J, q.J);
-  EXPECT_EQ(p.phi_deg, q.phi_deg);
-  EXPECT_EQ(p.k1, q.k1);
-  EXPECT_EQ(p.k2, q.k2);
-  ASSERT_EQ(p.K.has_value(), q.K.has_value());
-  if (p.K) {
-    EXPECT_EQ(*p.K, *q.K);
-  }
-  EXPECT_EQ(p.repulsion, q.repulsion);
-  EXPECT_EQ(p.kappa, q.kappa);
-  EXPECT_EQ(p.rs, q.rs);
-  EXPECT_EQ(p.psi, q.psi);
-  EXPECT_EQ(p.psi_mode, q.psi_mode);
-  EXPECT_EQ(p.S, q.S);
-  EXPECT_EQ(p.dt, q.dt);
-  EXPECT_EQ(p.t_end, q.t_end);
-  EXPECT_EQ(p.altitude, q.altitude);
-  EXPECT_EQ(p.D_l, q.D_l);
-  EXPECT_EQ(p.D_w, q.D_w);
-  EXPECT_EQ(p.collision_radius, q.collision_radius);
-  EXPECT_EQ(p.rz_min, q.rz_min);
-  EXPECT_EQ(p.converge_tol, q.converge_tol);
-  EXPECT_EQ(p.assignment, q.assignment);
-  ASSERT_EQ(a.uavs.size(), b.uavs.size());
-  for (std::size_t i = 0; i < a.uavs.size(); ++i) {
-    const UavSpec &u = a.uavs[i], &w = b.uavs[i];
-    EXPECT_EQ(u.id, w.id);
-    EXPECT_EQ(u.x, w.x);
-    EXPECT_EQ(u.y, w.y);
-    EXPECT_EQ(u.z, w.z);
-    EXPECT_EQ(u.theta_deg, w.theta_deg);
-    EXPECT_EQ(u.v, w.v);
-    EXPECT_EQ(u.omega, w.omega);
-    EXPECT_EQ(u.vz, w.vz);
-    EXPECT_EQ(u.altitude_cmd, w.altitude_cmd);
-  }
-  ASSERT_EQ(a.targets.size(), b.targets.size());
-  for (std::size_t i = 0; i < a.targets.size(); ++i) {
-    const TargetSpec &t = a.targets[i], &r = b.targets[i];
-    EXPECT_EQ(t.id, r.id);
-    EXPECT_EQ(t.x, r.x);
-    EXPECT_EQ(t.y, r.y);
-    EXPECT_EQ(t.z, r.z);
-    EXPECT_EQ(t.motion.type, r.motion.type);
-    EXPECT_EQ(t.motion.vx, r.motion.vx);
-    EXPECT_EQ(t.motion.vy, r.motion.vy);
-    EXPECT_EQ(t.motion.radius, r.motion.radius);
-    EXPECT_EQ(t.motion.omega, r.motion.omega);
-    EXPECT_EQ(t.motion.phase_deg, r.motion.phase_deg);
-  }
-}
+using scenario_testing::expect_same_scenario;
 
 std::string read_file(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -271,14 +220,8 @@ TEST(ScenarioParse, DefaultsComeFromTheHeader) {
   EXPECT_EQ(p.k2, 1.0);
   EXPECT_FALSE(p.K.has_value());
   EXPECT_EQ(p.repulsion, RepulsionProfile::kGaussian3d);
-  if (s.name == "swarm_24x4") {
-    // The swarm needs stronger, wider repulsion to keep 20 UAVs at the centroid apart.
-    EXPECT_EQ(p.kappa, 5.0);
-    EXPECT_EQ(p.rs, 6.0);
-  } else {
-    EXPECT_EQ(p.kappa, 2.0);
-    EXPECT_EQ(p.rs, 3.0);
-  }
+  EXPECT_EQ(p.kappa, 2.0);
+  EXPECT_EQ(p.rs, 3.0);
   EXPECT_EQ(p.psi, (std::array<double, 3>{1.0, 1.0, 1.0}));
   EXPECT_EQ(p.psi_mode, PsiMode::kPaper);
   EXPECT_EQ(p.S, 3.0);
@@ -293,6 +236,9 @@ TEST(ScenarioParse, DefaultsComeFromTheHeader) {
   EXPECT_EQ(p.converge_tol, 1.0);
   EXPECT_EQ(p.assignment, AssignmentMethod::kGreedy);
   EXPECT_EQ(p.gain_matrix(), -Eigen::Matrix3d::Identity());
+  for (const ParamDescriptor& row : scenario_param_table()) {  // every row, new ones too
+    EXPECT_EQ(param_value_yaml(row, p), param_value_yaml(row, d)) << row.key;
+  }
 
   ASSERT_EQ(s.uavs.size(), 1u);
   const UavSpec& u = s.uavs[0];
@@ -465,7 +411,7 @@ targets:
 )";
   const Scenario y = parse_scenario(kYaml, "same.yaml");
   const Scenario j = parse_scenario(kJson, "same.json");
-  expect_same(y, j);
+  expect_same_scenario(y, j);
   EXPECT_EQ(j.params.repulsion, RepulsionProfile::kAltitude);
   EXPECT_EQ(j.params.psi, (std::array<double, 3>{1.0, -2.0, 0.5}));
   EXPECT_EQ(j.uavs.front().id, 1);
@@ -474,7 +420,7 @@ targets:
   // A JSON file through load_scenario, and JSON errors carry lines too.
   TempDir tmp;
   const fs::path p = tmp.write("same.json", kJson);
-  expect_same(load_scenario(p.string()), y);
+  expect_same_scenario(load_scenario(p.string()), y);
   std::string bad = kJson;
   bad = replace_first(bad, "\"dt\": 0.02", "\"dt\": \"0.02\"");  // a string, on line 10
   EXPECT_TRUE(fails_with(bad, 10, "params.dt", "expected a number, got the string \"0.02\""));
@@ -571,7 +517,7 @@ TEST(BuiltinScenarios, EmbeddedTextEqualsTheFilesOnDisk) {
     EXPECT_EQ(from_file.source, (dir / (name + ".yaml")).string());
     EXPECT_EQ(builtin.source, "builtin:" + name);
     EXPECT_EQ(builtin.name, name);  // each file's name: matches its file name
-    expect_same(from_file, builtin);
+    expect_same_scenario(from_file, builtin);
   }
 }
 
@@ -743,13 +689,12 @@ TEST(LoadScenario, DirectoryIsNotAScenario) {
 
 TEST(LoadScenario, ErrorsInAFileNameTheFileAndLine) {
   TempDir tmp;
-  const fs::path p = tmp.write("bad.yaml", base_with(6, "  phi_deg: 95"));
+  const fs::path p = tmp.write("bad.yaml", base_with(15, "  dt: 0"));
   try {
     load_scenario(p.string());
     FAIL() << "no ScenarioError";
   } catch (const ScenarioError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              p.string() + ":6: params.phi_deg: must lie in (0, 90) degrees, got 95");
+    EXPECT_EQ(std::string(e.what()), p.string() + ":15: params.dt: must be > 0 s, got 0");
   }
 }
 
@@ -777,8 +722,8 @@ TEST(ScenarioErrors, MessageFormat) {
   EXPECT_EQ(e.file(), "scenarios/x.yaml");
   EXPECT_EQ(e.line(), 12);
   EXPECT_EQ(e.key(), "params.phi_deg");
-  EXPECT_TRUE(fails_with(base_with(6, "  phi_deg: 95"), 6, "params.phi_deg",
-                         "must lie in (0, 90) degrees, got 95"));
+  const ScenarioError file_level("x.yaml", 3, "", "YAML syntax error: bad");
+  EXPECT_STREQ(file_level.what(), "x.yaml:3: YAML syntax error: bad");  // no key, no ": : "
 }
 
 TEST(ScenarioErrors, UnknownKeysAtEveryLevel) {
@@ -1118,16 +1063,20 @@ TEST(ScenarioOverrides, LaterOverrideWins) {
 }
 
 TEST(ScenarioOverrides, UnknownKeyRejected) {
-  EXPECT_TRUE(fails_with(kBase, 0, "kapa", "unknown parameter 'kapa' (did you mean 'kappa'?)",
+  EXPECT_TRUE(fails_with(kBase, 0, "kapa",
+                         "unknown parameter 'kapa' (did you mean 'kappa'?); known: m, J, phi_deg, "
+                         "k1, k2, K, repulsion, kappa, rs, psi, psi_mode, S, dt, t_end, altitude, "
+                         "D.l, D.w, collision_radius, rz_min, converge_tol, assignment",
                          {{"kapa", "3"}}, "--set"));
+  EXPECT_TRUE(fails_with(kBase, 0, "params.D.x", "(did you mean 'D.l'?)", {{"params.D.x", "3"}},
+                         "--set"));
   EXPECT_TRUE(fails_with(kBase, 0, "D", "unknown parameter", {{"D", "{l: 1, w: 2}"}}, "--set"));
   EXPECT_TRUE(fails_with(kBase, 0, "uavs", "unknown parameter", {{"uavs", "[]"}}, "--set"));
 }
 
 TEST(ScenarioOverrides, BadValueRejectedWithKey) {
-  EXPECT_TRUE(fails_with(kBase, 0, "params.kappa", "expected a number, got 'abc'",
-                         {{"kappa", "abc"}}, "--set"));
-  EXPECT_TRUE(fails_with(kBase, 0, "params.kappa", "(from --set kappa=abc, applied to x.yaml)",
+  EXPECT_TRUE(fails_with(kBase, 0, "params.kappa",
+                         "expected a number, got 'abc' (from --set kappa=abc, applied to x.yaml)",
                          {{"kappa", "abc"}}, "--set"));
   EXPECT_TRUE(fails_with(kBase, 0, "params.kappa", "must be >= 0", {{"kappa", "-1"}}, "--set"));
   EXPECT_TRUE(fails_with(kBase, 0, "params.phi_deg", "must lie in (0, 90) degrees, got 95",
@@ -1153,6 +1102,141 @@ TEST(ScenarioOverrides, BadValueRejectedWithKey) {
   EXPECT_TRUE(fails_with(kBase, 0, "params.dt", "whole number", {{"dt", "0.03"}}, "--set"));
   EXPECT_TRUE(fails_with(kBase, 0, "params.rz_min", "below the commanded altitude",
                          {{"rz_min", "30"}}, "--set"));
+}
+
+// ---------------------------------------------------------------------------------------
+// The parameter table (common/scenario_params.hpp)
+// ---------------------------------------------------------------------------------------
+
+TEST(ScenarioParamTable, RowsAreConsistent) {
+  std::set<std::string_view> keys;
+  for (const ParamDescriptor& d : scenario_param_table()) {
+    SCOPED_TRACE(std::string(d.key));
+    EXPECT_TRUE(keys.insert(d.key).second) << "duplicate key";
+    EXPECT_EQ(find_param(d.key), &d);
+    EXPECT_FALSE(d.description.empty());
+    EXPECT_EQ(d.number != nullptr, d.type == ParamType::kNumber);
+    EXPECT_EQ(d.choice != nullptr, d.type == ParamType::kChoice);
+    EXPECT_EQ(d.vector3 != nullptr, d.type == ParamType::kVector3);
+    EXPECT_EQ(d.matrix3 != nullptr, d.type == ParamType::kMatrix3);
+    if (d.rule == ParamRule::kPositive || d.rule == ParamRule::kNonNegative ||
+        d.rule == ParamRule::kOpenRange) {
+      EXPECT_EQ(d.type, ParamType::kNumber);
+    }
+    if (d.rule == ParamRule::kHurwitz) {
+      EXPECT_EQ(d.type, ParamType::kMatrix3);
+    }
+    if (d.rule == ParamRule::kOpenRange) {
+      EXPECT_LT(d.lo, d.hi);
+    }
+    EXPECT_LE(std::count(d.key.begin(), d.key.end(), '.'), 1) << "one level of nesting";
+  }
+  EXPECT_EQ(find_param("D"), nullptr);
+  EXPECT_EQ(find_param("kapa"), nullptr);
+}
+
+TEST(ScenarioParamTable, KeyLists) {
+  using Keys = std::vector<std::string_view>;
+  EXPECT_EQ(param_keys_under(""),
+            (Keys{"m", "J", "phi_deg", "k1", "k2", "K", "repulsion", "kappa", "rs", "psi",
+                  "psi_mode", "S", "dt", "t_end", "altitude", "D", "collision_radius", "rz_min",
+                  "converge_tol", "assignment"}));
+  EXPECT_EQ(param_keys_under("D"), (Keys{"l", "w"}));
+  EXPECT_EQ(param_keys_under("kappa"), Keys{});
+  const Keys overrides = param_override_keys();
+  ASSERT_EQ(overrides.size(), scenario_param_table().size());
+  EXPECT_EQ(overrides[15], "D.l");
+  EXPECT_EQ(overrides[16], "D.w");
+}
+
+TEST(ScenarioParamTable, ChoicesMatchToString) {
+  ScenarioParams p;
+  const ParamDescriptor* rows[] = {find_param("repulsion"), find_param("psi_mode"),
+                                   find_param("assignment")};
+  for (const ParamDescriptor* d : rows) {
+    ASSERT_NE(d, nullptr);
+    for (std::size_t i = 0; i < d->choice->names.size(); ++i) {
+      d->choice->set(p, i);
+      EXPECT_EQ(d->choice->get(p), i);
+      EXPECT_EQ(param_value_yaml(*d, p), d->choice->names[i]);
+    }
+  }
+  for (const auto r : {RepulsionProfile::kNone, RepulsionProfile::kGaussian3d,
+                       RepulsionProfile::kAltitude}) {
+    p.repulsion = r;
+    EXPECT_EQ(param_value_yaml(*rows[0], p), to_string(r));
+  }
+  for (const auto m : {PsiMode::kPaper, PsiMode::kAntisymmetric}) {
+    p.psi_mode = m;
+    EXPECT_EQ(param_value_yaml(*rows[1], p), to_string(m));
+  }
+  for (const auto a : {AssignmentMethod::kGreedy, AssignmentMethod::kOptimal}) {
+    p.assignment = a;
+    EXPECT_EQ(param_value_yaml(*rows[2], p), to_string(a));
+  }
+}
+
+TEST(ScenarioParamTable, EveryParameterCanBeSetByOverride) {
+  // A valid value other than kBase's for every row, as --set text and as written back.
+  const std::map<std::string_view, std::pair<std::string, std::string>> values = {
+      {"m", {"2", "2"}},
+      {"J", {"3", "3"}},
+      {"phi_deg", {"60", "60"}},
+      {"k1", {"2", "2"}},
+      {"k2", {"3", "3"}},
+      {"K", {"-1,0,0, 0,-2,0, 0,0,-3", "[[-1, 0, 0], [0, -2, 0], [0, 0, -3]]"}},
+      {"repulsion", {"altitude", "altitude"}},
+      {"kappa", {"4", "4"}},
+      {"rs", {"5", "5"}},
+      {"psi", {"[1, 2, 3]", "[1, 2, 3]"}},
+      {"psi_mode", {"antisymmetric", "antisymmetric"}},
+      {"S", {"6", "6"}},
+      {"dt", {"0.02", "0.02"}},
+      {"t_end", {"4", "4"}},
+      {"altitude", {"30", "30"}},
+      {"D.l", {"50", "50"}},
+      {"D.w", {"60", "60"}},
+      {"collision_radius", {"1.5", "1.5"}},
+      {"rz_min", {"2", "2"}},
+      {"converge_tol", {"0.5", "0.5"}},
+      {"assignment", {"optimal", "optimal"}},
+  };
+  const Scenario base = parse_scenario(kBase, kFile);
+  EXPECT_EQ(values.size(), scenario_param_table().size()) << "a row without a test value";
+  for (const ParamDescriptor& d : scenario_param_table()) {
+    SCOPED_TRACE(std::string(d.key));
+    const auto it = values.find(d.key);
+    ASSERT_NE(it, values.end());
+    const Scenario s = parse_scenario(kBase, kFile, {{std::string(d.key), it->second.first}});
+    EXPECT_EQ(param_value_yaml(d, s.params), it->second.second);
+    EXPECT_NE(param_value_yaml(d, s.params), param_value_yaml(d, base.params));
+  }
+}
+
+TEST(ScenarioParamTable, ReferenceMarkdown) {
+  const std::string md = param_reference_markdown();
+  const std::vector<std::string> lines = split_lines(md);
+  ASSERT_EQ(lines.size(), scenario_param_table().size() + 2);  // header, rule, one per row
+  for (const std::string& line : lines) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), '|'), 7) << line;
+  }
+  EXPECT_NE(md.find("| `kappa` | number | 1/s^2 | `2` | >= 0 | "), std::string::npos) << md;
+  EXPECT_NE(md.find("| `K` | 3×3 numbers |  | unset | Hurwitz | "), std::string::npos) << md;
+  EXPECT_NE(md.find("| `psi` | 3 numbers | m | `[1, 1, 1]` |  | "), std::string::npos) << md;
+  EXPECT_NE(md.find("`none`, `gaussian3d`, `altitude`"), std::string::npos) << md;
+}
+
+TEST(ScenarioParamTable, DocsHoldTheRenderedReference) {
+  const std::string doc = read_file(SWARM_DOCS_SCENARIOS_MD);
+  const std::string begin = "<!-- params:begin -->\n", end = "<!-- params:end -->";
+  const std::size_t b = doc.find(begin);
+  const std::size_t e = doc.find(end);
+  ASSERT_NE(b, std::string::npos) << SWARM_DOCS_SCENARIOS_MD << " lacks " << begin;
+  ASSERT_NE(e, std::string::npos) << SWARM_DOCS_SCENARIOS_MD << " lacks " << end;
+  ASSERT_LT(b, e);
+  EXPECT_EQ(doc.substr(b + begin.size(), e - b - begin.size()), param_reference_markdown())
+      << "docs/scenarios.md is out of date: put the text above (`swarm params` prints it) "
+         "between the markers";
 }
 
 // ---------------------------------------------------------------------------------------

@@ -6,3 +6,6 @@ cmake_path(SET _swarm_scenario_dir NORMALIZE "${CMAKE_CURRENT_LIST_DIR}/../../sc
 target_compile_definitions(scenario_test PRIVATE "SWARM_SCENARIO_DIR=\"${_swarm_scenario_dir}\"")
 swarm_add_test(scenario_yaml_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/scenario_yaml_test.cpp
   DEPS swarm_scenario_yaml LABELS unit)
+# The reference table in docs/scenarios.md must be the rendered parameter table.
+cmake_path(SET _swarm_scenarios_md NORMALIZE "${CMAKE_CURRENT_LIST_DIR}/../../docs/scenarios.md")
+target_compile_definitions(scenario_test PRIVATE "SWARM_DOCS_SCENARIOS_MD=\"${_swarm_scenarios_md}\"")

@@ -1,0 +1,42 @@
+#pragma once
+// expect_same_scenario(a, b): GoogleTest expectations that two Scenarios are equal field for
+// field (doubles exactly). The parameters are compared row by row through the parameter
+// table, so a new parameter is compared without touching this file.
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <tuple>
+
+#include "common/scenario.hpp"
+#include "common/scenario_params.hpp"
+
+namespace swarm::scenario_testing {
+
+inline void expect_same_scenario(const Scenario& a, const Scenario& b) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.description, b.description);
+  for (const ParamDescriptor& d : scenario_param_table()) {
+    // Shortest round-trip text: equal exactly when the values are (and -0 differs from 0).
+    EXPECT_EQ(param_value_yaml(d, a.params), param_value_yaml(d, b.params))
+        << "params." << d.key;
+  }
+  ASSERT_EQ(a.uavs.size(), b.uavs.size());
+  for (std::size_t i = 0; i < a.uavs.size(); ++i) {
+    const UavSpec &u = a.uavs[i], &v = b.uavs[i];
+    EXPECT_EQ(std::tie(u.id, u.x, u.y, u.z, u.theta_deg, u.v, u.omega, u.vz, u.altitude_cmd),
+              std::tie(v.id, v.x, v.y, v.z, v.theta_deg, v.v, v.omega, v.vz, v.altitude_cmd))
+        << "uavs[" << i << "]";
+  }
+  ASSERT_EQ(a.targets.size(), b.targets.size());
+  for (std::size_t i = 0; i < a.targets.size(); ++i) {
+    const TargetSpec &t = a.targets[i], &r = b.targets[i];
+    const TargetMotionSpec &m = t.motion, &n = r.motion;
+    EXPECT_EQ(std::tie(t.id, t.x, t.y, t.z), std::tie(r.id, r.x, r.y, r.z)) << "targets[" << i << "]";
+    EXPECT_EQ(std::tie(m.type, m.vx, m.vy, m.radius, m.omega, m.phase_deg),
+              std::tie(n.type, n.vx, n.vy, n.radius, n.omega, n.phase_deg))
+        << "targets[" << i << "].motion";
+  }
+}
+
+}  // namespace swarm::scenario_testing
