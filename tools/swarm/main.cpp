@@ -7,6 +7,7 @@
 #include <csignal>
 #include <iostream>
 
+#include "common/scenario_params.hpp"
 #include "tools/swarm/commands.hpp"
 #include "tools/swarm/compose.hpp"
 
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("--set", validate_sets, "Override a parameter")->take_all();
 
   auto* list_cmd = app.add_subcommand("list", "List the builtin scenarios");
+  auto* params_cmd = app.add_subcommand("params", "Print the scenario parameter reference (markdown)");
 
   swarm::cli::ComposeOptions compose;
   std::string compose_output;
@@ -112,6 +114,10 @@ int main(int argc, char** argv) {
   if (*run_cmd) return swarm::cli::run_command(run, g_stop);
   if (*validate_cmd) return swarm::cli::validate_command(validate_scenario, validate_sets);
   if (*list_cmd) return swarm::cli::list_command();
+  if (*params_cmd) {
+    std::cout << swarm::param_reference_markdown();
+    return std::cout ? swarm::cli::kExitOk : swarm::cli::kExitFailure;
+  }
   if (*plot_cmd) return swarm::cli::plot_command(plot_dir);
   if (*compose_cmd) return swarm::cli::compose_command(compose, compose_output);
   return swarm::cli::kExitBadInput;
