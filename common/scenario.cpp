@@ -1,5 +1,6 @@
 // Scenario loader: YAML/JSON text -> validated Scenario. See common/scenario.hpp and
-// scenarios/README.md for the format and the list of checks.
+// docs/scenarios.md for the format and the list of checks; the parameters are read, checked
+// and overridden row by row from the table of common/scenario_params.hpp.
 
 #include "common/scenario.hpp"
 

@@ -1,7 +1,7 @@
 #pragma once
 // Scenario: everything one run needs, loaded from YAML (or JSON of the same shape).
-// The file format is documented in README.md ("Scenario format"; the full text, with the list
-// of checks, is in scenarios/README.md); defaults are those below.
+// The file format, with the list of checks, is docs/scenarios.md; the `params:` keys are the
+// table of common/scenario_params.hpp, and their defaults are those of ScenarioParams below.
 
 #include <Eigen/Core>
 #include <array>
@@ -104,7 +104,8 @@ class ScenarioError : public std::runtime_error {
 
 /// One `--set key=value` override of a parameter by name: "kappa", "repulsion", "D.l",
 /// "psi" (value "1,1,1" or "[1,1,1]"), "K" (9 comma-separated numbers, row-major), ...
-/// Keys are the names under `params:`; an unknown name is a ScenarioError.
+/// Keys are those of the parameter table (param_override_keys()); an unknown name is a
+/// ScenarioError.
 struct ParamOverride {
   std::string key;
   std::string value;
@@ -116,7 +117,7 @@ ParamOverride parse_override(const std::string& assignment);
 
 /// Parses and validates YAML/JSON text. `source` names it in errors. Overrides are applied
 /// to the parameters before validation, so a bad override gets the same checks.
-/// Throws ScenarioError on any bad input (see README for the list of checks).
+/// Throws ScenarioError on any bad input (docs/scenarios.md lists the checks).
 /// Without a `name:` key the name is the stem of `source`.
 Scenario parse_scenario(const std::string& text, const std::string& source,
                         const std::vector<ParamOverride>& overrides = {});
