@@ -37,9 +37,12 @@ endif()
 add_subdirectory(allocator)
 add_subdirectory(common)
 add_subdirectory(scenarios)
-# ... the middleware and the processes ...
+# ... the middleware (the wire: transport, topics and QoS) and the processes ...
 if(SWARM_BUILD_DDS)
   add_subdirectory(idl)
+endif()
+add_subdirectory(middleware)
+if(SWARM_BUILD_DDS)
   add_subdirectory(agent)
 endif()
 add_subdirectory(sim)

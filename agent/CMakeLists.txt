@@ -1,9 +1,5 @@
-# The agent side of the middleware (a small public library) and the swarm-agent process.
-# DDS foundation (Fast DDS 2.9): transport (participant), topics and QoS, a node helper.
-swarm_add_library(swarm_participant SOURCES participant.cpp
-  DEPS fastrtps PRIVATE_DEPS CLI11::CLI11)
-swarm_add_library(swarm_topics SOURCES topics.cpp DEPS fastrtps swarm_idl)
-swarm_add_library(swarm_dds_node SOURCES dds_node.cpp DEPS swarm_participant swarm_topics)
+# The agent: its pure decision parts, the public SwarmAgent library and the swarm-agent
+# process (the DDS layer it uses is middleware/).
 # The stock agent's decision, without DDS.
 swarm_add_library(swarm_agent_core SOURCES agent_core.cpp
   DEPS swarm_guidance swarm_neighbour_candidates swarm_assignment swarm_scenario)

@@ -12,7 +12,7 @@
 #include <optional>
 #include <set>
 
-#include "agent/dds_node.hpp"
+#include "middleware/dds_node.hpp"
 #include "agent/duplicate_check.hpp"
 #include "agent/pose_addressing.hpp"
 #include "agent/pose_recipients.hpp"

@@ -20,7 +20,7 @@
 #include <string>
 
 #include "agent/agent_core.hpp"
-#include "agent/participant.hpp"
+#include "middleware/participant.hpp"
 
 namespace swarm::middleware {
 

@@ -82,11 +82,11 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 
-#include "agent/dds_node.hpp"
+#include "middleware/dds_node.hpp"
 #include "bench/pose_schedule.hpp"
 #include "common/scenario.hpp"
-#include "agent/participant.hpp"
-#include "agent/topics.hpp"
+#include "middleware/participant.hpp"
+#include "middleware/topics.hpp"
 #include "idl/swarm_msgs.h"
 #include "idl/swarm_msgsPubSubTypes.h"
 

@@ -2,7 +2,8 @@
 # CMakeLists.txt (after every library exists). `cmake --install BUILD --prefix P` gives:
 #   P/bin/                         swarm, swarm-sim, swarm-agent (their own install rules)
 #   P/lib/libswarm_*.a             every swarm_add_library target and swarm_idl
-#   P/include/dds_swarm/<folder>/  public headers of common/ allocator/ agent/ sim/ scenarios/
+#   P/include/dds_swarm/<folder>/  public headers of common/ allocator/ middleware/ agent/ sim/
+#                                  scenarios/
 #   P/include/dds_swarm/idl/       the fastddsgen-generated headers of swarm_msgs.idl
 #   P/share/dds_swarm/idl/         swarm_msgs.idl
 #   P/share/dds_swarm/examples/custom_agent/   the example agent's sources
@@ -44,12 +45,14 @@ install(TARGETS ${_swarm_libraries}
 
 # Public headers, as "<folder>/<file>.hpp" under include/dds_swarm. *_internal.hpp stays in
 # the tree (tests only), and so do the DDS headers of a build without DDS.
-set(_swarm_header_folders allocator common sim scenarios)
+set(_swarm_header_folders allocator common sim scenarios middleware)
 if(SWARM_BUILD_DDS)
   list(APPEND _swarm_header_folders agent)
   set(_swarm_no_dds_exclude)
 else()
-  set(_swarm_no_dds_exclude PATTERN swarm_sim_app.hpp EXCLUDE)
+  set(_swarm_no_dds_exclude PATTERN swarm_sim_app.hpp EXCLUDE
+    PATTERN participant.hpp EXCLUDE PATTERN topics.hpp EXCLUDE PATTERN dds_node.hpp EXCLUDE
+    PATTERN liveliness_keeper.hpp EXCLUDE)
 endif()
 foreach(folder IN LISTS _swarm_header_folders)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/

@@ -14,7 +14,7 @@
 #include <set>
 #include <thread>
 
-#include "agent/dds_node.hpp"
+#include "middleware/dds_node.hpp"
 #include "agent/swarm_agent.hpp"  // assignment_digest
 #include "common/scenario_yaml.hpp"
 #include "idl/swarm_msgs.h"

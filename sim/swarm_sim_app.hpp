@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "agent/participant.hpp"
-#include "agent/topics.hpp"
+#include "middleware/participant.hpp"
+#include "middleware/topics.hpp"
 #include "common/scenario.hpp"
 
 namespace swarm::middleware {

@@ -2,10 +2,6 @@ swarm_add_test(agent_core_test SOURCES agent_core_test.cpp
   DEPS swarm_agent_core swarm_plant swarm_swarm_guidance LABELS unit)
 swarm_add_test(pose_recipients_test SOURCES pose_recipients_test.cpp
   DEPS swarm_pose_recipients LABELS unit)
-# Transport checks, argument parsing, XML profiles and a loopback pub/sub, direct and through the
-# discovery server (domains 227, 228, 229).
-swarm_add_test(participant_test SOURCES participant_test.cpp
-  DEPS swarm_participant swarm_topics CLI11::CLI11 LABELS unit)
 swarm_add_test(pose_addressing_test SOURCES pose_addressing_test.cpp
   DEPS swarm_pose_addressing swarm_plant swarm_swarm_guidance LABELS unit)
 swarm_add_test(duplicate_check_test SOURCES duplicate_check_test.cpp

@@ -12,7 +12,7 @@
 #include <sstream>
 #include <thread>
 
-#include "agent/dds_node.hpp"
+#include "middleware/dds_node.hpp"
 #include "idl/swarm_msgs.h"
 #include "idl/swarm_msgsPubSubTypes.h"
 #include "tests/integration/swarm_test_support.hpp"

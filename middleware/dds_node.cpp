@@ -1,4 +1,4 @@
-#include "agent/dds_node.hpp"
+#include "middleware/dds_node.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>

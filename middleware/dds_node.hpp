@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "agent/participant.hpp"
-#include "agent/topics.hpp"
+#include "middleware/participant.hpp"
+#include "middleware/topics.hpp"
 
 namespace swarm::middleware {
 

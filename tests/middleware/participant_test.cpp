@@ -27,8 +27,8 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
-#include "agent/participant.hpp"
-#include "agent/topics.hpp"
+#include "middleware/participant.hpp"
+#include "middleware/topics.hpp"
 #include "idl/swarm_msgs.h"
 
 namespace swarm::middleware {

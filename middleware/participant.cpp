@@ -1,4 +1,4 @@
-#include "agent/participant.hpp"
+#include "middleware/participant.hpp"
 
 #include <arpa/inet.h>
 

@@ -1,4 +1,4 @@
-#include "agent/topics.hpp"
+#include "middleware/topics.hpp"
 
 #include <algorithm>
 #include <atomic>
