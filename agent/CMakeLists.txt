@@ -14,7 +14,8 @@ swarm_add_library(swarm_duplicate_check SOURCES duplicate_check.cpp)
 swarm_add_library(swarm_tick_window SOURCES tick_window.cpp)
 # SwarmAgent: joining, the tick protocol, validation, liveliness; a Policy decides.
 swarm_add_library(swarm_agent SOURCES swarm_agent.cpp
-  DEPS swarm_agent_core swarm_pose_addressing swarm_duplicate_check swarm_tick_window swarm_dds_node swarm_participant spdlog::spdlog)
+  DEPS swarm_agent_core swarm_pose_addressing swarm_duplicate_check swarm_tick_window swarm_dds_node
+    swarm_liveliness_keeper swarm_assignment_digest swarm_participant spdlog::spdlog)
 
 add_executable(swarm-agent main.cpp)
 target_link_libraries(swarm-agent PRIVATE swarm_agent CLI11::CLI11 spdlog::spdlog)

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "agent/agent_core.hpp"
+#include "allocator/assignment_digest.hpp"
 #include "middleware/participant.hpp"
 
 namespace swarm::middleware {
@@ -61,8 +62,7 @@ using PolicyFactory = std::function<Policy(const Scenario&, int uav_id)>;
 /// The stock policy: AgentCore::decide (greedy or optimal per scenario, paper controller).
 PolicyFactory stock_policy();
 
-/// FNV-1a over (uav_id, target_index) of every entry: equal digests = equal assignments.
-std::uint64_t assignment_digest(const Assignment& assignment);
+using swarm::assignment_digest;  // allocator/assignment_digest.hpp
 
 /// Counters of what this agent received and rejected.
 struct AgentStats {

@@ -15,6 +15,6 @@ if(SWARM_BUILD_DDS)
   swarm_warnings(swarm_bench_pose_schedule)
   add_executable(bare_pattern bare_pattern.cpp)
   target_link_libraries(bare_pattern PRIVATE swarm_bench_pose_schedule swarm_dds_node swarm_topics
-    swarm_participant swarm_idl CLI11::CLI11)
+    swarm_liveliness_keeper swarm_participant swarm_idl CLI11::CLI11)
   swarm_warnings(bare_pattern)
 endif()

@@ -83,6 +83,7 @@
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 
 #include "middleware/dds_node.hpp"
+#include "middleware/liveliness_keeper.hpp"
 #include "bench/pose_schedule.hpp"
 #include "common/scenario.hpp"
 #include "middleware/participant.hpp"

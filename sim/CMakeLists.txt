@@ -7,10 +7,11 @@ swarm_add_library(swarm_run_outputs SOURCES run_outputs.cpp DEPS swarm_run_metri
 swarm_add_library(swarm_in_process_run SOURCES in_process_run.cpp
   DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs)
 
-# swarm-sim: the distributed plant process (needs the DDS middleware of agent/).
+# swarm-sim: the distributed plant process (needs the DDS middleware of middleware/).
 if(SWARM_BUILD_DDS)
   swarm_add_library(swarm_sim_app SOURCES swarm_sim_app.cpp
-    DEPS swarm_plant swarm_run_outputs swarm_dds_node swarm_agent swarm_scenario_yaml spdlog::spdlog)
+    DEPS swarm_plant swarm_run_outputs swarm_dds_node swarm_liveliness_keeper
+    swarm_assignment_digest swarm_scenario_yaml spdlog::spdlog)
   add_executable(swarm-sim swarm_sim_main.cpp)
   target_link_libraries(swarm-sim PRIVATE swarm_sim_app CLI11::CLI11 spdlog::spdlog)
   swarm_warnings(swarm-sim)

@@ -14,8 +14,9 @@
 #include <set>
 #include <thread>
 
+#include "allocator/assignment_digest.hpp"
 #include "middleware/dds_node.hpp"
-#include "agent/swarm_agent.hpp"  // assignment_digest
+#include "middleware/liveliness_keeper.hpp"
 #include "common/scenario_yaml.hpp"
 #include "idl/swarm_msgs.h"
 #include "idl/swarm_msgsPubSubTypes.h"

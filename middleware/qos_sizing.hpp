@@ -1,0 +1,57 @@
+#pragma once
+// How the QoS of every topic is sized to a run: the run mode, the liveliness lease and the
+// reliable writers' heartbeat period as functions of the swarm size (no Fast DDS needed).
+// The figures behind them: docs/network.md "Lease and heartbeat sizing".
+
+#include <string_view>
+
+namespace swarm::middleware {
+
+enum class RunMode {
+  kLockstep,  ///< every sample of every tick is needed: RELIABLE everywhere
+  kRealtime,  ///< only the latest matters: Pose / TargetDistances / UavState BEST_EFFORT
+};
+/// "lockstep" | "realtime" (the ScenarioInfo::mode strings); throws std::invalid_argument.
+RunMode parse_run_mode(std::string_view s);
+std::string_view to_string(RunMode m);
+
+/// Death detection: the writers of TickInfo (sim), Control and AgentStatus (agents) offer a
+/// MANUAL_BY_TOPIC liveliness lease; every write() asserts it and a LivelinessKeeper asserts
+/// writers that stayed silent for lease x kLivelinessPeriodFraction. A reader sees a writer
+/// die within [lease - period, lease] (docs/protocol.md "Liveliness").
+inline constexpr double kLivelinessLeaseS = 0.5;          ///< [s] lease of swarms <= 15 UAVs
+inline constexpr double kLivelinessAnnouncementS = 0.15;  ///< [s] keeper period at that lease
+/// Keeper period / lease: 70 % of the lease is left for an assertion to arrive.
+inline constexpr double kLivelinessPeriodFraction = kLivelinessAnnouncementS / kLivelinessLeaseS;
+
+/// [s] Liveliness lease of a swarm of `num_uavs`: kLivelinessLeaseS up to 15 UAVs, then
+/// num_uavs / 30 (1 s at 30, 2 s at 60). Chosen by the sim, published in ScenarioInfo.
+double liveliness_lease_for(int num_uavs);
+
+/// [s] Reliable-writer heartbeat period of swarms <= 10 UAVs (no piggybacked heartbeats).
+inline constexpr double kHeartbeatPeriodS = 0.1;
+/// [s] Heartbeat period of a swarm of `num_uavs`: kHeartbeatPeriodS up to 10 UAVs, then
+/// num_uavs / 100 (0.3 s at 30, 1 s at 100). Writer-local: processes need not agree on it.
+double heartbeat_period_for(int num_uavs);
+
+/// Sizes the QoS to the swarm (resource limits replace Fast DDS's max_instances = 10, which
+/// silently drops UAVs 11..N). Both ends of a topic must use the same sizing.
+struct QosSizing {
+  int num_uavs = 1;                ///< UAVs of the scenario (= keyed instances), >= 1
+  RunMode mode = RunMode::kLockstep;
+  int spare_readers = 8;           ///< extra instances room (unknown ids, monitors, tests)
+  /// [s] reliable writers' heartbeat period; 0 (the default): heartbeat_period_for(num_uavs)
+  double heartbeat_period_s = 0.0;
+  double liveliness_lease_s = kLivelinessLeaseS;  ///< [s] lease of the topics that have one
+
+  /// [s] The period writers use: heartbeat_period_s, or the swarm's if that is 0.
+  double heartbeat_period() const {
+    return heartbeat_period_s == 0.0 ? heartbeat_period_for(num_uavs) : heartbeat_period_s;
+  }
+};
+
+/// KEEP_LAST depth per instance of the per-tick topics in lockstep: one tick in flight per
+/// UAV, plus one of margin for the next tick arriving before the current one is taken.
+inline constexpr int kPerUavDepth = 2;
+
+}  // namespace swarm::middleware
