@@ -18,7 +18,7 @@ swarm_add_library(swarm_agent SOURCES swarm_agent.cpp
     swarm_liveliness_keeper swarm_assignment_digest swarm_participant spdlog::spdlog)
 
 add_executable(swarm-agent main.cpp)
-target_link_libraries(swarm-agent PRIVATE swarm_agent CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(swarm-agent PRIVATE swarm_agent swarm_transport_cli spdlog::spdlog)
 swarm_warnings(swarm-agent)
 set_target_properties(swarm-agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS swarm-agent RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

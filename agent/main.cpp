@@ -7,6 +7,7 @@
 #include <csignal>
 
 #include "agent/swarm_agent.hpp"
+#include "middleware/transport_cli.hpp"
 
 namespace {
 swarm::middleware::SwarmAgent* g_agent = nullptr;

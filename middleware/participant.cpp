@@ -2,12 +2,9 @@
 
 #include <arpa/inet.h>
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -29,19 +26,6 @@ using eprosima::fastrtps::rtps::Locator_t;
 using eprosima::fastrtps::rtps::LocatorList_t;
 
 namespace {
-
-// Fast DDS well-known ports: 7400 + 250 * domain + 10 + 2 * participant_id (metatraffic
-// unicast) / + 11 + 2 * id (user unicast). Participant ids >= 120 land on the port block of
-// domain + 1 and their initial-peer probes reach that domain's participants.
-constexpr std::uint32_t kMaxPeerRange = 120;
-// Fast DDS accepts 232, but 7400 + 250 * 232 + 11 + 2 * 119 > 65535: with the full peer range
-// the probed ports of domain 232 do not exist.
-constexpr std::uint32_t kMaxDomainId = 231;
-
-bool is_ipv4(const std::string& s) {
-  in_addr a{};
-  return inet_pton(AF_INET, s.c_str(), &a) == 1;
-}
 
 bool is_loopback_ipv4(const std::string& s) {
   in_addr a{};
@@ -127,56 +111,6 @@ std::string join(const std::vector<std::string>& v, std::string_view sep) {
     out += v[i];
   }
   return out;
-}
-
-void validate_options(const TransportOptions& o) {
-  if (o.domain_id > kMaxDomainId) {
-    throw TransportError("DDS domain id " + std::to_string(o.domain_id) + " out of range 0.." +
-                         std::to_string(kMaxDomainId));
-  }
-  // The highest user-unicast port probed, 7400 + 250 d + 11 + 2 (range - 1), must be a port.
-  if (7400u + 250u * o.domain_id + 11u + 2u * (o.max_participants_per_host - 1u) > 65535u &&
-      o.max_participants_per_host >= 1) {
-    throw TransportError("DDS domain " + std::to_string(o.domain_id) + " with " +
-                         std::to_string(o.max_participants_per_host) +
-                         " participants per host exceeds UDP port 65535; use a lower domain id");
-  }
-  if (o.max_participants_per_host < 1 || o.max_participants_per_host > kMaxPeerRange) {
-    throw TransportError(
-        "max participants per host " + std::to_string(o.max_participants_per_host) +
-        " out of range 1.." + std::to_string(kMaxPeerRange) +
-        " (participant ids >= 120 use the next domain's ports; for more participants per host "
-        "use a Fast DDS discovery server through an XML profile)");
-  }
-  if (o.discovery == Discovery::kServer && o.mode != TransportMode::kLoopback) {
-    throw TransportError("--dds-discovery server is a loopback-mode option (with an interface or "
-                         "an XML profile, configure a discovery server in the profile)");
-  }
-  switch (o.mode) {
-    case TransportMode::kLoopback:
-      if (!o.interface_address.empty() || !o.profile_file.empty() || !o.peers.empty()) {
-        throw TransportError(
-            "loopback mode takes no interface address, peers or profile file");
-      }
-      break;
-    case TransportMode::kInterface:
-      if (!is_ipv4(o.interface_address) || is_wildcard(o.interface_address) ||
-          o.interface_address == "0.0.0.0") {
-        throw TransportError("--dds-interface needs the IPv4 address of one interface, got '" +
-                             o.interface_address + "'");
-      }
-      for (const auto& p : o.peers) {
-        if (!is_ipv4(p)) throw TransportError("--dds-peer needs an IPv4 address, got '" + p + "'");
-      }
-      if (o.shared_memory) throw TransportError("shared memory is a loopback-mode option");
-      break;
-    case TransportMode::kXmlProfile:
-      if (o.profile_file.empty()) throw TransportError("XML profile mode needs a profile file");
-      if (o.shared_memory || !o.peers.empty() || !o.interface_address.empty()) {
-        throw TransportError("XML profile mode takes its transports from the profile only");
-      }
-      break;
-  }
 }
 
 // ROS_DISCOVERY_SERVER turns a SIMPLE participant into a discovery-server client in 2.9.
@@ -318,33 +252,6 @@ fdds::DomainParticipantQos xml_qos(const TransportOptions& o) {
 
 }  // namespace
 
-std::string_view to_string(Discovery discovery) {
-  return discovery == Discovery::kServer ? "server" : "simple";
-}
-
-Discovery parse_discovery(std::string_view text) {
-  if (text == "simple") return Discovery::kSimple;
-  if (text == "server") return Discovery::kServer;
-  throw TransportError("DDS discovery must be 'simple' or 'server', got '" + std::string(text) +
-                       "'");
-}
-
-std::uint16_t discovery_server_port(std::uint32_t domain_id) {
-  return static_cast<std::uint16_t>(7400u + 250u * domain_id);
-}
-
-std::string_view to_string(TransportMode mode) {
-  switch (mode) {
-    case TransportMode::kLoopback:
-      return "loopback";
-    case TransportMode::kInterface:
-      return "interface";
-    case TransportMode::kXmlProfile:
-      return "xml-profile";
-  }
-  return "?";
-}
-
 void ParticipantDeleter::operator()(fdds::DomainParticipant* participant) const noexcept {
   if (participant == nullptr) return;
   participant->delete_contained_entities();
@@ -411,7 +318,7 @@ void require_not_every_interface(const fdds::DomainParticipantQos& qos) {
 
 fdds::DomainParticipantQos make_participant_qos(std::string_view name,
                                                 const TransportOptions& options) {
-  validate_options(options);
+  validate(options);
   check_discovery_server_env(options);
   fdds::DomainParticipantQos qos;
   switch (options.mode) {
@@ -447,159 +354,6 @@ ParticipantPtr create_participant(std::string_view name, const TransportOptions&
                          describe(options) + "); see the Fast DDS error log");
   }
   return ParticipantPtr(p);
-}
-
-void add_transport_options(CLI::App& app, TransportOptions& options) {
-  app.add_option("--domain", options.domain_id, "DDS domain id (0..231)")
-      ->check(CLI::Range(0u, kMaxDomainId));
-  auto* iface = app.add_option_function<std::string>(
-      "--dds-interface",
-      [&options](const std::string& ip) {
-        options.mode = TransportMode::kInterface;
-        options.interface_address = ip;
-      },
-      "Use the real network interface with this IPv4 address (default: loopback only)");
-  auto* profile = app.add_option_function<std::string>(
-      "--dds-profile",
-      [&options](const std::string& file) {
-        options.mode = TransportMode::kXmlProfile;
-        options.profile_file = file;
-      },
-      "Fast DDS XML profiles file (must disable builtin transports / whitelist interfaces)");
-  iface->excludes(profile);
-  app.add_option("--dds-profile-name", options.profile_name,
-                 "Participant profile in --dds-profile (default: its default profile)")
-      ->needs(profile);
-  app.add_option("--dds-peer", options.peers,
-                 "Unicast discovery peer IPv4 address (with --dds-interface; repeatable)")
-      ->needs(iface);
-  app.add_flag("--dds-shm", options.shared_memory,
-               "Loopback mode: add the shared-memory transport")
-      ->excludes(iface)
-      ->excludes(profile);
-  app.add_option("--dds-max-participants", options.max_participants_per_host,
-                 "Participants per host probed by unicast discovery (1..120)")
-      ->check(CLI::Range(1u, kMaxPeerRange));
-  app.add_option_function<std::string>(
-         "--dds-discovery",
-         [&options](const std::string& v) { options.discovery = parse_discovery(v); },
-         "Loopback discovery: simple (every participant with every other) or server "
-         "(through the discovery server hosted by swarm-sim)")
-      ->check(CLI::IsMember({"simple", "server"}))
-      ->excludes(iface)
-      ->excludes(profile);
-  app.add_option("--dds-socket-buffer", options.socket_buffer_bytes,
-                 "UDP socket send/receive buffer [bytes] (0 = OS default; capped by "
-                 "net.core.rmem_max)");
-}
-
-TransportOptions parse_transport_args(std::vector<std::string>& args) {
-  TransportOptions o;
-  std::vector<std::string> rest;
-  auto to_uint = [](const std::string& flag, const std::string& v) {
-    try {
-      std::size_t pos = 0;
-      const unsigned long n = std::stoul(v, &pos);
-      if (pos != v.size() || v.empty() || v[0] == '-') throw std::invalid_argument(v);
-      return static_cast<std::uint32_t>(n);
-    } catch (const std::exception&) {
-      throw TransportError(flag + " needs a non-negative integer, got '" + v + "'");
-    }
-  };
-  bool have_iface = false, have_profile = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string flag = args[i];
-    std::optional<std::string> inline_value;
-    if (const auto eq = flag.find('='); flag.rfind("--", 0) == 0 && eq != std::string::npos) {
-      inline_value = flag.substr(eq + 1);
-      flag = flag.substr(0, eq);
-    }
-    auto value = [&]() -> std::string {
-      if (inline_value) return *inline_value;
-      if (i + 1 >= args.size()) throw TransportError(flag + " needs a value");
-      return args[++i];
-    };
-    if (flag == "--domain") {
-      o.domain_id = to_uint(flag, value());
-    } else if (flag == "--dds-interface") {
-      o.interface_address = value();
-      have_iface = true;
-    } else if (flag == "--dds-peer") {
-      o.peers.push_back(value());
-    } else if (flag == "--dds-profile") {
-      o.profile_file = value();
-      have_profile = true;
-    } else if (flag == "--dds-profile-name") {
-      o.profile_name = value();
-    } else if (flag == "--dds-shm" && !inline_value) {
-      o.shared_memory = true;
-    } else if (flag == "--dds-max-participants") {
-      o.max_participants_per_host = to_uint(flag, value());
-    } else if (flag == "--dds-discovery") {
-      o.discovery = parse_discovery(value());
-    } else if (flag == "--dds-socket-buffer") {
-      o.socket_buffer_bytes = to_uint(flag, value());
-    } else {
-      rest.push_back(args[i]);
-    }
-  }
-  if (have_iface && have_profile) {
-    throw TransportError("--dds-interface and --dds-profile exclude each other");
-  }
-  if (have_iface) o.mode = TransportMode::kInterface;
-  if (have_profile) o.mode = TransportMode::kXmlProfile;
-  if (!o.profile_name.empty() && !have_profile) {
-    throw TransportError("--dds-profile-name needs --dds-profile");
-  }
-  if (!o.peers.empty() && !have_iface) throw TransportError("--dds-peer needs --dds-interface");
-  validate_options(o);
-  args = std::move(rest);
-  return o;
-}
-
-std::string describe(const TransportOptions& o) {
-  std::string s = "domain " + std::to_string(o.domain_id) + ", " + std::string(to_string(o.mode));
-  switch (o.mode) {
-    case TransportMode::kLoopback:
-      s += std::string(" (UDPv4 127.0.0.1") + (o.shared_memory ? " + SHM" : "") + ", ";
-      if (o.discovery == Discovery::kServer) {
-        s += std::string(o.host_discovery_server ? "discovery server" : "client of the discovery server") +
-             " on port " + std::to_string(discovery_server_port(o.domain_id)) + ")";
-      } else {
-        s += std::to_string(o.max_participants_per_host) + " peers)";
-      }
-      break;
-    case TransportMode::kInterface:
-      s += " (UDPv4 " + o.interface_address +
-           (o.peers.empty() ? ", multicast discovery)" : ", peers " + join(o.peers, ",") + ")");
-      break;
-    case TransportMode::kXmlProfile:
-      s += " (" + o.profile_file + (o.profile_name.empty() ? "" : ":" + o.profile_name) + ")";
-      break;
-  }
-  return s;
-}
-
-PortSpan participant_port_span(const TransportOptions& o) {
-  const std::uint32_t base = 7400u + 250u * o.domain_id;
-  return {base, base + 11u + 2u * (std::max(o.max_participants_per_host, 1u) - 1u)};
-}
-
-std::optional<std::string> ephemeral_port_warning(const TransportOptions& o,
-                                                  const std::string& range_file) {
-  if (o.mode != TransportMode::kLoopback) return std::nullopt;  // not our port plan
-  std::ifstream in(range_file);
-  long low = 0, high = 0;
-  if (!(in >> low >> high) || low < 1 || high < low) return std::nullopt;
-  const PortSpan span = participant_port_span(o);
-  if (static_cast<long>(span.last) < low || static_cast<long>(span.first) > high) return std::nullopt;
-  return "DDS domain " + std::to_string(o.domain_id) + " uses UDP ports " +
-         std::to_string(span.first) + "-" + std::to_string(span.last) +
-         ", inside this host's ephemeral port range " + std::to_string(low) + "-" +
-         std::to_string(high) + " (" + range_file +
-         "): any outgoing socket may take one of them and leave a participant without it "
-         "(it then never receives data); prefer a domain whose ports lie outside it (with "
-         "Linux's default range: 0..100 or 215..231)";
 }
 
 }  // namespace swarm::middleware

@@ -1,16 +1,9 @@
 #include "middleware/topics.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <condition_variable>
-#include <map>
-#include <thread>
-#include <charconv>
 #include <cmath>
-#include <limits>
-#include <mutex>
 #include <stdexcept>
+#include <string>
 
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
@@ -23,38 +16,14 @@ using eprosima::fastrtps::Duration_t;
 
 namespace {
 
-struct TopicTraits {
-  TopicId id;
-  const char* name;
-  const char* type;
-};
-
-constexpr TopicTraits kTraits[] = {
-    {TopicId::kScenarioInfo, kScenarioInfoTopic, "swarm::msgs::ScenarioInfo"},
-    {TopicId::kRunStatus, kRunStatusTopic, "swarm::msgs::RunStatus"},
-    {TopicId::kTickInfo, kTickInfoTopic, "swarm::msgs::TickInfo"},
-    {TopicId::kUavState, kUavStateTopic, "swarm::msgs::UavState"},
-    {TopicId::kTargetDistances, kTargetDistancesTopic, "swarm::msgs::TargetDistances"},
-    {TopicId::kPose, kPoseTopic, "swarm::msgs::Pose"},
-    {TopicId::kControl, kControlTopic, "swarm::msgs::Control"},
-    {TopicId::kAgentStatus, kAgentStatusTopic, "swarm::msgs::AgentStatus"},
-};
-
-const TopicTraits& traits(TopicId id) {
-  for (const auto& t : kTraits) {
-    if (t.id == id) return t;
-  }
-  throw std::invalid_argument("unknown TopicId");
-}
-
-/// The QoS that both ends of a topic share; applied to TopicQos, DataWriterQos and
-/// DataReaderQos alike so that writer and reader can never be incompatible by accident.
+/// The QoS that both ends of a topic share, from its row of kTopics; applied to TopicQos,
+/// DataWriterQos and DataReaderQos alike, so writer and reader cannot disagree.
 struct Common {
   fdds::ReliabilityQosPolicyKind reliability = fdds::RELIABLE_RELIABILITY_QOS;
   fdds::DurabilityQosPolicyKind durability = fdds::VOLATILE_DURABILITY_QOS;
-  int depth = kPerUavDepth;  // KEEP_LAST depth per instance
+  int depth = 1;       // KEEP_LAST depth per instance
   int instances = 1;
-  bool liveliness = true;  // lease lease_s; else infinite (no death detection)
+  bool liveliness = false;  // MANUAL_BY_TOPIC lease lease_s; else infinite (no death detection)
   double lease_s = kLivelinessLeaseS;  // [s]
 };
 
@@ -65,72 +34,20 @@ Common common(TopicId id, const QosSizing& s) {
     throw std::invalid_argument(
         "QosSizing: lease must be finite and > 0, heartbeat period finite and >= 0");
   }
-  const bool lockstep = s.mode == RunMode::kLockstep;
-  const auto best_effort_in_realtime =
-      lockstep ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  const TopicSpec& t = topic_spec(id);
+  const ModeQos& q = t.qos(s.mode);
   Common c;
+  c.reliability = q.reliability == Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS
+                                                          : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  c.durability = q.durability == Durability::kTransientLocal
+                     ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                     : fdds::VOLATILE_DURABILITY_QOS;
+  c.depth = q.depth;
+  // Keyed topics: room for a few instances beyond the swarm, so that a sample with an unknown
+  // uav id reaches the application (to be counted as rejected) instead of the reader's limits.
+  c.instances = t.keyed ? s.num_uavs + std::max(0, s.spare_readers) : 1;
+  c.liveliness = t.liveliness;
   c.lease_s = s.liveliness_lease_s;
-  // Room for a few instances beyond the swarm: a sample with an unknown uav id must reach
-  // the application to be counted as rejected, not vanish in the reader's resource limits.
-  c.instances = s.num_uavs + std::max(0, s.spare_readers);
-  // Lockstep topics keep their last samples for readers that match late (TRANSIENT_LOCAL):
-  // endpoints of different processes match one by one during discovery, and a VOLATILE
-  // sample written before its reader matched is lost for good — a lockstep tick then waits
-  // forever. Measured here: 2 of 6 swarms stalled at tick 0 or 1 before this. It also hands
-  // a rejoining agent the rows of the tick it joins in.
-  const auto durable_in_lockstep =
-      lockstep ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
-  c.durability = durable_in_lockstep;
-  switch (id) {
-    case TopicId::kScenarioInfo:
-    case TopicId::kRunStatus:
-      // Keyless, written once (ScenarioInfo) or only on change (RunStatus); a late joiner
-      // needs just the latest: TRANSIENT_LOCAL + KEEP_LAST 1.
-      c.durability = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-      c.depth = 1;
-      c.instances = 1;
-      c.liveliness = false;
-      break;
-    case TopicId::kTickInfo:
-      // Keyless, one sample (or a few rounds) per tick; the agents must see every round.
-      // Its lease is how agents learn that the sim died.
-      c.depth = 4;
-      c.instances = 1;
-      break;
-    case TopicId::kUavState:
-      // One topic per UAV (one instance each in use; sized to the swarm all the same, so
-      // a single shared UavState topic, e.g. for a monitor, also holds every UAV).
-      // Sim death shows on TickInfo.
-      c.reliability = best_effort_in_realtime;
-      c.depth = lockstep ? kPerUavDepth : 1;
-      c.liveliness = false;
-      break;
-    case TopicId::kTargetDistances:
-      // All-to-all: N^2 deliveries per tick, inherent to every agent assigning on the
-      // whole table. Deaths show on Control (the sim re-rounds), so no lease here.
-      c.reliability = best_effort_in_realtime;
-      c.depth = lockstep ? kPerUavDepth : 1;
-      c.liveliness = false;
-      break;
-    case TopicId::kPose:
-      // Keyed by uav_id; written only by agents that have pose peers this tick, and only to
-      // them (partitions).
-      c.reliability = best_effort_in_realtime;
-      c.depth = lockstep ? kPerUavDepth : 1;
-      c.liveliness = false;
-      break;
-    case TopicId::kControl:
-      // The sim blocks on every live agent's Control(k): never lose one. Its lease is how
-      // the sim learns that an agent died.
-      c.depth = kPerUavDepth;
-      break;
-    case TopicId::kAgentStatus:
-      // Joins are seen by a sim started after its agents (TRANSIENT_LOCAL); the lease lets a
-      // second agent with the same id see whether the first is still alive.
-      c.durability = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-      c.depth = 1;
-      break;
-  }
   return c;
 }
 
@@ -167,7 +84,7 @@ void register_one(fdds::DomainParticipant& p, const char* expected_name) {
   fdds::TypeSupport ts(new PubSubType());
   if (ts.get_type_name() != expected_name) {
     throw std::logic_error(std::string("generated type name '") + ts.get_type_name() +
-                           "' != '" + expected_name + "' (topics.cpp out of date with the IDL)");
+                           "' != '" + expected_name + "' (topic_table.hpp out of date with the IDL)");
   }
   // No TypeObjects in discovery: nothing needs them without content filters, and building
   // remote ones crashed about 1 agent start in 130 in Fast DDS 2.9.1.
@@ -179,9 +96,6 @@ void register_one(fdds::DomainParticipant& p, const char* expected_name) {
 }
 
 }  // namespace
-
-const char* topic_name(TopicId id) { return traits(id).name; }
-const char* type_name(TopicId id) { return traits(id).type; }
 
 fdds::TopicQos topic_qos(TopicId id, const QosSizing& sizing) {
   fdds::TopicQos q = fdds::TOPIC_QOS_DEFAULT;
@@ -243,11 +157,11 @@ fdds::Topic* get_topic(fdds::DomainParticipant& participant, TopicId id,
 }
 
 std::string uav_state_topic_name(int uav_id) {
-  return std::string(kUavStateTopic) + "/" + std::to_string(uav_id);
+  return std::string(topic_name(TopicId::kUavState)) + "/" + std::to_string(uav_id);
 }
 
 std::string pose_partition(int recipient_id) {
-  return std::string(kPoseTopic) + "/to/" + std::to_string(recipient_id);
+  return kPosePartitionPrefix + std::to_string(recipient_id);
 }
 
 fdds::Topic* get_uav_state_topic(fdds::DomainParticipant& participant, int uav_id,

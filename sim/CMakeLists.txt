@@ -13,7 +13,7 @@ if(SWARM_BUILD_DDS)
     DEPS swarm_plant swarm_run_outputs swarm_dds_node swarm_liveliness_keeper
     swarm_assignment_digest swarm_scenario_yaml spdlog::spdlog)
   add_executable(swarm-sim swarm_sim_main.cpp)
-  target_link_libraries(swarm-sim PRIVATE swarm_sim_app CLI11::CLI11 spdlog::spdlog)
+  target_link_libraries(swarm-sim PRIVATE swarm_sim_app swarm_transport_cli spdlog::spdlog)
   swarm_warnings(swarm-sim)
   set_target_properties(swarm-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   install(TARGETS swarm-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

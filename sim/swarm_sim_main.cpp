@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 
+#include "middleware/transport_cli.hpp"
 #include "sim/swarm_sim_app.hpp"
 
 namespace {

@@ -17,7 +17,7 @@ if(PROJECT_IS_TOP_LEVEL)
 endif()
 
 add_executable(custom_agent custom_agent.cpp)
-target_link_libraries(custom_agent PRIVATE dds_swarm::swarm_agent CLI11::CLI11)
+target_link_libraries(custom_agent PRIVATE dds_swarm::swarm_agent dds_swarm::swarm_transport_cli)
 
 if(PROJECT_IS_TOP_LEVEL)
   target_compile_options(custom_agent PRIVATE -Wall -Wextra -Wpedantic)

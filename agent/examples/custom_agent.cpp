@@ -17,6 +17,7 @@
 #include "agent/swarm_agent.hpp"
 #include "common/guidance.hpp"
 #include "common/target_motion.hpp"
+#include "middleware/transport_cli.hpp"
 
 namespace mw = swarm::middleware;
 

@@ -1,4 +1,15 @@
-# Transport checks, argument parsing, XML profiles and a loopback pub/sub, direct and through the
-# discovery server (domains 227, 228, 229).
+# middleware/: the transport options and their one command line, the participant QoS checks,
+# the topic table and the QoS built from it (unit: no participant is created), and real
+# loopback pub/sub (integration, serial: it binds the ports of domains 227, 228, 229).
+swarm_add_test(transport_options_test SOURCES transport_options_test.cpp
+  DEPS swarm_transport_cli LABELS unit)
 swarm_add_test(participant_test SOURCES participant_test.cpp
-  DEPS swarm_participant swarm_topics CLI11::CLI11 LABELS unit)
+  DEPS swarm_participant swarm_topics LABELS unit)
+swarm_add_test(topic_table_test SOURCES topic_table_test.cpp
+  DEPS swarm_topic_table LABELS unit)
+target_compile_definitions(topic_table_test PRIVATE
+  SWARM_PROTOCOL_MD="${PROJECT_SOURCE_DIR}/docs/protocol.md")
+swarm_add_test(topics_qos_test SOURCES topics_qos_test.cpp
+  DEPS swarm_topics LABELS unit)
+swarm_add_test(participant_pubsub_test SOURCES participant_pubsub_test.cpp
+  DEPS swarm_participant swarm_topics swarm_idl LABELS integration SERIAL)

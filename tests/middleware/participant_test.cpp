@@ -1,35 +1,19 @@
-// agent/participant: the transport checks (loopback accepted, every-interface refused, XML
-// profiles loaded or refused, interface mode whitelisting only that address), the argument
-// parsers, and a two-participant pub/sub over the loopback configuration.
-// Run new DDS configurations under /work/shared/tools/netsandbox first (this test is clean).
+// middleware/participant: the transport checks (loopback accepted, every-interface refused, XML
+// profiles loaded or refused, interface mode whitelisting only that address) and the QoS
+// sizing of the topics. Creates no DDS participant (participant_pubsub_test does).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <CLI/CLI.hpp>
-#include <algorithm>
-#include <chrono>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <set>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
-#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include "middleware/participant.hpp"
 #include "middleware/topics.hpp"
-#include "idl/swarm_msgs.h"
+#include "tests/middleware/temp_file.hpp"
 
 namespace swarm::middleware {
 namespace {
@@ -39,34 +23,8 @@ namespace frtps = eprosima::fastdds::rtps;
 using eprosima::fastrtps::Duration_t;
 using eprosima::fastrtps::rtps::IPLocator;
 using eprosima::fastrtps::rtps::Locator_t;
-
-/// A file in the test's temporary directory, removed at scope exit.
-class TempFile {
- public:
-  TempFile(const std::string& name, const std::string& text)
-      : path_(std::filesystem::temp_directory_path() /
-              ("swarm_participant_test_" + std::to_string(getpid()) + "_" + name)) {
-    std::ofstream(path_) << text;
-  }
-  ~TempFile() {
-    std::error_code ec;
-    std::filesystem::remove(path_, ec);
-  }
-  std::string path() const { return path_.string(); }
-
- private:
-  std::filesystem::path path_;
-};
-
-std::string xml_profiles(const std::string& body) {
-  return R"(<?xml version="1.0" encoding="UTF-8" ?>
-<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <profiles>
-)" + body + R"(
-  </profiles>
-</dds>
-)";
-}
+using test_support::TempFile;
+using test_support::xml_profiles;
 
 const frtps::UDPv4TransportDescriptor* only_udpv4(const fdds::DomainParticipantQos& qos) {
   const auto& t = qos.transport().user_transports;
@@ -205,36 +163,6 @@ TEST(TopicQos, HeartbeatsArePeriodicOnlyAndFollowTheSwarmSize) {
     EXPECT_TRUE(w.reliable_writer_qos().disable_heartbeat_piggyback) << topic_name(id);
     EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, Duration_t(0.3)) << topic_name(id);
   }
-}
-
-TEST(ParticipantPorts, DomainsInsideTheEphemeralRangeAreWarnedAbout) {
-  const std::string range = (std::filesystem::temp_directory_path() /
-                             ("port_range_" + std::to_string(::getpid()))).string();
-  std::ofstream(range) << "32768\t60999\n";
-  TransportOptions o;
-  o.domain_id = 0;
-  EXPECT_EQ(participant_port_span(o).first, 7400u);
-  EXPECT_EQ(participant_port_span(o).last, 7400u + 11u + 2u * 119u);
-  EXPECT_FALSE(ephemeral_port_warning(o, range));
-  o.domain_id = 100;  // 32400 .. 32649
-  EXPECT_FALSE(ephemeral_port_warning(o, range));
-  o.domain_id = 101;  // 32650 .. 32899: overlaps 32768
-  const auto w = ephemeral_port_warning(o, range);
-  ASSERT_TRUE(w);
-  EXPECT_NE(w->find("DDS domain 101 uses UDP ports 32650-32899"), std::string::npos) << *w;
-  EXPECT_NE(w->find("32768-60999"), std::string::npos) << *w;
-  o.domain_id = 179;
-  EXPECT_TRUE(ephemeral_port_warning(o, range));
-  o.domain_id = 215;  // 61150 ..
-  EXPECT_FALSE(ephemeral_port_warning(o, range));
-  o.domain_id = 101;
-  o.max_participants_per_host = 10;  // 32650 .. 32679: clear
-  EXPECT_FALSE(ephemeral_port_warning(o, range));
-  EXPECT_FALSE(ephemeral_port_warning(o, range + ".missing"));  // unreadable: no warning
-  std::ofstream(range) << "garbage\n";
-  o.domain_id = 179;
-  EXPECT_FALSE(ephemeral_port_warning(o, range));
-  std::filesystem::remove(range);
 }
 
 TEST(ParticipantQos, SharedMemoryAddsOnlyShm) {
@@ -407,73 +335,6 @@ TEST(ParticipantXml, LoopbackProfileIsAcceptedAndApplied) {
   EXPECT_EQ(udp->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
   EXPECT_EQ(udp->maxInitialPeersRange, 16u);
   EXPECT_TRUE(loopback_problems(qos).empty());
-  EXPECT_NO_THROW(create_participant("xml", o));
-}
-
-// ---- argument parsing ---------------------------------------------------------------------
-
-TEST(TransportArgs, ParsesAndLeavesTheRest) {
-  std::vector<std::string> args{"--id",  "3",          "--domain=7", "--dds-max-participants",
-                                "40",    "--dds-shm",  "scenario.yaml"};
-  const auto o = parse_transport_args(args);
-  EXPECT_EQ(o.domain_id, 7u);
-  EXPECT_EQ(o.max_participants_per_host, 40u);
-  EXPECT_TRUE(o.shared_memory);
-  EXPECT_EQ(o.mode, TransportMode::kLoopback);
-  EXPECT_EQ(args, (std::vector<std::string>{"--id", "3", "scenario.yaml"}));
-  EXPECT_EQ(o.discovery, Discovery::kSimple);
-
-  std::vector<std::string> ds{"--dds-discovery", "server", "--dds-socket-buffer=1048576"};
-  const auto d = parse_transport_args(ds);
-  EXPECT_EQ(d.discovery, Discovery::kServer);
-  EXPECT_FALSE(d.host_discovery_server);  // only swarm-sim hosts it, never by option
-  EXPECT_EQ(d.socket_buffer_bytes, 1048576u);
-
-  std::vector<std::string> iface{"--dds-interface", "192.0.2.4", "--dds-peer", "192.0.2.5"};
-  const auto i = parse_transport_args(iface);
-  EXPECT_EQ(i.mode, TransportMode::kInterface);
-  EXPECT_EQ(i.interface_address, "192.0.2.4");
-  EXPECT_EQ(i.peers, std::vector<std::string>{"192.0.2.5"});
-  EXPECT_TRUE(iface.empty());
-}
-
-TEST(TransportArgs, RejectsBadCombinations) {
-  const std::vector<std::vector<std::string>> bad{
-      {"--dds-interface", "192.0.2.4", "--dds-profile", "p.xml"},
-      {"--dds-profile-name", "x"},
-      {"--dds-peer", "192.0.2.5"},
-      {"--domain", "-1"},
-      {"--domain", "seven"},
-      {"--domain"},
-      {"--dds-interface", "eth0"},
-      {"--dds-max-participants", "500"},
-      {"--dds-discovery", "multicast"},
-      {"--dds-discovery", "server", "--dds-interface", "192.0.2.4"},
-      {"--dds-socket-buffer", "big"},
-  };
-  for (auto args : bad) {
-    EXPECT_THROW(parse_transport_args(args), TransportError) << args.front();
-  }
-}
-
-TEST(TransportArgs, Cli11Options) {
-  CLI::App app;
-  TransportOptions o;
-  add_transport_options(app, o);
-  std::vector<std::string> argv{"--dds-profile", "p.xml", "--dds-profile-name", "x",
-                                "--domain", "9"};
-  std::reverse(argv.begin(), argv.end());  // CLI11 takes them in reverse
-  app.parse(argv);
-  EXPECT_EQ(o.mode, TransportMode::kXmlProfile);
-  EXPECT_EQ(o.profile_file, "p.xml");
-  EXPECT_EQ(o.profile_name, "x");
-  EXPECT_EQ(o.domain_id, 9u);
-
-  CLI::App app2;
-  TransportOptions o2;
-  add_transport_options(app2, o2);
-  EXPECT_THROW(app2.parse("--dds-interface 192.0.2.1 --dds-profile p.xml", false),
-               CLI::ParseError);
 }
 
 TEST(TransportEnv, NonLoopbackDiscoveryServerIsRefused) {
@@ -488,111 +349,6 @@ TEST(TransportEnv, NonLoopbackDiscoveryServerIsRefused) {
   } else {
     unsetenv("ROS_DISCOVERY_SERVER");
   }
-}
-
-// ---- two participants in one process over the loopback configuration ----------------------
-
-template <class Pred>
-bool wait_until(Pred pred, double timeout_s) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return pred();
-}
-
-// A durable, fragmented ScenarioInfo written before its reader exists, and 20 keyed UavState
-// instances, from a participant with `pub_o` to one with `sub_o`.
-void expect_pub_sub(const TransportOptions& pub_o, const TransportOptions& sub_o) {
-  // Same process: without this Fast DDS delivers in-process and never touches the transport.
-  eprosima::fastrtps::LibrarySettingsAttributes lib;
-  lib.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
-  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
-  const QosSizing sizing{20, RunMode::kLockstep, 8};
-
-  auto pub_p = create_participant("test_pub", pub_o);
-  EXPECT_TRUE(loopback_problems(pub_p->get_qos()).empty());
-  auto* pub = pub_p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  ASSERT_NE(pub, nullptr);
-
-  // ScenarioInfo (TRANSIENT_LOCAL, > 64 KiB: fragmented) written before the reader exists.
-  auto* info_writer = pub->create_datawriter(
-      get_topic(*pub_p, TopicId::kScenarioInfo, sizing), writer_qos(TopicId::kScenarioInfo, sizing));
-  ASSERT_NE(info_writer, nullptr);
-  swarm::msgs::ScenarioInfo info;
-  info.run_id(0x1234567890abcdefULL);
-  info.name("pubsub");
-  info.scenario_yaml(std::string(100000, 'y'));
-  info.mode("lockstep");
-  info.num_uavs(20);
-  ASSERT_EQ(info_writer->write(&info), true);
-
-  // UavState: 20 keyed instances (more than the Fast DDS default max_instances of 10).
-  auto* state_writer = pub->create_datawriter(get_topic(*pub_p, TopicId::kUavState, sizing),
-                                              writer_qos(TopicId::kUavState, sizing));
-  ASSERT_NE(state_writer, nullptr);
-
-  auto sub_p = create_participant("test_sub", sub_o);
-  auto* sub = sub_p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  ASSERT_NE(sub, nullptr);
-  auto* info_reader = sub->create_datareader(get_topic(*sub_p, TopicId::kScenarioInfo, sizing),
-                                             reader_qos(TopicId::kScenarioInfo, sizing));
-  auto* all_reader = sub->create_datareader(get_topic(*sub_p, TopicId::kUavState, sizing),
-                                            reader_qos(TopicId::kUavState, sizing));
-  ASSERT_NE(info_reader, nullptr);
-  ASSERT_NE(all_reader, nullptr);
-
-  // The late joiner gets the durable scenario.
-  swarm::msgs::ScenarioInfo got;
-  fdds::SampleInfo si;
-  ASSERT_TRUE(wait_until(
-      [&] { return info_reader->take_next_sample(&got, &si) == ReturnCode_t::RETCODE_OK; }, 10.0));
-  EXPECT_EQ(got.run_id(), info.run_id());
-  EXPECT_EQ(got.scenario_yaml().size(), 100000u);
-  EXPECT_EQ(got.num_uavs(), 20);
-
-  ASSERT_TRUE(wait_until(
-      [&] {
-        fdds::PublicationMatchedStatus ps;
-        state_writer->get_publication_matched_status(ps);
-        return ps.current_count == 1;
-      },
-      10.0));
-  for (int id = 0; id < 20; ++id) {
-    swarm::msgs::UavState s;
-    s.uav_id(id);
-    s.tick(0);
-    s.rx(1.5 * id);
-    ASSERT_EQ(state_writer->write(&s), true);
-  }
-  std::set<int> seen;
-  ASSERT_TRUE(wait_until(
-      [&] {
-        swarm::msgs::UavState s;
-        while (all_reader->take_next_sample(&s, &si) == ReturnCode_t::RETCODE_OK) {
-          if (si.valid_data) seen.insert(s.uav_id());
-        }
-        return seen.size() == 20u;
-      },
-      10.0));
-  EXPECT_EQ(seen.size(), 20u);
-}
-
-TEST(ParticipantPubSub, TwoParticipantsOnLoopback) {
-  TransportOptions o;
-  o.domain_id = 229;  // this test's own domain
-  expect_pub_sub(o, o);
-}
-
-TEST(ParticipantPubSub, TwoParticipantsThroughTheDiscoveryServer) {
-  TransportOptions server;
-  server.domain_id = 227;  // this test's own domain
-  server.discovery = Discovery::kServer;
-  server.host_discovery_server = true;
-  TransportOptions client = server;
-  client.host_discovery_server = false;
-  expect_pub_sub(server, client);
 }
 
 }  // namespace

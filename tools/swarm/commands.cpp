@@ -99,16 +99,8 @@ int run_distributed(const RunOptions& options, const Scenario& scenario,
   launch.out_dir = out.string();
   launch.every = options.every;
   launch.mode = options.mode;
-  launch.domain = options.domain;
-  if (!options.dds_interface.empty()) launch.transport_args = {"--dds-interface", options.dds_interface};
-  if (!options.dds_profile.empty()) launch.transport_args = {"--dds-profile", options.dds_profile};
-  if (!options.dds_discovery.empty()) {
-    launch.transport_args.insert(launch.transport_args.end(), {"--dds-discovery", options.dds_discovery});
-  }
-  if (options.dds_socket_buffer > 0) {
-    launch.transport_args.insert(launch.transport_args.end(),
-                                 {"--dds-socket-buffer", std::to_string(options.dds_socket_buffer)});
-  }
+  launch.domain = static_cast<int>(options.transport.domain_id);
+  launch.transport_args = options.transport.to_args();
   launch.quiet = options.quiet;
   launch.join_timeout_s = options.join_timeout_s;
   launch.max_rate = options.max_rate;
@@ -158,8 +150,10 @@ int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
     std::cerr << "error: --max-rate is a lockstep option (realtime runs at 1 / dt)\n";
     return kExitBadInput;
   }
-  if (!options.dds_interface.empty() && !options.dds_profile.empty()) {
-    std::cerr << "error: --dds-interface and --dds-profile exclude each other\n";
+  try {
+    middleware::validate(options.transport);
+  } catch (const middleware::TransportError& e) {
+    std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   }
   Scenario scenario;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "middleware/transport_options.hpp"
+
 namespace swarm::cli {
 
 inline constexpr int kExitOk = 0;
@@ -26,13 +28,9 @@ struct RunOptions {
   bool in_process = false;          ///< true: run_in_process; false: the launcher (launcher.hpp)
   // Distributed run only (rejected with --in-process):
   std::string mode = "lockstep";    ///< lockstep | realtime
-  int domain = 0;                   ///< DDS domain id, 0..232
-  std::string dds_interface;        ///< --dds-interface IP (excludes dds_profile)
-  std::string dds_profile;          ///< --dds-profile FILE
+  middleware::TransportOptions transport;  ///< --domain, --dds-*: forwarded to every process
   double join_timeout_s = 0.0;      ///< > 0: --join-timeout for every process
   double max_rate = 0.0;            ///< > 0: lockstep at most this many ticks/s (swarm-sim --max-rate)
-  std::string dds_discovery;        ///< loopback: "simple" | "server"; empty = the processes' default
-  std::uint32_t dds_socket_buffer = 0;  ///< > 0: --dds-socket-buffer for every process
 };
 
 /// Validates the scenario (exit 2 on bad input, before anything runs or is spawned), runs it

@@ -13,14 +13,14 @@
 #include <sstream>
 #include <system_error>
 
+#include "middleware/transport_options.hpp"
 #include "tools/swarm/commands.hpp"
 
 namespace swarm::cli {
 namespace fs = std::filesystem;
 namespace {
 
-// Must match participant.cpp (kMaxDomainId) and swarm-sim / swarm-agent --domain.
-constexpr int kMaxDomain = 231;
+constexpr int kMaxDomain = static_cast<int>(middleware::kMaxDomainId);
 constexpr const char* kOutInContainer = "/out";
 constexpr const char* kScenarioDirInContainer = "/scenario";
 
@@ -124,14 +124,15 @@ std::string q(const std::string& s) {
 /// unicast peer, one participant per container (one probed port per peer).
 std::vector<std::string> transport_args(const std::string& self,
                                         const std::vector<std::string>& addresses, int domain) {
-  std::vector<std::string> a = {"--domain", std::to_string(domain), "--dds-interface", self,
-                                "--dds-max-participants", "1"};
+  middleware::TransportOptions t;
+  t.domain_id = static_cast<std::uint32_t>(domain);
+  t.mode = middleware::TransportMode::kInterface;
+  t.interface_address = self;
+  t.max_participants_per_host = 1;
   for (const std::string& other : addresses) {
-    if (other == self) continue;
-    a.push_back("--dds-peer");
-    a.push_back(other);
+    if (other != self) t.peers.push_back(other);
   }
-  return a;
+  return t.to_args();
 }
 
 }  // namespace

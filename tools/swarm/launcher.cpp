@@ -414,8 +414,7 @@ int run(const LaunchOptions& o, const std::atomic<bool>& stop, const std::vector
     if (f == "sim.log" || (f.starts_with("agent_") && f.ends_with(".log"))) fs::remove(entry.path(), ec);
   }
 
-  std::vector<std::string> common = {"--domain", std::to_string(o.domain)};
-  common.insert(common.end(), o.transport_args.begin(), o.transport_args.end());
+  std::vector<std::string> common = o.transport_args;  // --domain included
   // Default join timeout: the processes' 30 s, or 3 s per UAV for large swarms (measured on
   // 2 cores: all matched after 23-43 s at N = 60 and 119 s at N = 100).
   const double join_timeout_s =

@@ -25,8 +25,8 @@ struct LaunchOptions {
   std::string out_dir;                      ///< run folder (required)
   std::int64_t every = 1;                   ///< --every K, forwarded to swarm-sim
   std::string mode = "lockstep";            ///< lockstep | realtime, forwarded to swarm-sim
-  int domain = 0;                           ///< DDS domain, forwarded to every process
-  std::vector<std::string> transport_args;  ///< e.g. {"--dds-interface", "10.0.0.2"}; verbatim to all
+  int domain = 0;                           ///< DDS domain (for messages; it is in transport_args)
+  std::vector<std::string> transport_args;  ///< TransportOptions::to_args(), --domain first; verbatim to all
   bool quiet = false;                       ///< no progress relay, no start line, no summary
   double join_timeout_s = 0.0;              ///< > 0: --join-timeout forwarded to all; else default_join_timeout_s
   double max_rate = 0.0;                    ///< > 0: --max-rate forwarded to swarm-sim

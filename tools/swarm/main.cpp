@@ -7,6 +7,9 @@
 #include <csignal>
 #include <iostream>
 
+#include "common/exit_code.hpp"
+#include "middleware/topic_table.hpp"
+#include "middleware/transport_cli.hpp"
 #include "tools/swarm/commands.hpp"
 #include "tools/swarm/compose.hpp"
 
@@ -34,22 +37,9 @@ int main(int argc, char** argv) {
       "--in-process", run.in_process, "Compute the whole swarm in this process (default: one swarm-sim + one swarm-agent per UAV)");
   run_cmd->add_option("--mode", run.mode, "Distributed timing: lockstep (default) or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
-  auto* domain = run_cmd->add_option("--domain", run.domain, "DDS domain id, 0..231 (default 0)")
-                     ->check(CLI::Range(0, 231));
-  auto* iface = run_cmd->add_option("--dds-interface", run.dds_interface,
-                                    "IPv4 address of the one network interface DDS may use (default loopback)")
-                    ->check(CLI::ValidIPV4);
-  auto* profile = run_cmd->add_option("--dds-profile", run.dds_profile, "Fast DDS XML profiles file")
-                      ->check(CLI::ExistingFile)
-                      ->excludes(iface);
-  auto* discovery = run_cmd->add_option("--dds-discovery", run.dds_discovery,
-                                        "Loopback discovery: simple or server (hosted by the sim)")
-                        ->check(CLI::IsMember({"simple", "server"}))
-                        ->excludes(iface)
-                        ->excludes(profile);
-  auto* socket_buffer = run_cmd->add_option("--dds-socket-buffer", run.dds_socket_buffer,
-                                            "UDP socket send/receive buffer [bytes] of every process")
-                            ->check(CLI::PositiveNumber);
+  // The transport options of swarm-sim / swarm-agent, forwarded to every process.
+  std::vector<CLI::Option*> distributed_only =
+      swarm::middleware::add_transport_options(*run_cmd, run.transport);
   auto* join = run_cmd->add_option("--join-timeout", run.join_timeout_s,
                                    "Seconds the processes wait for each other to join")
                    ->check(CLI::PositiveNumber);
@@ -57,9 +47,8 @@ int main(int argc, char** argv) {
                                        "Lockstep: at most this many ticks per second (100 at "
                                        "dt = 0.01 = real time; default: as fast as it goes)")
                        ->check(CLI::PositiveNumber);
-  for (auto* distributed_only : {domain, iface, profile, join, discovery, socket_buffer, max_rate}) {
-    in_process->excludes(distributed_only);
-  }
+  distributed_only.insert(distributed_only.end(), {join, max_rate});
+  for (CLI::Option* option : distributed_only) in_process->excludes(option);
 
   std::string validate_scenario;
   std::vector<std::string> validate_sets;
@@ -68,6 +57,9 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("--set", validate_sets, "Override a parameter")->take_all();
 
   auto* list_cmd = app.add_subcommand("list", "List the builtin scenarios");
+
+  auto* topics_cmd = app.add_subcommand(
+      "topics", "Print the DDS topic table (names, types, directions, QoS per mode) as markdown");
 
   swarm::cli::ComposeOptions compose;
   std::string compose_output;
@@ -81,8 +73,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   compose_cmd->add_option("--mode", compose.mode, "lockstep (default) or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
-  compose_cmd->add_option("--domain", compose.domain, "DDS domain id, 0..231 (default 0)")
-      ->check(CLI::Range(0, 231));
+  swarm::middleware::TransportOptions compose_transport;  // the domain; compose sets the rest
+  swarm::middleware::add_domain_option(*compose_cmd, compose_transport);
   compose_cmd->add_option("--image", compose.image, "Image of every service (default dds-swarm:latest)");
   compose_cmd->add_option("--subnet", compose.subnet,
                           "IPv4 subnet of the internal compose network (default 10.210.0.0/24)");
@@ -112,7 +104,14 @@ int main(int argc, char** argv) {
   if (*run_cmd) return swarm::cli::run_command(run, g_stop);
   if (*validate_cmd) return swarm::cli::validate_command(validate_scenario, validate_sets);
   if (*list_cmd) return swarm::cli::list_command();
+  if (*topics_cmd) {
+    std::cout << swarm::middleware::topic_table_markdown();
+    return swarm::kExitOk;
+  }
   if (*plot_cmd) return swarm::cli::plot_command(plot_dir);
-  if (*compose_cmd) return swarm::cli::compose_command(compose, compose_output);
+  if (*compose_cmd) {
+    compose.domain = static_cast<int>(compose_transport.domain_id);
+    return swarm::cli::compose_command(compose, compose_output);
+  }
   return swarm::cli::kExitBadInput;
 }
