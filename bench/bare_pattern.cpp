@@ -1,8 +1,9 @@
 // bare_pattern: the lockstep tick protocol of dds-swarm as bare Fast DDS, with no computation.
 //
 // The baseline of BENCHMARKS.md "Distributed lockstep": the same IDL types, topic names and
-// QoS (agent/topics.hpp) and the same loopback-only participants (agent/participant.hpp) as
-// swarm-sim / swarm-agent, and per tick the same messages in the same order:
+// QoS (middleware/topics.hpp) and the same loopback-only participants
+// (middleware/participant.hpp) as swarm-sim / swarm-agent, and per tick the same messages in
+// the same order:
 //
 //   sim    writes TickInfo(k) and UavState(k) of every UAV on swarm/uav_state/<id>
 //   agent  on its UavState(k): writes its TargetDistances(k) row; waits for the rows of all

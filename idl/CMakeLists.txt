@@ -3,7 +3,7 @@
 #   #include "idl/swarm_msgs.h"             // types (swarm::msgs::UavState, ...)
 #   #include "idl/swarm_msgsPubSubTypes.h"  // TopicDataTypes (swarm::msgs::UavStatePubSubType)
 # No -typeobject: nothing here uses ContentFilteredTopics (their writer-side filtering
-# crashed the writer on reader churn in Fast DDS 2.9.1; see agent/topics.hpp).
+# crashed the writer on reader churn in Fast DDS 2.9.1; see docs/protocol.md).
 # -replace: fastddsgen otherwise keeps stale files silently. -d needs an existing dir.
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 

@@ -42,6 +42,12 @@ foreach(f
     include/dds_swarm/agent/agent_core.hpp
     include/dds_swarm/common/guidance.hpp
     include/dds_swarm/allocator/assignment.hpp
+    include/dds_swarm/allocator/assignment_digest.hpp
+    include/dds_swarm/middleware/participant.hpp
+    include/dds_swarm/middleware/topics.hpp
+    include/dds_swarm/middleware/topic_table.hpp
+    include/dds_swarm/middleware/transport_options.hpp
+    include/dds_swarm/middleware/transport_cli.hpp
     include/dds_swarm/sim/plant.hpp
     include/dds_swarm/idl/swarm_msgs.h
     include/dds_swarm/idl/swarm_msgsPubSubTypes.h
