@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "common/exit_code.hpp"
+#include "common/scenario_params.hpp"
 #include "middleware/topic_table.hpp"
 #include "middleware/transport_cli.hpp"
 #include "tools/swarm/commands.hpp"
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("--set", validate_sets, "Override a parameter")->take_all();
 
   auto* list_cmd = app.add_subcommand("list", "List the builtin scenarios");
+  auto* params_cmd = app.add_subcommand("params", "Print the scenario parameter reference (markdown)");
 
   auto* topics_cmd = app.add_subcommand(
       "topics", "Print the DDS topic table (names, types, directions, QoS per mode) as markdown");
@@ -104,9 +106,13 @@ int main(int argc, char** argv) {
   if (*run_cmd) return swarm::cli::run_command(run, g_stop);
   if (*validate_cmd) return swarm::cli::validate_command(validate_scenario, validate_sets);
   if (*list_cmd) return swarm::cli::list_command();
+  if (*params_cmd) {
+    std::cout << swarm::param_reference_markdown();
+    return std::cout ? swarm::cli::kExitOk : swarm::cli::kExitFailure;
+  }
   if (*topics_cmd) {
     std::cout << swarm::middleware::topic_table_markdown();
-    return swarm::kExitOk;
+    return std::cout ? swarm::kExitOk : swarm::kExitFailure;
   }
   if (*plot_cmd) return swarm::cli::plot_command(plot_dir);
   if (*compose_cmd) {
