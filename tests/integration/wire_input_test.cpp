@@ -11,7 +11,7 @@
 #include <mutex>
 #include <thread>
 
-#include "agent/dds_node.hpp"
+#include "middleware/dds_node.hpp"
 #include "idl/swarm_msgs.h"
 #include "idl/swarm_msgsPubSubTypes.h"
 #include "tests/integration/swarm_test_support.hpp"
