@@ -24,7 +24,7 @@
 #include <thread>
 #include <vector>
 
-#include "agent/dds_node.hpp"
+#include "middleware/dds_node.hpp"
 #include "idl/swarm_msgs.h"
 #include "idl/swarm_msgsPubSubTypes.h"
 
