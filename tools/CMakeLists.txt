@@ -1,3 +1,6 @@
+# Child processes: swarm_process (tools/process/process.hpp).
+add_subdirectory(process)
+
 # The `swarm` command and the plotting script.
 # `swarm compose` (the Docker Compose generator) is a library of its own for its unit test
 # (tests/tools/compose_test.cpp); it is part of the command, not of the installed package.

@@ -41,3 +41,7 @@ set_tests_properties(swarm_launcher PROPERTIES LABELS "tools;integration" TIMEOU
 swarm_add_test(compose_test SOURCES compose_test.cpp DEPS swarm_compose yaml-cpp LABELS "unit;tools")
 target_compile_definitions(compose_test PRIVATE SWARM_EXECUTABLE="$<TARGET_FILE:swarm>")
 add_dependencies(compose_test swarm)
+
+# swarm::process (tools/process): spawn, exit statuses and signals, log capture, the passed
+# descriptor, terminate-then-kill. Starts only /bin/sh, /bin/true, /bin/false, /bin/sleep.
+swarm_add_test(process_test SOURCES process_test.cpp DEPS swarm_process LABELS "unit;tools")
