@@ -6,11 +6,14 @@ swarm_add_library(swarm_swarm_guidance SOURCES swarm_guidance.cpp
 swarm_add_library(swarm_run_outputs SOURCES run_outputs.cpp DEPS swarm_run_metrics)
 swarm_add_library(swarm_in_process_run SOURCES in_process_run.cpp
   DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs)
+# swarm-sim --progress-fd: JSON-lines progress for the launcher (no DDS).
+swarm_add_library(swarm_sim_progress SOURCES progress.cpp PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 # swarm-sim: the distributed plant process (needs the DDS middleware of agent/).
 if(SWARM_BUILD_DDS)
   swarm_add_library(swarm_sim_app SOURCES swarm_sim_app.cpp
     DEPS swarm_plant swarm_run_outputs swarm_dds_node swarm_agent swarm_scenario_yaml spdlog::spdlog)
+  target_link_libraries(swarm_sim_app PUBLIC swarm_sim_progress)  # --progress-fd
   add_executable(swarm-sim swarm_sim_main.cpp)
   target_link_libraries(swarm-sim PRIVATE swarm_sim_app CLI11::CLI11 spdlog::spdlog)
   swarm_warnings(swarm-sim)
