@@ -13,8 +13,11 @@ if(SWARM_BUILD_DDS)
   target_link_libraries(swarm_bench_pose_schedule PUBLIC swarm_pose_addressing swarm_agent_core
     swarm_plant swarm_swarm_guidance swarm_scenario)
   swarm_warnings(swarm_bench_pose_schedule)
-  add_executable(bare_pattern bare_pattern.cpp)
-  target_link_libraries(bare_pattern PRIVATE swarm_bench_pose_schedule swarm_dds_node swarm_topics
-    swarm_participant swarm_idl CLI11::CLI11)
+  # bare_pattern/bare_pattern.hpp: the roles, one file each; `run` supervises on swarm_process.
+  add_executable(bare_pattern bare_pattern/main.cpp bare_pattern/common.cpp bare_pattern/sim_role.cpp
+    bare_pattern/agent_role.cpp bare_pattern/run_role.cpp)
+  target_include_directories(bare_pattern PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(bare_pattern PRIVATE swarm_bench_pose_schedule swarm_process swarm_dds_node
+    swarm_topics swarm_participant swarm_idl CLI11::CLI11)
   swarm_warnings(bare_pattern)
 endif()

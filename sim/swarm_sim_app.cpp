@@ -13,6 +13,7 @@
 #include <random>
 #include <set>
 #include <thread>
+#include <utility>
 
 #include "agent/dds_node.hpp"
 #include "agent/swarm_agent.hpp"  // assignment_digest
@@ -20,6 +21,7 @@
 #include "idl/swarm_msgs.h"
 #include "idl/swarm_msgsPubSubTypes.h"
 #include "sim/plant.hpp"
+#include "sim/progress.hpp"
 #include "sim/run_outputs.hpp"
 
 namespace swarm::middleware {
@@ -90,6 +92,15 @@ struct SwarmSimApp::Impl {
   SampleListener<msgs::AgentStatus> status_listener;
   std::unique_ptr<DdsNode> node;
   std::unique_ptr<LivelinessKeeper> keeper;
+  std::unique_ptr<ProgressReporter> progress;  // --progress-fd (a no-op without)
+
+  /// A warning to the log and to the progress descriptor.
+  template <class... Args>
+  void warn(fmt::format_string<Args...> format, Args&&... args) {
+    const std::string message = fmt::format(format, std::forward<Args>(args)...);
+    spdlog::warn("[swarm-sim] {}", message);
+    progress->warning(message);
+  }
 
   void on_status(const msgs::AgentStatus& st, const fdds::SampleInfo& info) {
     std::lock_guard lock(m);
@@ -111,13 +122,14 @@ struct SwarmSimApp::Impl {
         seat.rejoin_pending = was_owned;
         seat.last_control = Clock::now();
         spdlog::info("[swarm-sim] agent {} ready (pid {})", st.uav_id(), st.pid());
+        progress->joined(st.uav_id(), st.pid());
       } else if (who != seat.owner) {
         ++rejected_not_owner;  // a second agent claiming a live UAV; it refuses itself too
       }
     } else if (st.state() == msgs::AGENT_LEAVING && seat.ready && who == seat.owner) {
       seat.ready = false;
       seat.lost_pending = true;
-      spdlog::warn("[swarm-sim] agent {} is leaving", st.uav_id());
+      warn("agent {} is leaving", st.uav_id());
     }
     cv.notify_all();
   }
@@ -143,7 +155,7 @@ struct SwarmSimApp::Impl {
         // Not yet applied by the main loop: as if it never happened. Applied: rejoin.
         seats[i].rejoin_pending = !seats[i].lost_pending;
         seats[i].lost_pending = false;
-        spdlog::warn("[swarm-sim] agent {} alive again", scenario->uavs[i].id);
+        warn("agent {} alive again", scenario->uavs[i].id);
       }
     }
     cv.notify_all();
@@ -161,7 +173,7 @@ struct SwarmSimApp::Impl {
       seat.ready = false;
       seat.lost_pending = true;
       seat.lost_by_lease = true;
-      spdlog::warn("[swarm-sim] agent {} lost (liveliness expired)", scenario->uavs[i].id);
+      warn("agent {} lost (liveliness expired)", scenario->uavs[i].id);
     }
   }
 
@@ -217,6 +229,7 @@ int SwarmSimApp::run() {
   }
   impl_ = std::make_unique<Impl>();
   Impl& s = *impl_;
+  s.progress = std::make_unique<ProgressReporter>(std::exchange(options_.progress_fd, -1));
   s.scenario = &scenario;
   s.num_targets = scenario.targets.size();
   for (std::size_t i = 0; i < scenario.uavs.size(); ++i) s.index_of[scenario.uavs[i].id] = i;
@@ -305,7 +318,9 @@ int SwarmSimApp::run() {
   spdlog::info("[swarm-sim] run {:x}: scenario {} ({} UAVs), {} mode, domain {} ({})", s.run_id,
                scenario.name, n, to_string(options_.mode), options_.transport.domain_id,
                describe(options_.transport));
-  if (auto warning = ephemeral_port_warning(options_.transport)) spdlog::warn("[swarm-sim] {}", *warning);
+  s.progress->started(scenario.name, n, scenario.params.num_steps() + 1, to_string(options_.mode),
+                      static_cast<int>(options_.transport.domain_id));
+  if (auto warning = ephemeral_port_warning(options_.transport)) s.warn("{}", *warning);
 
   // Every agent must join before tick 0.
   const auto join_start = Clock::now();
@@ -334,6 +349,7 @@ int SwarmSimApp::run() {
   }
   const double join_s = seconds_since(join_start);
   spdlog::info("[swarm-sim] all {} agents joined in {:.2f} s", n, join_s);
+  s.progress->all_joined(n, join_s);
 
   Plant plant(scenario);
   const std::int64_t steps = scenario.params.num_steps();
@@ -546,13 +562,17 @@ int SwarmSimApp::run() {
       tick_latency_ms.push_back(seconds_since(tick_start) * 1e3);
       if (k < steps) plant.step(controls);
 
-      if (!options_.quiet && (seconds_since(last_progress) >= 1.0 || k == steps)) {
+      if ((!options_.quiet || s.progress->enabled()) &&
+          (seconds_since(last_progress) >= 1.0 || k == steps)) {
         last_progress = Clock::now();
         const double wall = seconds_since(run_start);
-        std::fprintf(stderr, "[swarm-sim] t = %.2f / %.2f s, tick %lld / %lld, %.0f ticks/s\n",
-                     plant.time(), scenario.params.t_end, static_cast<long long>(k + 1),
-                     static_cast<long long>(steps + 1),
-                     wall > 0 ? static_cast<double>(k + 1) / wall : 0.0);
+        const double rate = wall > 0 ? static_cast<double>(k + 1) / wall : 0.0;
+        s.progress->tick(k + 1, steps + 1, plant.time(), scenario.params.t_end, rate);
+        if (!options_.quiet) {
+          std::fprintf(stderr, "[swarm-sim] t = %.2f / %.2f s, tick %lld / %lld, %.0f ticks/s\n",
+                       plant.time(), scenario.params.t_end, static_cast<long long>(k + 1),
+                       static_cast<long long>(steps + 1), rate);
+        }
       }
     }
   } catch (const std::exception& e) {
@@ -615,6 +635,7 @@ int SwarmSimApp::run() {
   }
   spdlog::info("[swarm-sim] done: {} ticks in {:.2f} s ({:.0f} ticks/s), outputs in {}",
                steps + 1, wall, static_cast<double>(steps + 1) / wall, out.string());
+  s.progress->finished(steps + 1, wall, static_cast<double>(steps + 1) / wall);
   // Give the agents a moment to read the final TickInfo before the participant goes.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   return kSimOk;

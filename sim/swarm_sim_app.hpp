@@ -29,6 +29,7 @@ struct SimOptions {
   double max_rate = 0.0;               ///< [ticks/s] lockstep: tick k starts no earlier than
                                        ///< k / max_rate s after tick 0 (0 = no cap)
   bool quiet = false;
+  int progress_fd = -1;                ///< >= 0: JSON-lines progress here (sim/progress.hpp)
 };
 
 enum SimExit : int { kSimOk = 0, kSimFailure = 1, kSimBadInput = 2, kSimInterrupted = 130 };

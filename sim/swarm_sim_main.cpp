@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 
+#include "sim/progress.hpp"
 #include "sim/swarm_sim_app.hpp"
 
 namespace {
@@ -36,11 +37,17 @@ int main(int argc, char** argv) {
                  "default: as fast as the agents go)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--quiet,-q", options.quiet, "No progress output");
+  app.add_option("--progress-fd", options.progress_fd,
+                 "Write JSON-lines progress to this open file descriptor (sim/progress.hpp)")
+      ->check(CLI::Range(3, 1 << 20));
   try {
     app.parse(argc, argv);
     for (const std::string& s : sets) options.sets.push_back(swarm::parse_override(s));
     if (options.max_rate > 0.0 && mode == "realtime") {
       throw CLI::ValidationError("--max-rate", "is a lockstep option (realtime runs at 1 / dt)");
+    }
+    if (options.progress_fd >= 0 && !swarm::progress_fd_usable(options.progress_fd)) {
+      throw CLI::ValidationError("--progress-fd", std::to_string(options.progress_fd) + " is not open");
     }
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);

@@ -9,9 +9,10 @@ target_include_directories(swarm_compose PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_compose PUBLIC swarm_scenario)
 swarm_warnings(swarm_compose)
 
-add_executable(swarm swarm/main.cpp swarm/commands.cpp swarm/launcher.cpp)
+add_executable(swarm swarm/main.cpp swarm/commands.cpp swarm/launcher.cpp swarm/log.cpp)
 target_include_directories(swarm PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm PRIVATE swarm_compose swarm_in_process_run swarm_scenario CLI11::CLI11
+target_link_libraries(swarm PRIVATE swarm_compose swarm_in_process_run swarm_scenario swarm_process
+  swarm_sim_progress CLI11::CLI11
   spdlog::spdlog)
 target_compile_definitions(swarm PRIVATE
   SWARM_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plot_run.py"

@@ -18,7 +18,8 @@ Sections (--sections, comma-separated):
   realtime   swarm run --mode realtime for --ns: missed-deadline fraction (summary.json)
   join       time until all matched (sim join_s) for --join-ns, `swarm run` and bare_pattern
   variants   bare_pattern for N = --variants-n with one change each (AgentStatus readers,
-             neighbour-only poses, SHM, peer range): what each costs or buys
+             neighbour-only poses as swarm-agent addresses them (the replay of lattice_N), SHM,
+             peer range): what each costs or buys
   discovery  bare_pattern N = --discovery-n with --dds-max-participants / --dds-shm variants:
              time until all matched, CPU seconds and UDP datagrams until then
              (spawn_direct() starts swarm-sim + swarm-agent the same way, for experiments)
@@ -252,16 +253,15 @@ def ticks_of(path):
     return int(round(t_end / dt)) + 1
 
 
-def run_bare(a, n, domain, tag, fanout=None, partitions=False, ticks=None, extra=(), replay=False):
-    """bare_pattern run: replay=True replays lattice_N's pose traffic (--scenario), else the
-    fixed fan-out `fanout` (default: the lattice's 8 neighbours)."""
+def run_bare(a, n, domain, tag, fanout=None, ticks=None, extra=(), replay=False, status_mesh=True):
+    """bare_pattern run: replay=True replays lattice_N's pose traffic (--scenario, with
+    --status-mesh unless status_mesh=False), else every Pose to every agent, each waiting for
+    the fan-out `fanout` (default: the lattice's 8 neighbours)."""
     if replay:
-        cmd = [a.bare, "run", "--scenario", scenario_path(n), "--status-mesh"]
+        cmd = [a.bare, "run", "--scenario", scenario_path(n)] + (["--status-mesh"] if status_mesh else [])
     else:
         cmd = [a.bare, "run", "--n", str(n), "--ticks", str(ticks or ticks_of(scenario_path(n))),
                "--pose-peers", fanout or "grid:%d" % GRID_COLUMNS[n]]
-        if partitions:
-            cmd.append("--pose-partitions")
     cmd += ["--domain", str(domain), "--timeout", str(a.timeout),
             "--logs", os.path.join(a.out, "logs", tag)] + list(extra)
     out, err, s = run_cmd(cmd, a.timeout + 30, os.path.join(a.out, "logs", tag + ".log"))
@@ -563,13 +563,13 @@ def section_discovery(a, doms, results):
     results["discovery"] = res
 
 
-BARE_VARIANTS = [
-    ("as swarm-agent today (all poses to all)", []),
-    ("+ AgentStatus reader in every agent", ["--status-mesh"]),
-    ("neighbour-only poses (partitions)", ["--pose-partitions"]),
-    ("SHM transport", ["--dds-shm"]),
-    ("peer range = N + 4", None),  # --dds-max-participants N + 4
-    ("partitions + SHM + peer range N + 4", None),
+BARE_VARIANTS = [  # (name, extra arguments (None: peer range N + 4), replay of lattice_N)
+    ("all poses to all", [], False),
+    ("+ AgentStatus reader in every agent", ["--status-mesh"], False),
+    ("neighbour-only poses, as swarm-agent (replay)", [], True),
+    ("SHM transport", ["--dds-shm"], False),
+    ("peer range = N + 4", None, False),  # --dds-max-participants N + 4
+    ("replay + SHM + peer range N + 4", None, True),
 ]
 
 
@@ -578,13 +578,12 @@ def section_variants(a, doms, results):
     n = a.variants_n
     res = {}
     for r in range(1, a.rounds + 1):
-        for name, extra in BARE_VARIANTS:
+        for name, extra, replay in BARE_VARIANTS:
             if extra is None:
-                extra = ["--dds-max-participants", str(n + 4)]
-                if name.startswith("partitions"):
-                    extra += ["--pose-partitions", "--dds-shm"]
-            b = attempt(doms, lambda dom: run_bare(a, n, dom, "r%d_variant_%d_d%d_" % (r, n, dom) +
-                                                   "_".join(x.strip("-") for x in extra), extra=extra))
+                extra = ["--dds-max-participants", str(n + 4)] + (["--dds-shm"] if replay else [])
+            b = attempt(doms, lambda dom: run_bare(
+                a, n, dom, "r%d_variant_%d_d%d_%s" % (r, n, dom, "replay_" if replay else "") +
+                "_".join(x.strip("-") for x in extra), extra=extra, replay=replay, status_mesh=False))
             res.setdefault(name, []).append(b)
             print("round %d N=%d %s: %.1f ticks/s, %.0f datagrams/tick, %.2f CPU ms/tick" % (
                 r, n, name, b["ticks_per_s"], b["udp_datagrams_per_tick"], b["cpu_ms_per_tick"]),
@@ -592,7 +591,7 @@ def section_variants(a, doms, results):
     print("### bare_pattern variants, N = %d (medians over %d interleaved rounds)\n" % (n, a.rounds))
     base = res[BARE_VARIANTS[0][0]]
     rows = []
-    for name, _ in BARE_VARIANTS:
+    for name, _, _ in BARE_VARIANTS:
         v = res[name]
         rows.append([name, "%.1f" % med([x["ticks_per_s"] for x in v]),
                      "%.2f / %.2f" % (med([x["tick_latency_ms"]["p50"] for x in v]),

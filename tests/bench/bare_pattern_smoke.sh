@@ -5,7 +5,8 @@ bare=$1 python=$2 domain=$3 scenario=$4
 fail() { echo "bare_pattern_smoke: $*" >&2; exit 1; }
 
 # Bad arguments: clear error, exit 2, no run.
-for args in "run --n 0" "run --pose-peers grid:x" "run --pose-peers -3" "agent --id 5 --n 3" \
+for args in "run --n 0" "run --pose-peers grid:x" "run --pose-peers -3" "run --pose-peers 2" \
+            "run --pose-peers grid:0" "run --pose-partitions" "agent --id 5 --n 3" \
             "run --domain 232" "run --ticks 0" "frobnicate" "run --scenario /nonexistent.yaml" \
             "run --scenario $scenario --n 3" "agent --id 1 --n 3 --pose-schedule /nonexistent"; do
   # shellcheck disable=SC2086
@@ -14,7 +15,7 @@ for args in "run --n 0" "run --pose-peers grid:x" "run --pose-peers -3" "agent -
   [[ $rc -eq 2 ]] || fail "'$args' exited $rc, expected 2"
 done
 
-for variant in "--pose-peers all" "--pose-peers grid:3 --pose-partitions" "--pose-peers 1 --pose-partitions"; do
+for variant in "--pose-peers all" "--pose-peers grid:2 --status-mesh"; do
   # shellcheck disable=SC2086
   out=$("$bare" run --n 3 --ticks 30 --domain "$domain" --join-timeout 60 --stall-timeout 20 \
         --timeout 120 $variant) || fail "run $variant failed"

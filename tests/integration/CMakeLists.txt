@@ -2,7 +2,7 @@
 # its own domain (loopback only), every wait bounded, every child reaped. RUN_SERIAL: two
 # swarms of up to 25 processes at once on CI's 2 cores starve each other's liveliness.
 add_library(swarm_test_support STATIC child_process.cpp swarm_test_support.cpp)
-target_link_libraries(swarm_test_support PUBLIC swarm_in_process_run GTest::gtest
+target_link_libraries(swarm_test_support PUBLIC swarm_in_process_run swarm_process GTest::gtest
   nlohmann_json::nlohmann_json)
 target_include_directories(swarm_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(swarm_test_support PUBLIC SWARM_BIN_DIR="${PROJECT_BINARY_DIR}")

@@ -1,6 +1,8 @@
 #pragma once
-// A child process for multi-process tests: spawned with its output in a log file, waited
-// for with a bound, and killed and reaped on destruction, so no test leaves an orphan.
+// A child process for multi-process tests (a thin layer over swarm::process, which see):
+// spawned with its output appended to a log file, waited for with a bound, and killed and
+// reaped on destruction, so no test leaves an orphan (nor one that outlives a crashed test:
+// PR_SET_PDEATHSIG).
 
 #include <sys/types.h>
 
@@ -10,27 +12,29 @@
 #include <string>
 #include <vector>
 
+#include "tools/process/process.hpp"
+
 namespace swarm::testing {
 
 class ChildProcess {
  public:
-  /// Spawns argv[0] (a path) with stdout and stderr appended to `log`. Throws on failure.
+  /// Spawns argv[0] (a path) with stdout and stderr appended to `log` (its folder is created).
+  /// Throws swarm::process::SpawnError on failure.
   ChildProcess(std::vector<std::string> argv, const std::filesystem::path& log);
-  ~ChildProcess();  // SIGKILL if still running, then reap
-  ChildProcess(ChildProcess&& other) noexcept;
+  ChildProcess(ChildProcess&& other) noexcept = default;
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
+  ~ChildProcess() = default;  // SIGKILL if still running, then reap (process::Child)
 
-  pid_t pid() const { return pid_; }
+  pid_t pid() const { return child_.pid(); }
   /// Exit status (0..255), or 128 + signal; std::nullopt if still running after `timeout`.
   std::optional<int> wait_for(std::chrono::milliseconds timeout);
   bool running();
-  void send(int signal) const;
+  void send(int signal) const;  ///< by PID, only while not reaped
   const std::filesystem::path& log() const { return log_; }
 
  private:
-  pid_t pid_ = -1;
-  std::optional<int> status_;
+  process::Child child_;
   std::filesystem::path log_;
 };
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The local launcher (`swarm run` without --in-process) against FAKE swarm-sim / swarm-agent
-# shell scripts found through SWARM_BIN_DIR: logs, argument forwarding, progress relay, agent
+# shell scripts found through SWARM_BIN_DIR: logs, argument forwarding, progress relay (the
+# sim's JSON lines on --progress-fd, not its log), agent
 # deaths, sim death / failure, SIGTERM / SIGINT to the launcher, SIGKILL of the launcher, and
 # that no process is ever left behind.
 #   launcher_test.sh SWARM_BINARY WORK_DIR
@@ -17,21 +18,36 @@ bin=$work/bin
 # Behaviour from the environment:
 #   FAKE_SIM = ok (default: 1 s, then summary.json + trajectory.csv, exit 0) | fail (exit 1)
 #              | die (SIGKILLs itself) | hang (until SIGTERM/SIGINT: exit 130) | nosummary (exit 0)
+#   FAKE_SIM_WARN = 1: the sim also reports a warning event
 #   FAKE_AGENT_DIE / _FAIL / _DUP / _LINGER / _STUBBORN = comma-separated ids that SIGKILL
 #   themselves / exit 1 / exit 3 / ignore the end of the run / ignore SIGTERM.
-# Each fake writes STATE/<name>.pid, STATE/<name>.args (one argument a line) and
-# STATE/<name>.sigign (the SigIgn mask it was started with).
+# Each fake writes STATE/<name>.pid, STATE/<name>.args (one argument a line),
+# STATE/<name>.sigign (the SigIgn mask it was started with) and STATE/<name>.fds (what its
+# descriptors are).
 cat >"$bin/swarm-sim" <<'SH'
 #!/usr/bin/env bash
 nap() { local i; for ((i = 0; i < $1; i++)); do sleep 0.1; done; }  # tenths; traps stay responsive
-out=
-for ((i = 1; i <= $#; i++)); do [[ ${!i} == --out ]] && { j=$((i + 1)); out=${!j}; }; done
+out= pfd=
+for ((i = 1; i <= $#; i++)); do
+  j=$((i + 1))
+  [[ ${!i} == --out ]] && out=${!j}
+  [[ ${!i} == --progress-fd ]] && pfd=${!j}
+done
 echo $$ >"$FAKE_STATE/sim.pid"
 printf '%s\n' "$@" >"$FAKE_STATE/sim.args"
 grep '^SigIgn' /proc/$$/status >"$FAKE_STATE/sim.sigign"
+ls -l /proc/$$/fd >"$FAKE_STATE/sim.fds"  # no pipeline: its pipes would be listed
+# progress JSON: one event a line on the descriptor of --progress-fd (sim/progress.hpp)
+progress() { [[ -n $pfd ]] && printf '%s\n' "$1" >&"$pfd"; }
 trap 'echo "[swarm-sim] interrupted"; exit 130' TERM INT
-echo "[swarm-sim] t = 0.00 / 1.00 s, tick 0 / 101"
+echo "[swarm-sim] t = 0.50 / 1.00 s, a human line in the log only"
 echo "fake sim: a line that is not progress"
+progress '{"event":"started","scenario":"paper_fig5","uavs":3,"ticks":101,"mode":"lockstep","domain":0}'
+progress 'not json: ignored'
+progress '{"event":"all_joined","agents":3,"join_s":0.25}'
+progress '{"event":"tick","tick":0,"ticks":101,"t":0.0,"t_end":1.0,"ticks_per_s":0}'
+progress '{"event":"later","what":"an event the launcher does not know"}'
+[[ -n ${FAKE_SIM_WARN:-} ]] && progress '{"event":"warning","message":"agent 3 lost (liveliness expired)"}'
 case ${FAKE_SIM:-ok} in
   ok)
     nap 10
@@ -44,8 +60,10 @@ case ${FAKE_SIM:-ok} in
  "min_pair_distance": {"value": 26.5, "t": 0.5, "pair": [1, 2]},
  "collision_radius": 2.0, "collision": false, "collision_pairs": []}
 JSON
+    progress '{"event":"tick","tick":101,"ticks":101,"t":1.0,"t_end":1.0,"ticks_per_s":101.5}'
+    progress '{"event":"finished","ticks":101,"wall_s":1.0,"ticks_per_s":101}'
     touch "$FAKE_STATE/sim.done"
-    printf '[swarm-sim] done, no newline at the end'
+    printf '%s' '{"event":"warning","message":"a line cut short is not an event"}' >&"$pfd"
     exit 0 ;;
   fail) echo "fake sim: failure, goodbye"; exit 1 ;;
   die) nap 5; echo "fake sim: last words"; kill -KILL $$ ;;
@@ -61,6 +79,7 @@ for ((i = 1; i <= $#; i++)); do [[ ${!i} == --id ]] && { j=$((i + 1)); id=${!j};
 echo $$ >"$FAKE_STATE/agent_$id.pid"
 printf '%s\n' "$@" >"$FAKE_STATE/agent_$id.args"
 grep '^SigIgn' /proc/$$/status >"$FAKE_STATE/agent_$id.sigign"
+ls -l /proc/$$/fd >"$FAKE_STATE/agent_$id.fds"
 echo "fake agent $id up"
 trap 'echo "agent '"$id"': SIGTERM"; exit 0' TERM
 in_list "${FAKE_AGENT_STUBBORN:-}" && trap '' TERM
@@ -104,7 +123,7 @@ new_case() {
   dir=$work/$case
   mkdir -p "$dir/state"
   export FAKE_STATE=$dir/state
-  unset FAKE_SIM FAKE_AGENT_DIE FAKE_AGENT_FAIL FAKE_AGENT_DUP FAKE_AGENT_LINGER FAKE_AGENT_STUBBORN
+  unset FAKE_SIM FAKE_SIM_WARN FAKE_AGENT_DIE FAKE_AGENT_FAIL FAKE_AGENT_DUP FAKE_AGENT_LINGER FAKE_AGENT_STUBBORN
 }
 # start ARGS...: `swarm ARGS...` in the background with SWARM_BIN_DIR=$bin; sets lpid.
 start() {
@@ -205,10 +224,25 @@ case_success() {
   grep -q "fake agent 2 up" "$dir/out/logs/agent_2.log" || fail "agent_2.log lacks the agent's output"
   grep -q "not progress" "$dir/out/logs/sim.log" || fail "sim.log lacks the sim's output"
   want_err "^started sim \(pid [0-9]+\) and 3 agents on domain 7, logs in $dir/out/logs$"
-  want_err '^\[swarm-sim\] t = 0.00 / 1.00 s'
-  want_err '^\[swarm-sim\] done, no newline at the end$'
-  want_no_err "not progress"
+  want_err '^\[swarm-sim\] all 3 agents joined in 0.25 s$'
+  want_err '^\[swarm-sim\] t = 0.00 / 1.00 s, tick 0 / 101, 0 ticks/s$'
+  want_err '^\[swarm-sim\] t = 1.00 / 1.00 s, tick 101 / 101, 102 ticks/s$'
+  want_err '^\[swarm-sim\] done: 101 ticks in 1.00 s \(101 ticks/s\)$'
+  want_no_err "not progress|human line|not json|later|cut short"  # the log is not scraped
   want_no_err "warning|error|died"
+  grep -q "human line in the log only" "$dir/out/logs/sim.log" || fail "sim.log lacks the sim's own lines"
+  # The progress pipe: open in the sim at the number it was given; nothing but stdio (and
+  # bash's own script descriptor) in the agents, nor anything this test's parent left open.
+  local pfd
+  for f in "$FAKE_STATE"/*.fds; do sed -i -n 's/.* \([0-9]*\) -> /\1 /p' "$f"; done  # "FD TARGET"
+  pfd=$(grep -xF -A1 -- --progress-fd "$FAKE_STATE/sim.args" | sed -n 2p)
+  [[ $pfd =~ ^[0-9]+$ && $pfd -gt 2 ]] || fail "no --progress-fd N (N > 2) for the sim"
+  grep -qE "^$pfd pipe:" "$FAKE_STATE/sim.fds" || fail "the sim's fd $pfd is no pipe: $(tr '\n' ' ' <"$FAKE_STATE/sim.fds")"
+  [[ $(grep -c pipe: "$FAKE_STATE/sim.fds") -eq 1 ]] || fail "the sim has other pipes: $(tr '\n' ' ' <"$FAKE_STATE/sim.fds")"
+  for f in 1 2 3; do
+    ! grep -qvE '^([012]|255) ' "$FAKE_STATE/agent_$f.fds" ||
+      fail "agent $f inherited descriptors: $(tr '\n' ' ' <"$FAKE_STATE/agent_$f.fds")"
+  done
   want_out "^scenario paper_fig5: completed, t = 1 s, 101 ticks$"
   want_out "uav 3: lost, assigned centroid"
   want_out "outputs in $dir/out$"
@@ -250,7 +284,7 @@ case_quiet_and_mode() {
 new_case quiet_and_mode; report case_quiet_and_mode
 
 case_agent_failures() {
-  export FAKE_AGENT_DUP=1 FAKE_AGENT_DIE=2 FAKE_AGENT_FAIL=3
+  export FAKE_AGENT_DUP=1 FAKE_AGENT_DIE=2 FAKE_AGENT_FAIL=3 FAKE_SIM_WARN=1
   run 30 run paper_fig5 --out "$dir/out"
   want_rc 0
   want_err "^agent 1 \(pid [0-9]+\) refused to start: an agent with id 1 is already live on domain 0"
@@ -262,6 +296,8 @@ case_agent_failures() {
   died=$(grep -n "agent 2 (pid" "$dir/stderr" | head -1 | cut -d: -f1)
   done_line=$(grep -n '^\[swarm-sim\] done' "$dir/stderr" | head -1 | cut -d: -f1)
   [[ -n $died && -n $done_line && $died -lt $done_line ]] || fail "agent death not reported before the sim ended"
+  want_err '^warning: \[swarm-sim\] agent 3 lost \(liveliness expired\)$'
+  want_no_err "cut short"
   want_out "scenario paper_fig5: completed"
   none_left
 }

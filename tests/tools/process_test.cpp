@@ -132,7 +132,7 @@ TEST_F(ProcessTest, PassedDescriptorReachesTheChild) {
 
 TEST_F(ProcessTest, OtherDescriptorsAreNotInherited) {
   int p[2];
-  ASSERT_EQ(::pipe2(p, O_CLOEXEC), 0);
+  ASSERT_EQ(::pipe(p), 0);  // not even without O_CLOEXEC
   SpawnOptions o = sh("echo x >&" + std::to_string(p[1]) + " 2>/dev/null && exit 0; exit 9");
   Child c = Child::spawn(o);
   EXPECT_EQ(c.wait().code(), 9);

@@ -1,6 +1,7 @@
 #include "tools/process/process.hpp"
 
 #include <fcntl.h>
+#include <linux/close_range.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -67,6 +68,9 @@ struct ChildFds {
   const int out = fds.log >= 0 ? fds.log : STDERR_FILENO;
   if (::dup2(fds.null_in, STDIN_FILENO) < 0 || ::dup2(out, STDOUT_FILENO) < 0) fail();
   if (out != STDERR_FILENO && ::dup2(out, STDERR_FILENO) < 0) fail();
+  // No descriptor of the parent leaks into the child but stdio and pass_fd (the report pipe
+  // stays open until exec). Kernels before 5.11 lack CLOSE_RANGE_CLOEXEC: O_CLOEXEC then.
+  ::close_range(3, ~0U, CLOSE_RANGE_CLOEXEC);
   if (pass_fd >= 0 && ::fcntl(pass_fd, F_SETFD, 0) < 0) fail();
   ::execv(argv[0], argv);
   fail();

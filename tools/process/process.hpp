@@ -4,7 +4,7 @@
 //
 // A child is started from an argument vector with fork + execv (argv[0] is a path; no shell,
 // no PATH search). Its stdin is /dev/null; stdout and stderr go to one log file (or to the
-// parent's stderr). SIGINT, SIGTERM, SIGHUP, SIGQUIT and SIGPIPE are at their default
+// parent's stderr); no other descriptor is inherited but the one asked for (pass_fd). SIGINT, SIGTERM, SIGHUP, SIGQUIT and SIGPIPE are at their default
 // disposition and the signal mask is empty, whatever the parent had. PR_SET_PDEATHSIG(SIGTERM):
 // the child gets SIGTERM when the parent dies, even by SIGKILL — Linux ties this to the
 // THREAD that forked, so spawn from a thread that outlives the children (e.g. main's).
@@ -59,8 +59,8 @@ struct SpawnOptions {
   std::filesystem::path log{};
   bool append_log = false;  ///< append to `log` instead of truncating it
   /// A file descriptor of the parent (> 2) that the child keeps open at the same number
-  /// (e.g. the write end of a pipe); -1 = none. Any other descriptor is closed on exec only
-  /// if it has FD_CLOEXEC: open the parent's own descriptors with O_CLOEXEC.
+  /// (e.g. the write end of a pipe); -1 = none. Every other descriptor above 2 is closed in
+  /// the child (close_range CLOEXEC; on kernels before 5.11 only those with FD_CLOEXEC).
   int pass_fd = -1;
 };
 

@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -11,6 +10,7 @@
 #include "common/scenario.hpp"
 #include "sim/in_process_run.hpp"
 #include "tools/swarm/launcher.hpp"
+#include "tools/swarm/log.hpp"
 
 namespace swarm::cli {
 namespace {
@@ -60,7 +60,7 @@ int validate_command(const std::string& scenario_arg, const std::vector<std::str
               << s.params.dt << " s)\n";
     return kExitOk;
   } catch (const ScenarioError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    log().error("{}", e.what());
     return kExitBadInput;
   }
 }
@@ -73,8 +73,8 @@ int list_command() {
 int plot_command(const std::string& out_dir) {
   const std::filesystem::path script = plot_script();
   if (script.empty()) {
-    std::cerr << "error: plot_run.py not found (looked in " << SWARM_PLOT_SCRIPT_SOURCE << " and "
-              << SWARM_PLOT_SCRIPT_INSTALLED << ")\n";
+    log().error("plot_run.py not found (looked in {} and {})", SWARM_PLOT_SCRIPT_SOURCE,
+                SWARM_PLOT_SCRIPT_INSTALLED);
     return kExitFailure;
   }
   // Debian's python3-matplotlib lives with /usr/bin/python3; a python3 earlier on PATH
@@ -83,7 +83,7 @@ int plot_command(const std::string& out_dir) {
   const std::string cmd = python + " '" + script.string() + "' '" + out_dir + "'";
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
-    std::cerr << "error: plotting failed (" << cmd << ")\n";
+    log().error("plotting failed ({})", cmd);
     return kExitFailure;
   }
   return kExitOk;
@@ -129,19 +129,18 @@ int run_here(const RunOptions& options, const Scenario& scenario, const std::fil
       if (now - last_print < std::chrono::seconds(1) && p.k != p.total) return;
       last_print = now;
       const double wall = std::chrono::duration<double>(now - start).count();
-      std::fprintf(stderr, "[swarm] t = %.2f / %.2f s, tick %lld / %lld, %.0f ticks/s\n", p.t,
-                   scenario.params.t_end, static_cast<long long>(p.k),
-                   static_cast<long long>(p.total), wall > 0 ? static_cast<double>(p.k) / wall : 0.0);
+      log().info("[swarm] t = {:.2f} / {:.2f} s, tick {} / {}, {:.0f} ticks/s", p.t, scenario.params.t_end,
+                 p.k, p.total, wall > 0 ? static_cast<double>(p.k) / wall : 0.0);
     };
     run_in_process(scenario, recorder, &stop, progress);
     const nlohmann::json summary = recorder.finish({{"mode", "in-process"}});
     if (!options.quiet) print_summary(summary, out);
   } catch (const std::exception& e) {
     if (stop.load()) {
-      std::cerr << "interrupted: no outputs written\n";
+      log().info("interrupted: no outputs written");
       return kExitInterrupted;
     }
-    std::cerr << "error: " << e.what() << "\n";
+    log().error("{}", e.what());
     return kExitFailure;
   }
   return kExitOk;
@@ -151,15 +150,15 @@ int run_here(const RunOptions& options, const Scenario& scenario, const std::fil
 
 int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
   if (options.in_process && options.mode != "lockstep") {
-    std::cerr << "error: --mode " << options.mode << " needs the swarm of processes (drop --in-process)\n";
+    log().error("--mode {} needs the swarm of processes (drop --in-process)", options.mode);
     return kExitBadInput;
   }
   if (options.max_rate > 0 && options.mode != "lockstep") {
-    std::cerr << "error: --max-rate is a lockstep option (realtime runs at 1 / dt)\n";
+    log().error("--max-rate is a lockstep option (realtime runs at 1 / dt)");
     return kExitBadInput;
   }
   if (!options.dds_interface.empty() && !options.dds_profile.empty()) {
-    std::cerr << "error: --dds-interface and --dds-profile exclude each other\n";
+    log().error("--dds-interface and --dds-profile exclude each other");
     return kExitBadInput;
   }
   Scenario scenario;
@@ -167,7 +166,7 @@ int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
     scenario = load_scenario(options.scenario.empty() ? kDefaultScenario : options.scenario,
                              parse_sets(options.sets));
   } catch (const ScenarioError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    log().error("{}", e.what());
     return kExitBadInput;
   }
   const std::filesystem::path out =

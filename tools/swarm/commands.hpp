@@ -1,6 +1,7 @@
 #pragma once
 // The `swarm` command's subcommands. main.cpp parses arguments and calls these; each
-// returns the process exit status (0 ok, 1 run failure, 2 bad input, 130 interrupted).
+// returns the process exit status (swarm::ExitCode: 0 ok, 1 run failure, 2 bad input, 130
+// interrupted).
 
 #include <atomic>
 #include <cstdint>
@@ -9,12 +10,9 @@
 #include <string>
 #include <vector>
 
-namespace swarm::cli {
+#include "common/exit_code.hpp"
 
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitBadInput = 2;
-inline constexpr int kExitInterrupted = 130;
+namespace swarm::cli {
 
 struct RunOptions {
   std::string scenario;             ///< path or builtin name; empty = default scenario

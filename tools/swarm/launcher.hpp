@@ -48,7 +48,8 @@ struct LaunchTimeouts {
 std::string find_process_bin_dir();
 
 /// Runs the swarm and returns the exit status of `swarm run`:
-///   the sim's status if it exited non-zero (1 failure, 2 bad input, 130 interrupted);
+///   the sim's status if it exited non-zero (swarm::ExitCode: 1 failure, 2 bad input, 130
+///     interrupted);
 ///   1 if the sim was killed by a signal (the tail of OUT/logs/sim.log is printed), if a
 ///     process could not be started (missing binary: nothing is started at all), or if the
 ///     sim exited 0 without a readable OUT/summary.json;
@@ -58,8 +59,10 @@ std::string find_process_bin_dir();
 ///     warning lists every agent that did not exit 0.
 /// After the sim exits, agents get 5 s to exit on their own, then SIGTERM, then SIGKILL 3 s
 /// later. Every child is reaped before this returns, whatever happens (exceptions included).
-/// Unless options.quiet: a start line, the sim's "[swarm-sim]" progress lines relayed from its
-/// log to stderr, and on success the end-of-run summary read from OUT/summary.json.
+/// swarm-sim gets the write end of a pipe (--progress-fd) and reports its progress there
+/// (sim/progress.hpp); unless options.quiet, the launcher shows a start line, the sim's
+/// progress and warnings as "[swarm-sim] ..." lines on stderr, and on success the end-of-run
+/// summary read from OUT/summary.json. The logs are not read (except their tail on failure).
 int launch_swarm(const LaunchOptions& options, const std::atomic<bool>& stop,
                  std::vector<int> uav_ids, const LaunchTimeouts& timeouts = {});
 

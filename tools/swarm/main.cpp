@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : swarm::cli::kExitBadInput;
+    return rc == 0 ? 0 : swarm::kExitBadInput;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -114,5 +114,5 @@ int main(int argc, char** argv) {
   if (*list_cmd) return swarm::cli::list_command();
   if (*plot_cmd) return swarm::cli::plot_command(plot_dir);
   if (*compose_cmd) return swarm::cli::compose_command(compose, compose_output);
-  return swarm::cli::kExitBadInput;
+  return swarm::kExitBadInput;
 }
