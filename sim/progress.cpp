@@ -7,8 +7,8 @@
 
 #include <cerrno>
 #include <ctime>
-#include <type_traits>
 #include <nlohmann/json.hpp>
+#include <type_traits>
 
 namespace swarm {
 namespace {
@@ -90,11 +90,15 @@ void ProgressReporter::write_line(std::string line) {
   }
 }
 
-void ProgressReporter::started(std::string_view scenario, int uavs, std::int64_t ticks,
-                               std::string_view mode, int domain) {
+void ProgressReporter::started(std::string_view scenario, int uavs, std::int64_t ticks, std::string_view mode,
+                               int domain) {
   if (!enabled()) return;
-  write_line(to_line({{"event", "started"}, {"scenario", scenario}, {"uavs", uavs},
-                      {"ticks", ticks}, {"mode", mode}, {"domain", domain}}));
+  write_line(to_line({{"event", "started"},
+                      {"scenario", scenario},
+                      {"uavs", uavs},
+                      {"ticks", ticks},
+                      {"mode", mode},
+                      {"domain", domain}}));
 }
 
 void ProgressReporter::joined(int uav, std::int64_t pid) {
@@ -110,8 +114,12 @@ void ProgressReporter::all_joined(int agents, double join_s) {
 void ProgressReporter::tick(std::int64_t done, std::int64_t total, double t, double t_end,
                             double ticks_per_s) {
   if (!enabled()) return;
-  write_line(to_line({{"event", "tick"}, {"tick", done}, {"ticks", total}, {"t", t},
-                      {"t_end", t_end}, {"ticks_per_s", ticks_per_s}}));
+  write_line(to_line({{"event", "tick"},
+                      {"tick", done},
+                      {"ticks", total},
+                      {"t", t},
+                      {"t_end", t_end},
+                      {"ticks_per_s", ticks_per_s}}));
 }
 
 void ProgressReporter::warning(std::string_view message) {
@@ -121,8 +129,8 @@ void ProgressReporter::warning(std::string_view message) {
 
 void ProgressReporter::finished(std::int64_t ticks, double wall_s, double ticks_per_s) {
   if (!enabled()) return;
-  write_line(to_line({{"event", "finished"}, {"ticks", ticks}, {"wall_s", wall_s},
-                      {"ticks_per_s", ticks_per_s}}));
+  write_line(
+      to_line({{"event", "finished"}, {"ticks", ticks}, {"wall_s", wall_s}, {"ticks_per_s", ticks_per_s}}));
 }
 
 bool progress_fd_usable(int fd) { return fd > STDERR_FILENO && ::fcntl(fd, F_GETFD) != -1; }

@@ -35,8 +35,7 @@ class ProgressReporter {
   ProgressReporter& operator=(const ProgressReporter&) = delete;
 
   bool enabled() const;
-  void started(std::string_view scenario, int uavs, std::int64_t ticks, std::string_view mode,
-               int domain);
+  void started(std::string_view scenario, int uavs, std::int64_t ticks, std::string_view mode, int domain);
   void joined(int uav, std::int64_t pid);
   void all_joined(int agents, double join_s);
   void tick(std::int64_t done, std::int64_t total, double t, double t_end, double ticks_per_s);
@@ -54,7 +53,7 @@ bool progress_fd_usable(int fd);
 
 /// One parsed line. Fields an event does not have keep their defaults.
 struct ProgressEvent {
-  std::string event;        ///< "started", "joined", ..., or an unknown name
+  std::string event;  ///< "started", "joined", ..., or an unknown name
   std::string scenario, mode, message;
   int uav = -1, uavs = 0, agents = 0, domain = 0;
   std::int64_t pid = 0, tick = 0, ticks = 0;

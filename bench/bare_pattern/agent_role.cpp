@@ -4,13 +4,12 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
 #include <map>
 #include <memory>
 #include <set>
 #include <stdexcept>
-
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
 
 #include "agent/dds_node.hpp"
 #include "agent/topics.hpp"
@@ -45,7 +44,8 @@ class AgentRole {
       // As swarm-agent: the writer addressed to its recipients' partitions, the reader in
       // this agent's own partition (pose_partition).
       std::vector<std::string> partitions;
-      for (int r : schedule_->initial[static_cast<std::size_t>(id_ - 1)]) partitions.push_back(mw::pose_partition(r));
+      for (int r : schedule_->initial[static_cast<std::size_t>(id_ - 1)])
+        partitions.push_back(mw::pose_partition(r));
       pose_writer_ = node_->make_partitioned_writer(mw::TopicId::kPose, sizing_, partitions);
       pose_reader_ = node_->make_partitioned_reader(mw::TopicId::kPose, sizing_, &pose_listener_,
                                                     {mw::pose_partition(id_)});
@@ -66,7 +66,8 @@ class AgentRole {
     rows_reader_ = node_->make_reader(mw::TopicId::kTargetDistances, sizing_, &rows_listener_);
     if (o_.status_mesh) node_->make_reader(mw::TopicId::kAgentStatus, sizing_, &status_listener_);
     // As swarm-agent: Control and AgentStatus have liveliness leases.
-    keeper_ = std::make_unique<mw::LivelinessKeeper>(sizing_.liveliness_lease_s * mw::kLivelinessPeriodFraction);
+    keeper_ =
+        std::make_unique<mw::LivelinessKeeper>(sizing_.liveliness_lease_s * mw::kLivelinessPeriodFraction);
     keeper_->add(control_writer_);
     keeper_->add(status_writer_);
   }
@@ -140,8 +141,8 @@ class AgentRole {
 
   int stalled(const char* what) {
     if (g_stop.load()) return kExitInterrupted;
-    std::fprintf(stderr, "%s tick %lld: no %s within %.1f s\n", who_.c_str(), static_cast<long long>(k_), what,
-                 timeout_);
+    std::fprintf(stderr, "%s tick %lld: no %s within %.1f s\n", who_.c_str(), static_cast<long long>(k_),
+                 what, timeout_);
     return kExitFailure;
   }
 
@@ -169,7 +170,8 @@ class AgentRole {
         schedule_ ? schedule_->steps[static_cast<std::size_t>(id_ - 1)][static_cast<std::size_t>(k)].peers
                   : fixed_peers_;
     if (schedule_ != nullptr) {
-      const auto& readdress = schedule_->steps[static_cast<std::size_t>(id_ - 1)][static_cast<std::size_t>(k)].readdress;
+      const auto& readdress =
+          schedule_->steps[static_cast<std::size_t>(id_ - 1)][static_cast<std::size_t>(k)].readdress;
       if (readdress) {
         std::vector<std::string> partitions;
         for (int r : *readdress) partitions.push_back(mw::pose_partition(r));

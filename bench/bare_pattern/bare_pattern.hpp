@@ -34,8 +34,8 @@
 #include <thread>
 #include <vector>
 
-#include "bench/pose_schedule.hpp"
 #include "agent/participant.hpp"
+#include "bench/pose_schedule.hpp"
 
 namespace eprosima::fastdds::dds {
 class DataWriter;
@@ -92,8 +92,8 @@ double seconds_since(Clock::time_point t);
 template <class Ready>
 bool wait_until(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, double timeout_s,
                 Ready ready) {
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(timeout_s));
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   while (!ready()) {
     if (g_stop.load() || Clock::now() >= deadline) return false;
     cv.wait_for(lock, std::chrono::milliseconds(50));
@@ -104,8 +104,8 @@ bool wait_until(std::unique_lock<std::mutex>& lock, std::condition_variable& cv,
 /// Polls `done()` every 10 ms until it holds, g_stop, or `timeout_s`. Returns done().
 template <class Done>
 bool poll_until(double timeout_s, Done done) {
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(timeout_s));
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   while (!done()) {
     if (g_stop.load() || Clock::now() >= deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

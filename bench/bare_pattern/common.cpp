@@ -1,9 +1,8 @@
 #include <algorithm>
 #include <cstdlib>
-#include <stdexcept>
-
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <stdexcept>
 
 #include "bench/bare_pattern/bare_pattern.hpp"
 
@@ -13,9 +12,7 @@ namespace fdds = eprosima::fastdds::dds;
 
 std::atomic<bool> g_stop{false};
 
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 PoseFanout parse_fanout(const std::string& s) {
   PoseFanout f;
@@ -54,11 +51,20 @@ bool pose_needed(const PoseFanout& f, int n, int id) {
 }
 
 std::vector<std::string> child_args(const Options& o) {
-  std::vector<std::string> a = {"--n", std::to_string(o.n), "--ticks", std::to_string(o.ticks),
-                                "--targets", std::to_string(o.targets), "--pose-peers",
-                                o.fanout_text, "--domain", std::to_string(o.transport.domain_id),
-                                "--join-timeout", std::to_string(o.join_timeout_s),
-                                "--stall-timeout", std::to_string(o.stall_timeout_s),
+  std::vector<std::string> a = {"--n",
+                                std::to_string(o.n),
+                                "--ticks",
+                                std::to_string(o.ticks),
+                                "--targets",
+                                std::to_string(o.targets),
+                                "--pose-peers",
+                                o.fanout_text,
+                                "--domain",
+                                std::to_string(o.transport.domain_id),
+                                "--join-timeout",
+                                std::to_string(o.join_timeout_s),
+                                "--stall-timeout",
+                                std::to_string(o.stall_timeout_s),
                                 "--dds-max-participants",
                                 std::to_string(o.transport.max_participants_per_host)};
   if (!o.schedule_file.empty()) a.insert(a.end(), {"--pose-schedule", o.schedule_file});

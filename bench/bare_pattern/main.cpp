@@ -50,7 +50,8 @@ void add_common(CLI::App* cmd, bare::Options& o) {
          "--dds-discovery", [&o](const std::string& v) { o.transport.discovery = mw::parse_discovery(v); },
          "Loopback discovery: simple | server (hosted by the sim)")
       ->check(CLI::IsMember({"simple", "server"}));
-  cmd->add_option("--dds-socket-buffer", o.transport.socket_buffer_bytes, "UDP socket buffers [bytes] (0 = OS default)");
+  cmd->add_option("--dds-socket-buffer", o.transport.socket_buffer_bytes,
+                  "UDP socket buffers [bytes] (0 = OS default)");
   cmd->add_option("--dds-max-participants", o.transport.max_participants_per_host,
                   "Participants per host probed by unicast discovery (1..120)")
       ->check(CLI::Range(1u, 120u));
@@ -62,7 +63,8 @@ void add_common(CLI::App* cmd, bare::Options& o) {
 
 void check_id(const bare::Options& o) {
   if (o.id < 1 || o.id > o.n) {
-    throw std::invalid_argument("--id " + std::to_string(o.id) + " is not in 1..--n (" + std::to_string(o.n) + ")");
+    throw std::invalid_argument("--id " + std::to_string(o.id) + " is not in 1..--n (" + std::to_string(o.n) +
+                                ")");
   }
 }
 
@@ -95,7 +97,8 @@ void load_schedule(bare::Options& o, bool agent) {
 
 int main(int argc, char** argv) {
   bare::Options o;
-  CLI::App app{"bare_pattern: dds-swarm's lockstep message pattern over bare Fast DDS (no maths), loopback only"};
+  CLI::App app{
+      "bare_pattern: dds-swarm's lockstep message pattern over bare Fast DDS (no maths), loopback only"};
   app.require_subcommand(1);
   auto* run = app.add_subcommand("run", "Start the sim and N agents, print the sim's JSON result");
   add_common(run, o);

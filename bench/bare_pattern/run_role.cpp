@@ -146,7 +146,8 @@ int run_all(Options o) {
     // A child's log: in the log folder; without one the agents' go to /dev/null and the sim's
     // to our stderr (its lines are few).
     auto log_of = [&](const std::string& name) {
-      return o.log_dir.empty() ? fs::path(name == "sim" ? "" : "/dev/null") : fs::path(o.log_dir) / (name + ".log");
+      return o.log_dir.empty() ? fs::path(name == "sim" ? "" : "/dev/null")
+                               : fs::path(o.log_dir) / (name + ".log");
     };
     const auto common = child_args(o);
     process::SpawnOptions sim{.argv = {exe, "sim"}, .log = log_of("sim")};

@@ -2,13 +2,12 @@
 // measures as swarm-sim's summary.json "distributed" does, writes the JSON result.
 #include <algorithm>
 #include <cstdio>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fstream>
 #include <memory>
 #include <set>
 #include <stdexcept>
-
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
 
 #include "agent/dds_node.hpp"
 #include "agent/topics.hpp"
@@ -29,7 +28,8 @@ std::string result_json(const Options& o, double join_s, double wall, std::vecto
   std::sort(lat_ms.begin(), lat_ms.end());
   // The same percentile rule as swarm-sim's summary.json.
   auto pct = [&](double q) {
-    return lat_ms.empty() ? 0.0 : lat_ms[static_cast<std::size_t>(q * static_cast<double>(lat_ms.size() - 1))];
+    return lat_ms.empty() ? 0.0
+                          : lat_ms[static_cast<std::size_t>(q * static_cast<double>(lat_ms.size() - 1))];
   };
   double mean = 0.0;
   for (double v : lat_ms) mean += v;
@@ -41,7 +41,8 @@ std::string result_json(const Options& o, double join_s, double wall, std::vecto
   std::uint64_t pose_deliveries = 0;
   if (o.schedule) {
     for (const auto& agent : o.schedule->steps) {
-      pose_writers += std::any_of(agent.begin(), agent.end(), [](const PoseStep& st) { return !st.peers.empty(); });
+      pose_writers +=
+          std::any_of(agent.begin(), agent.end(), [](const PoseStep& st) { return !st.peers.empty(); });
     }
     mean_peers = o.schedule->mean_pose_peers();
     pose_deliveries = o.schedule->pose_deliveries();
@@ -56,17 +57,17 @@ std::string result_json(const Options& o, double join_s, double wall, std::vecto
     mean_peers = static_cast<double>(pose_links) / n;
   }
   char json[1024];
-  std::snprintf(json, sizeof json,
-                "{\"program\": \"bare_pattern\", \"agents\": %d, \"ticks\": %lld, \"targets\": %d, "
-                "\"pose_peers\": \"%s\", \"status_mesh\": %s, \"pose_writers\": %d, "
-                "\"mean_pose_peers\": %.3f, \"pose_deliveries\": %llu, \"domain\": %u, \"join_s\": %.4f, "
-                "\"wall_s\": %.4f, \"ticks_per_s\": %.3f, \"tick_latency_ms\": {\"p50\": %.4f, \"p99\": %.4f, "
-                "\"max\": %.4f, \"mean\": %.4f}}\n",
-                n, o.ticks, o.targets, o.schedule ? "schedule" : o.fanout_text.c_str(),
-                o.status_mesh ? "true" : "false", pose_writers, mean_peers,
-                static_cast<unsigned long long>(pose_deliveries), o.transport.domain_id, join_s, wall,
-                static_cast<double>(o.ticks) / wall, pct(0.5), pct(0.99), lat_ms.empty() ? 0.0 : lat_ms.back(),
-                mean);
+  std::snprintf(
+      json, sizeof json,
+      "{\"program\": \"bare_pattern\", \"agents\": %d, \"ticks\": %lld, \"targets\": %d, "
+      "\"pose_peers\": \"%s\", \"status_mesh\": %s, \"pose_writers\": %d, "
+      "\"mean_pose_peers\": %.3f, \"pose_deliveries\": %llu, \"domain\": %u, \"join_s\": %.4f, "
+      "\"wall_s\": %.4f, \"ticks_per_s\": %.3f, \"tick_latency_ms\": {\"p50\": %.4f, \"p99\": %.4f, "
+      "\"max\": %.4f, \"mean\": %.4f}}\n",
+      n, o.ticks, o.targets, o.schedule ? "schedule" : o.fanout_text.c_str(),
+      o.status_mesh ? "true" : "false", pose_writers, mean_peers,
+      static_cast<unsigned long long>(pose_deliveries), o.transport.domain_id, join_s, wall,
+      static_cast<double>(o.ticks) / wall, pct(0.5), pct(0.99), lat_ms.empty() ? 0.0 : lat_ms.back(), mean);
   std::fprintf(stderr, "[bare-sim] %lld ticks in %.2f s: %.0f ticks/s, p50 %.3f ms, p99 %.3f ms\n", o.ticks,
                wall, static_cast<double>(o.ticks) / wall, pct(0.5), pct(0.99));
   return json;
@@ -95,13 +96,14 @@ class SimRole {
     node_ = std::make_unique<mw::DdsNode>("bare-sim", transport);
     tick_writer_ = node_->make_writer(mw::TopicId::kTickInfo, sizing_);
     for (int id = 1; id <= o_.n; ++id) {
-      state_writers_.push_back(node_->make_writer(mw::TopicId::kUavState, sizing_,
-                                                  mw::get_uav_state_topic(node_->participant(), id, sizing_)));
+      state_writers_.push_back(node_->make_writer(
+          mw::TopicId::kUavState, sizing_, mw::get_uav_state_topic(node_->participant(), id, sizing_)));
     }
     status_reader_ = node_->make_reader(mw::TopicId::kAgentStatus, sizing_, &status_listener_);
     control_reader_ = node_->make_reader(mw::TopicId::kControl, sizing_, &control_listener_);
     // As swarm-sim: TickInfo has a liveliness lease.
-    keeper_ = std::make_unique<mw::LivelinessKeeper>(sizing_.liveliness_lease_s * mw::kLivelinessPeriodFraction);
+    keeper_ =
+        std::make_unique<mw::LivelinessKeeper>(sizing_.liveliness_lease_s * mw::kLivelinessPeriodFraction);
     keeper_->add(tick_writer_);
   }
 
@@ -110,7 +112,8 @@ class SimRole {
     const auto join_start = Clock::now();
     {
       std::unique_lock lock(m_);
-      if (!wait_until(lock, cv_, o_.join_timeout_s, [&] { return static_cast<int>(ready_.size()) == o_.n; })) {
+      if (!wait_until(lock, cv_, o_.join_timeout_s,
+                      [&] { return static_cast<int>(ready_.size()) == o_.n; })) {
         if (g_stop.load()) return kExitInterrupted;
         std::fprintf(stderr, "[bare-sim] only %zu of %d agents READY within %.1f s\n", ready_.size(), o_.n,
                      o_.join_timeout_s);
@@ -120,13 +123,15 @@ class SimRole {
     // READY means an agent has matched all its endpoints; the sim's side of them as well:
     const int n = o_.n;
     const bool all_matched = poll_until(o_.join_timeout_s - seconds_since(join_start), [&] {
-      if (matched(tick_writer_) < n || matched(control_reader_) < n || matched(status_reader_) < n) return false;
+      if (matched(tick_writer_) < n || matched(control_reader_) < n || matched(status_reader_) < n)
+        return false;
       return std::all_of(state_writers_.begin(), state_writers_.end(),
                          [](fdds::DataWriter* w) { return matched(w) >= 1; });
     });
     if (!all_matched) {
       if (g_stop.load()) return kExitInterrupted;
-      std::fprintf(stderr, "[bare-sim] the sim's endpoints did not all match within %.1f s\n", o_.join_timeout_s);
+      std::fprintf(stderr, "[bare-sim] the sim's endpoints did not all match within %.1f s\n",
+                   o_.join_timeout_s);
       return kExitFailure;
     }
     join_s_ = seconds_since(join_start);
@@ -159,7 +164,8 @@ class SimRole {
         state_writers_[static_cast<std::size_t>(id - 1)]->write(&st);
       }
       std::unique_lock lock(m_);
-      if (!wait_until(lock, cv_, o_.stall_timeout_s, [&] { return static_cast<int>(controls_.size()) == o_.n; })) {
+      if (!wait_until(lock, cv_, o_.stall_timeout_s,
+                      [&] { return static_cast<int>(controls_.size()) == o_.n; })) {
         if (g_stop.load()) return kExitInterrupted;
         std::fprintf(stderr, "[bare-sim] tick %lld stalled %.1f s with %zu of %d controls\n",
                      static_cast<long long>(k), o_.stall_timeout_s, controls_.size(), o_.n);

@@ -35,9 +35,8 @@ std::string slurp(const fs::path& p) {
 class ProcessTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("swarm_process_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("swarm_process_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -193,7 +192,8 @@ TEST_F(ProcessTest, TerminateAllSharesOneGracePeriod) {
 }
 
 TEST_F(ProcessTest, ChildSignalsAtDefaultThoughParentIgnoresThem) {
-  struct sigaction ign {}, old_int {}, old_term {};
+  struct sigaction ign {
+  }, old_int{}, old_term{};
   ign.sa_handler = SIG_IGN;
   sigemptyset(&ign.sa_mask);
   ::sigaction(SIGINT, &ign, &old_int);
@@ -230,8 +230,7 @@ TEST_F(ProcessTest, SpawnFailures) {
   } catch (const SpawnError& e) {
     EXPECT_NE(std::string(e.what()).find("Permission denied"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(Child::spawn({.argv = {"/bin/true"}, .log = dir_ / "no_such_dir_file" / ""}),
-               SpawnError);
+  EXPECT_THROW(Child::spawn({.argv = {"/bin/true"}, .log = dir_ / "no_such_dir_file" / ""}), SpawnError);
   EXPECT_THROW(Child::spawn({}), std::invalid_argument);
   EXPECT_THROW(Child::spawn({.argv = {"/bin/true"}, .pass_fd = 1}), std::invalid_argument);
   // A relative name is not looked up on PATH.

@@ -36,7 +36,7 @@ pid_t wait_pid(pid_t pid, int* st, int flags) {
 /// The descriptors a child needs, opened (O_CLOEXEC) before fork; closed by the destructor.
 struct ChildFds {
   int null_in = -1;
-  int log = -1;  ///< -1: the parent's stderr
+  int log = -1;              ///< -1: the parent's stderr
   int report[2] = {-1, -1};  ///< exec failure: the child writes its errno here
   ~ChildFds() {
     for (int fd : {null_in, log, report[0], report[1]}) {

@@ -4,8 +4,9 @@
 //
 // A child is started from an argument vector with fork + execv (argv[0] is a path; no shell,
 // no PATH search). Its stdin is /dev/null; stdout and stderr go to one log file (or to the
-// parent's stderr); no other descriptor is inherited but the one asked for (pass_fd). SIGINT, SIGTERM, SIGHUP, SIGQUIT and SIGPIPE are at their default
-// disposition and the signal mask is empty, whatever the parent had. PR_SET_PDEATHSIG(SIGTERM):
+// parent's stderr); no other descriptor is inherited but the one asked for (pass_fd). SIGINT,
+// SIGTERM, SIGHUP, SIGQUIT and SIGPIPE are at their default disposition and the signal mask is
+// empty, whatever the parent had. PR_SET_PDEATHSIG(SIGTERM):
 // the child gets SIGTERM when the parent dies, even by SIGKILL — Linux ties this to the
 // THREAD that forked, so spawn from a thread that outlives the children (e.g. main's).
 // Children are signalled only by their own PID and only until they are reaped (a reaped PID

@@ -128,8 +128,8 @@ class ProgressRelay {
     const std::optional<ProgressEvent> e = parse_progress_line(line);
     if (!e || quiet_) return;
     if (e->event == "tick") {
-      log().info("[swarm-sim] t = {:.2f} / {:.2f} s, tick {} / {}, {:.0f} ticks/s", e->t, e->t_end,
-                 e->tick, e->ticks, e->ticks_per_s);
+      log().info("[swarm-sim] t = {:.2f} / {:.2f} s, tick {} / {}, {:.0f} ticks/s", e->t, e->t_end, e->tick,
+                 e->ticks, e->ticks_per_s);
     } else if (e->event == "warning") {
       log().warn("[swarm-sim] {}", e->message);
     } else if (e->event == "all_joined") {
@@ -204,9 +204,8 @@ class Swarm {
   }
 
   std::size_t running_count(const ProcFilter& which) const {
-    return static_cast<std::size_t>(std::count_if(procs_.begin(), procs_.end(), [&](const Proc& p) {
-      return p.child.running() && which(p);
-    }));
+    return static_cast<std::size_t>(std::count_if(
+        procs_.begin(), procs_.end(), [&](const Proc& p) { return p.child.running() && which(p); }));
   }
 
   /// Polls until no selected process runs, `timeout_s` passes or `stop` becomes true.
@@ -244,9 +243,10 @@ class Swarm {
 /// An agent that ended while the sim was still running.
 void report_agent_death(const Proc& p, const LaunchOptions& o) {
   if (p.child.status()->exited() && p.child.status()->code() == kExitDuplicateId) {
-    log().info("{} refused to start: an agent with id {} is already live on domain {} (another "
-               "swarm on this domain? try --domain); see {}",
-               p.label(), p.uav_id, o.domain, p.log_file.string());
+    log().info(
+        "{} refused to start: an agent with id {} is already live on domain {} (another "
+        "swarm on this domain? try --domain); see {}",
+        p.label(), p.uav_id, o.domain, p.log_file.string());
     return;
   }
   log().info("{} died: {} (see {})", p.label(), p.describe(), p.log_file.string());
@@ -339,9 +339,10 @@ int run(const LaunchOptions& o, const std::atomic<bool>& stop, const std::vector
   const fs::path agent_exe = bin_dir / kAgentName;
   for (const fs::path& exe : {sim_exe, agent_exe}) {
     if (!process::is_executable(exe)) {
-      log().error("{} not found in {} (build it: cmake --build <build dir> --target swarm-sim "
-                  "swarm-agent; SWARM_BIN_DIR overrides the folder; --in-process runs without it)",
-                  exe.filename().string(), bin_dir.string());
+      log().error(
+          "{} not found in {} (build it: cmake --build <build dir> --target swarm-sim "
+          "swarm-agent; SWARM_BIN_DIR overrides the folder; --in-process runs without it)",
+          exe.filename().string(), bin_dir.string());
       return kExitFailure;
     }
   }
@@ -365,8 +366,10 @@ int run(const LaunchOptions& o, const std::atomic<bool>& stop, const std::vector
   const fs::path sim_log = logs / "sim.log";
   pid_t sim_pid = -1;
   try {
-    sim_pid = swarm.spawn("sim", -1, sim_exe, sim_args(o, out, common, progress_write.get()), sim_log,
-                          progress_write.get()).child.pid();
+    sim_pid = swarm
+                  .spawn("sim", -1, sim_exe, sim_args(o, out, common, progress_write.get()), sim_log,
+                         progress_write.get())
+                  .child.pid();
     progress_write.reset();  // the sim holds the write end now: EOF once it exits
     for (int id : uav_ids) {
       if (stop.load()) return stop_everything(swarm, t);

@@ -16,16 +16,21 @@ class LevelPrefix : public spdlog::custom_flag_formatter {
   void format(const spdlog::details::log_msg& msg, const std::tm&, spdlog::memory_buf_t& dest) override {
     std::string_view prefix;
     switch (msg.level) {
-      case spdlog::level::warn: prefix = "warning: "; break;
-      case spdlog::level::err: prefix = "error: "; break;
-      case spdlog::level::critical: prefix = "critical: "; break;
-      default: return;
+      case spdlog::level::warn:
+        prefix = "warning: ";
+        break;
+      case spdlog::level::err:
+        prefix = "error: ";
+        break;
+      case spdlog::level::critical:
+        prefix = "critical: ";
+        break;
+      default:
+        return;
     }
     dest.append(prefix.data(), prefix.data() + prefix.size());
   }
-  std::unique_ptr<custom_flag_formatter> clone() const override {
-    return std::make_unique<LevelPrefix>();
-  }
+  std::unique_ptr<custom_flag_formatter> clone() const override { return std::make_unique<LevelPrefix>(); }
 };
 
 std::shared_ptr<spdlog::logger> make_logger() {
