@@ -14,6 +14,12 @@
 
 namespace swarm::cli {
 
+// The one exit-status table (common/exit_code.hpp), also spelled swarm::cli::kExit... here.
+using swarm::kExitBadInput;
+using swarm::kExitFailure;
+using swarm::kExitInterrupted;
+using swarm::kExitOk;
+
 struct RunOptions {
   std::string scenario;             ///< path or builtin name; empty = default scenario
   std::string out_dir;              ///< empty = out/<scenario name>

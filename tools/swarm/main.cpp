@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
   if (*list_cmd) return swarm::cli::list_command();
   if (*params_cmd) {
     std::cout << swarm::param_reference_markdown();
-    return std::cout ? swarm::cli::kExitOk : swarm::cli::kExitFailure;
+    return std::cout ? swarm::kExitOk : swarm::kExitFailure;
   }
   if (*plot_cmd) return swarm::cli::plot_command(plot_dir);
   if (*compose_cmd) return swarm::cli::compose_command(compose, compose_output);
