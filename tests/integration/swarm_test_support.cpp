@@ -7,8 +7,11 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <stdexcept>
 
 #include "sim/in_process_run.hpp"
+#include "tests/support/csv.hpp"
+#include "tests/support/test_dir.hpp"
 
 namespace swarm::testing {
 
@@ -19,15 +22,29 @@ bool short_runs() {
   return v != nullptr && std::string(v) == "1";
 }
 
+int test_domain(int offset) {
+  if (offset < 0 || offset > kMaxDomainOffset) {
+    throw std::invalid_argument("test_domain: offset " + std::to_string(offset) + " out of range");
+  }
+  return SWARM_TEST_DOMAIN_BASE + offset;
+}
+
+std::filesystem::path test_dir(const std::string& name) { return test_tmp_root() / name; }
+
 LocalSwarm::LocalSwarm(const std::string& test_name, int domain)
-    : dir_(std::filesystem::path(::testing::TempDir()) / ("swarm_" + test_name)), domain_(domain) {
+    : dir_(test_dir(test_name)), domain_(domain) {
   std::filesystem::remove_all(dir_);
   std::filesystem::create_directories(dir_ / "logs");
 }
 
 LocalSwarm::~LocalSwarm() {
   for (auto& [id, a] : agents_) a.send(SIGKILL);
+  for (auto& a : retired_) a.send(SIGKILL);
   if (sim_) sim_->send(SIGKILL);
+  // Reaped before the folder goes (SIGKILL is not ignorable: these waits are short).
+  for (auto& [id, a] : agents_) a.wait_for(10s);
+  for (auto& a : retired_) a.wait_for(10s);
+  if (sim_) sim_->wait_for(10s);
   // ChildProcess reaps on destruction; the members go after this body. Sanitizer reports
   // of children (ASan/LSan/UBSan builds print them to the child's stderr = its log) fail
   // the test: a child that exits 0 after a leak report is still a finding.
@@ -43,6 +60,7 @@ LocalSwarm::~LocalSwarm() {
       }
     }
   }
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir_, ec);
 }
 
 void LocalSwarm::start_sim(const std::string& scenario, const std::vector<std::string>& sets,
@@ -74,10 +92,18 @@ void LocalSwarm::start_agent(int id, const std::string& binary, const std::strin
 std::optional<int> LocalSwarm::wait_all(std::chrono::milliseconds sim_timeout,
                                         std::chrono::milliseconds agent_timeout) {
   std::optional<int> rc = sim_ ? sim_->wait_for(sim_timeout) : std::nullopt;
+  // One deadline for all agents: N waits of agent_timeout each would add up past CTest's
+  // timeout (24 agents x 15 s = 6 min).
+  const auto deadline = std::chrono::steady_clock::now() + agent_timeout;
+  auto left = [&] {
+    return std::max(std::chrono::milliseconds(0),
+                    std::chrono::duration_cast<std::chrono::milliseconds>(
+                        deadline - std::chrono::steady_clock::now()));
+  };
   for (auto& [id, a] : agents_) {
-    if (!a.wait_for(agent_timeout)) ADD_FAILURE() << "agent " << id << " did not exit in time";
+    if (!a.wait_for(left())) ADD_FAILURE() << "agent " << id << " did not exit in time";
   }
-  for (auto& a : retired_) a.wait_for(agent_timeout);
+  for (auto& a : retired_) a.wait_for(left());
   return rc;
 }
 
@@ -98,43 +124,30 @@ nlohmann::json run_in_process_reference(const std::string& scenario,
   return recorder.finish({{"mode", "in-process"}});
 }
 
-namespace {
-std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
-}
-}  // namespace
 
 ::testing::AssertionResult trajectories_agree(const std::filesystem::path& a,
                                               const std::filesystem::path& b, double tol) {
-  const auto ra = read_csv(a), rb = read_csv(b);
-  if (ra.empty()) return ::testing::AssertionFailure() << a << " is empty or missing";
-  if (ra.size() != rb.size()) {
-    return ::testing::AssertionFailure() << "row counts differ: " << ra.size() << " vs " << rb.size();
+  CsvTable ta, tb;
+  try {
+    ta = read_csv(a);
+    tb = read_csv(b);
+  } catch (const std::exception& e) {
+    return ::testing::AssertionFailure() << e.what();
+  }
+  if (ta.header != tb.header) return ::testing::AssertionFailure() << "headers differ";
+  if (ta.rows.size() != tb.rows.size()) {
+    return ::testing::AssertionFailure() << "row counts differ: " << ta.rows.size() << " vs "
+                                         << tb.rows.size();
   }
   double worst = 0.0;
-  for (std::size_t i = 0; i < ra.size(); ++i) {
-    if (ra[i].size() != rb[i].size()) return ::testing::AssertionFailure() << "row " << i << " width";
-    for (std::size_t j = 0; j < ra[i].size(); ++j) {
-      if (i == 0) {
-        if (ra[i][j] != rb[i][j]) return ::testing::AssertionFailure() << "header differs";
-        continue;
-      }
-      const double x = std::stod(ra[i][j]), y = std::stod(rb[i][j]);
+  for (std::size_t i = 0; i < ta.rows.size(); ++i) {
+    for (std::size_t j = 0; j < ta.header.size(); ++j) {
+      const double x = ta.number(i, j), y = tb.number(i, j);
       const double d = std::abs(x - y);
       worst = std::max(worst, d);
-      if (d > tol * std::max(1.0, std::abs(x))) {
-        return ::testing::AssertionFailure() << "row " << i << " column " << rb[0][j] << ": " << x
-                                             << " vs " << y;
+      if (!(d <= tol * std::max(1.0, std::abs(x)))) {  // NaN fails too
+        return ::testing::AssertionFailure() << "row " << i + 1 << " column " << ta.header[j]
+                                             << ": " << x << " vs " << y;
       }
     }
   }
