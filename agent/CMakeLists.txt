@@ -16,9 +16,12 @@ swarm_add_library(swarm_pose_addressing SOURCES pose_addressing.cpp
 swarm_add_library(swarm_duplicate_check SOURCES duplicate_check.cpp)
 # Which ticks per-tick samples are accepted for, without DDS.
 swarm_add_library(swarm_tick_window SOURCES tick_window.cpp)
+# What an agent does with each row and pose it receives (accept / keep / hold / refuse), without DDS.
+swarm_add_library(swarm_inbox SOURCES inbox.cpp DEPS swarm_tick_window swarm_agent_core)
 # SwarmAgent: joining, the tick protocol, validation, liveliness; a Policy decides.
 swarm_add_library(swarm_agent SOURCES swarm_agent.cpp
-  DEPS swarm_agent_core swarm_pose_addressing swarm_duplicate_check swarm_tick_window swarm_dds_node swarm_participant spdlog::spdlog)
+  DEPS swarm_agent_core swarm_pose_addressing swarm_duplicate_check swarm_inbox swarm_dds_node swarm_participant spdlog::spdlog
+  PRIVATE_DEPS swarm_conversions)
 
 add_executable(swarm-agent main.cpp)
 target_link_libraries(swarm-agent PRIVATE swarm_agent CLI11::CLI11 spdlog::spdlog)

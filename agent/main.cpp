@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : swarm::middleware::kAgentBadArgs;
+    return rc == 0 ? 0 : swarm::kExitBadInput;
   }
   spdlog::set_pattern("%H:%M:%S.%e %^%l%$ %v");
   swarm::middleware::SwarmAgent agent(options, swarm::middleware::stock_policy());

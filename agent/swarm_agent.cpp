@@ -1,5 +1,6 @@
 #include "agent/swarm_agent.hpp"
 
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -10,20 +11,18 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <set>
 
 #include "agent/dds_node.hpp"
 #include "agent/duplicate_check.hpp"
+#include "agent/inbox.hpp"
 #include "agent/pose_addressing.hpp"
-#include "agent/pose_recipients.hpp"
-#include "agent/tick_window.hpp"
 #include "idl/swarm_msgs.h"
 #include "idl/swarm_msgsPubSubTypes.h"
+#include "middleware/conversions.hpp"
 
 namespace swarm::middleware {
 
 namespace fdds = eprosima::fastdds::dds;
-namespace msgs = swarm::msgs;
 using Clock = std::chrono::steady_clock;
 using eprosima::fastrtps::rtps::GuidPrefix_t;
 
@@ -58,72 +57,62 @@ namespace {
 // How long the sim's TickInfo liveliness may stay lost before the agent leaves, in leases
 // (1 s at the 0.5 s lease of small swarms).
 constexpr double kSimGraceLeases = 2.0;
+constexpr auto kInboxPoll = std::chrono::milliseconds(100);
+constexpr std::uint64_t kMaxRejectionsLogged = 20;
 
-bool all_finite(std::initializer_list<double> values) {
-  return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
+bool all_finite(const StateVector& x, double t) {
+  return std::isfinite(t) && x.allFinite();
+}
+
+Clock::duration seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+// The logger "agent": every line carries "[agent <id>]" (the same text as the process's
+// other lines, which use the default logger's pattern).
+std::shared_ptr<spdlog::logger> make_logger(int id) {
+  auto log = std::make_shared<spdlog::logger>(
+      "agent", std::make_shared<spdlog::sinks::stdout_color_sink_mt>());
+  log->set_pattern("%H:%M:%S.%e %^%l%$ [agent " + std::to_string(id) + "] %v");
+  log->set_level(spdlog::default_logger()->level());
+  return log;
 }
 
 }  // namespace
 
 struct SwarmAgent::Impl {
-  explicit Impl(const AgentOptions& o) : options(o) {}
+  Impl(const AgentOptions& o, const std::atomic<bool>& stop_flag)
+      : options(o), id(o.uav_id), stop(stop_flag), log(make_logger(o.uav_id)) {}
 
   const AgentOptions& options;
+  const int id;
+  const std::atomic<bool>& stop;
+  std::shared_ptr<spdlog::logger> log;
   std::mutex m;
   std::condition_variable cv;
 
-  // ---- inbox (guarded by m) ----
+  // ---- received (guarded by m) ----
   std::optional<msgs::ScenarioInfo> scenario_info;
-  GuidPrefix_t scenario_from;  // the participant that wrote scenario_info
-  std::map<std::int64_t, msgs::TickInfo> ticks;  // latest round of each tick
-  std::map<std::int64_t, msgs::UavState> states;
-  std::map<std::int64_t, std::map<int, DistanceRow>> rows;
-  std::map<std::int64_t, std::map<int, NeighbourBody>> poses;
-  std::map<int, DistanceRow> latest_rows;        // realtime: newest row per UAV
-  std::map<int, NeighbourBody> latest_poses;     // realtime: newest pose per peer
-  std::map<int, std::int64_t> latest_row_tick, latest_pose_tick;
-  bool sim_lost = false;
+  GuidPrefix_t scenario_from;                     // the participant that wrote scenario_info
+  std::map<std::int64_t, TickAnnouncement> ticks;  // latest round of each tick
+  std::map<std::int64_t, UavStateSample> states;
+  std::optional<Inbox> inbox;  // rows and poses; exists once the scenario is known
   std::optional<Clock::time_point> sim_not_alive_since;  // TickInfo writer's lease expired
   bool duplicate_seen = false;
-  // The sim's latest RunStatus (the duplicate check) and the participant that may write it.
-  std::optional<msgs::RunStatus> run_status;
-  GuidPrefix_t sim_participant;  // the writer of the ScenarioInfo this agent joined
-  std::map<int, GuidPrefix_t> owners;  // uav id -> participant of its READY agent
-  // Rows and poses refused because another participant owned their uav id: kept (a few per
-  // sender) in case that sender's READY is still on its way — a restarted agent's first row
-  // can overtake its AgentStatus (different topics are not ordered), and a row refused for
-  // good stalls the lockstep tick forever (seen once in 7 ASan runs of the restart test).
-  struct Held {
-    std::vector<msgs::TargetDistances> rows;
-    std::vector<msgs::Pose> poses;
-  };
-  std::map<GuidPrefix_t, Held> held_from_non_owner;
-  static constexpr std::size_t kMaxHeldPerSender = 8;
-  // Rows and poses ahead of the newest TickInfo (TickWindow kEarly): kept until the sim
-  // announces their tick, then validated again. Why: topics are not ordered, and a
-  // (re)joining agent receives each writer's history separately — seen: a restarted agent
-  // got the rows of ticks 2604-2605 before the TickInfo of 2603-2605, refused them as
-  // "future", and the swarm stalled at tick 2605 for good (a reliable sample refused is
-  // never sent again); and, under load, rows of 2219-2220 while its newest TickInfo was
-  // ~2150 (3 of 5 restarts stalled before the window was lifted until the agent is in a
-  // roster).
-  struct Early {
-    std::vector<std::pair<msgs::TargetDistances, GuidPrefix_t>> rows;
-    std::vector<std::pair<msgs::Pose, GuidPrefix_t>> poses;
-  };
-  Early early;
-  static constexpr std::size_t kMaxEarly = 512;  // per kind; the oldest is dropped (counted)
-  AgentStats stats;
-  TickWindow window;  // current / newest announced tick, in a roster yet (mode: set on join)
+  std::optional<msgs::RunStatus> run_status;  // the sim's latest (the duplicate check)
+  GuidPrefix_t sim_participant;               // the writer of the ScenarioInfo joined
+  AgentStats counters;  // what the inbox does not count
+  std::uint64_t rejections_logged = 0;
   Clock::time_point last_sim_activity = Clock::now();
 
-  // ---- run constants (set once the scenario is known, before endpoints exist) ----
+  // ---- run constants (set by join(), before the tick endpoints exist) ----
   std::uint64_t run_id = 0;
-  std::optional<Scenario> scenario;
-  std::set<int> known_ids;
-  std::size_t num_targets = 0;
-  RunMode mode = RunMode::kLockstep;
+  std::optional<RunDescription> run;
   GuidPrefix_t self;
+  QosSizing sizing;
+  Policy policy;
+  std::optional<AgentCore> core;  // own row and pose peers: protocol, not policy
+  std::optional<PoseAddressing> addressing;
 
   // Listeners outlive the node (declared first, destroyed last).
   SampleListener<msgs::ScenarioInfo> scenario_listener;
@@ -140,286 +129,573 @@ struct SwarmAgent::Impl {
   fdds::DataWriter* control_writer = nullptr;
   fdds::DataWriter* status_writer = nullptr;
 
-  // What is being validated, for the log line of a rejection.
-  const char* sample_topic = "";
-  int sample_uav = 0;
-  std::int64_t sample_tick = 0;
-  std::uint64_t rejections_logged = 0;
-  static constexpr std::uint64_t kMaxRejectionsLogged = 20;
+  // ---- the tick being worked on (main thread only) ----
+  struct TickWork {
+    std::int64_t k = -1;           // tick being worked on
+    std::int32_t done_round = -1;  // round of k whose Control was published
+    bool row_sent = false;
+    bool pose_sent = false;
+    std::optional<DistanceRow> own_row;
+    std::optional<UavStateSample> own_state;
+    std::vector<DistanceRow> table;  // this tick's rows of the roster, roster order
+    std::vector<int> peers;
+    std::vector<NeighbourBody> neighbours;
+  };
+  TickWork work;
 
-  void validating(const char* topic, int uav, std::int64_t tick) {
-    sample_topic = topic;
-    sample_uav = uav;
-    sample_tick = tick;
-  }
-  // Counts a rejection and logs the first kMaxRejectionsLogged of them (what and from where).
-  void reject(std::uint64_t& counter, const char* why) {
-    ++counter;
-    if (rejections_logged < kMaxRejectionsLogged) {
-      ++rejections_logged;
-      spdlog::warn("[agent {}] rejected a {} sample (uav_id {}, tick {}): {}{}", options.uav_id,
-                   sample_topic, sample_uav, sample_tick, why,
-                   rejections_logged == kMaxRejectionsLogged ? " (further rejections only counted)"
-                                                             : "");
-    }
-  }
+  // What a step of the tick leaves the loop to do.
+  enum class Next { kProceed, kWait, kAgain, kLeave };
+  struct Leave {
+    ExitCode code = kExitOk;
+    const char* why = "";
+  };
+  Leave leave;  // set with Next::kLeave
 
-  // Tick-range rule for per-tick samples (agent/tick_window.hpp).
-  enum class TickCheck { kOk, kRejected, kEarly };
-  TickCheck tick_check(std::int64_t tick) {
-    switch (window.classify(tick)) {
-      case TickVerdict::kOk: return TickCheck::kOk;
-      case TickVerdict::kEarly: return TickCheck::kEarly;
-      case TickVerdict::kStale: reject(stats.rejected_stale_tick, "stale tick"); break;
-      case TickVerdict::kFuture: reject(stats.rejected_future_tick, "future tick"); break;
-      case TickVerdict::kInvalid: break;  // not counted: never written by a sane peer
-    }
-    return TickCheck::kRejected;
-  }
-  bool early_sample = false;  // set by tick_accepted: the last sample checked was early
-  bool tick_accepted(std::int64_t tick) {
-    const TickCheck c = tick_check(tick);
-    early_sample = c == TickCheck::kEarly;
-    return c == TickCheck::kOk;
-  }
-  template <class Sample>
-  void keep_early(std::vector<std::pair<Sample, GuidPrefix_t>>& kept, const Sample& s,
-                  const GuidPrefix_t& from) {
-    if (kept.size() >= kMaxEarly) {
-      validating(sample_topic, kept.front().first.uav_id(), kept.front().first.tick());
-      reject(stats.rejected_future_tick, "future tick (no TickInfo came for it)");
-      kept.erase(kept.begin());
-    }
-    kept.emplace_back(s, from);
-  }
-  // The sim announced a newer tick: validate again what was kept for it.
-  void retry_early() {
-    const std::int64_t newest = window.newest_usable();
-    Early kept = std::move(early);
-    early = {};
-    for (const auto& [row, from] : kept.rows) {
-      if (row.tick() <= newest) {
-        on_distances_from(row, from);
-      } else {
-        early.rows.emplace_back(row, from);
-      }
-    }
-    for (const auto& [pose, from] : kept.poses) {
-      if (pose.tick() <= newest) {
-        on_pose_from(pose, from);
-      } else {
-        early.poses.emplace_back(pose, from);
-      }
-    }
-  }
-  bool id_ok(int id) {
-    if (known_ids.count(id) == 0) {
-      reject(stats.rejected_unknown_id, "unknown uav id");
-      return false;
-    }
-    return true;
-  }
-  // Rows and poses of UAV j count only from the participant that announced itself READY
-  // as j's agent (AgentStatus). Its READY normally arrives long before its first row; should
-  // a row overtake it (different topics are not ordered), the row is accepted.
-  bool owner_ok(int id, const GuidPrefix_t& from) {
-    const auto it = owners.find(id);
-    if (it != owners.end() && it->second != from) {
-      reject(stats.rejected_not_owner, "not from the owner of that uav id");
-      return false;
-    }
-    return true;
-  }
-  template <class Sample>
-  void hold(std::vector<Sample>& held, const Sample& sample) {
-    if (held.size() >= kMaxHeldPerSender) held.erase(held.begin());
-    held.push_back(sample);
-  }
-  // `participant` just became the owner of `uav`: what it sent before is taken now.
-  void take_held_from(const GuidPrefix_t& participant, int uav) {
-    const auto it = held_from_non_owner.find(participant);
-    if (it == held_from_non_owner.end()) return;
-    Held held = std::move(it->second);
-    held_from_non_owner.erase(it);
-    std::size_t taken = 0;
-    for (const auto& r : held.rows) {
-      if (r.uav_id() == uav) {
-        taken += accept_distances(r, participant) ? 1 : 0;
-      } else {
-        hold(held_from_non_owner[participant].rows, r);
-      }
-    }
-    for (const auto& p : held.poses) {
-      if (p.uav_id() == uav) {
-        taken += accept_pose(p, participant) ? 1 : 0;
-      } else {
-        hold(held_from_non_owner[participant].poses, p);
-      }
-    }
-    if (taken > 0) {
-      spdlog::info("[agent {}] took {} sample(s) uav {}'s new agent sent before its READY",
-                   options.uav_id, taken, uav);
-    }
+  Next leave_with(ExitCode code, const char* why) {
+    leave = {code, why};
+    return Next::kLeave;
   }
 
-  void on_distances(const msgs::TargetDistances& s, const fdds::SampleInfo& info) {
-    std::lock_guard lock(m);
-    if (s.run_id() != run_id) return;  // another run on this domain
-    const GuidPrefix_t from = writer_participant(info);
-    if (from == self) return;  // our own row, kept locally
-    on_distances_from(s, from);
-  }
-  // A row from participant `from`: accepted, kept (early, or its sender's READY still to
-  // come) or rejected. Caller holds m.
-  void on_distances_from(const msgs::TargetDistances& s, const GuidPrefix_t& from) {
-    take_or_keep(s, from, &Impl::accept_distances, early.rows, &Held::rows);
-  }
-  // Accepts `s` (`accept`), or keeps it: until its tick is announced (early), or until its
-  // sender's READY arrives (refused as not from the owner). Caller holds m.
-  template <class Sample>
-  void take_or_keep(const Sample& s, const GuidPrefix_t& from,
-                    bool (Impl::*accept)(const Sample&, const GuidPrefix_t&),
-                    std::vector<std::pair<Sample, GuidPrefix_t>>& early_kept,
-                    std::vector<Sample> Held::*held_kind) {
-    const std::uint64_t refused_before = stats.rejected_not_owner;
-    early_sample = false;
-    if ((this->*accept)(s, from)) return;
-    if (early_sample) {
-      keep_early(early_kept, s, from);
-    } else if (stats.rejected_not_owner != refused_before && not_owner_of(s.uav_id(), from)) {
-      hold(held_from_non_owner[from].*held_kind, s);
-    }
-  }
-  // True when another participant than `from` owns `uav` (and it is not this agent's id).
-  bool not_owner_of(int uav, const GuidPrefix_t& from) const {
-    const auto it = owners.find(uav);
-    return uav != options.uav_id && it != owners.end() && it->second != from &&
-           known_ids.count(uav) != 0;
-  }
-  // Validates and stores a row; false if it was rejected. Caller holds m.
-  bool accept_distances(const msgs::TargetDistances& s, const GuidPrefix_t& from) {
-    validating("TargetDistances", s.uav_id(), s.tick());
-    // Content first, then who sent it: every kind of bad sample is counted as what it is.
-    if (!id_ok(s.uav_id())) return false;
-    if (s.distances().size() != num_targets) {
-      reject(stats.rejected_malformed, "wrong number of distances");
-      return false;
-    }
-    bool finite = all_finite({s.gamma_x(), s.gamma_y(), s.gamma_z()});
-    bool negative = false;
-    for (double d : s.distances()) {
-      finite = finite && std::isfinite(d);
-      negative = negative || d < 0.0;
-    }
-    if (!finite) {
-      reject(stats.rejected_nonfinite, "non-finite value");
-      return false;
-    }
-    if (negative) {
-      reject(stats.rejected_malformed, "negative distance");
-      return false;
-    }
-    if (!tick_accepted(s.tick())) return false;
-    if (s.uav_id() == options.uav_id) {  // someone else speaking for this UAV
-      reject(stats.rejected_not_owner, "not from the owner of that uav id");
-      return false;
-    }
-    if (!owner_ok(s.uav_id(), from)) return false;
-    ++stats.rows_received;
-    DistanceRow row{s.uav_id(), s.inside_area(), {s.gamma_x(), s.gamma_y(), s.gamma_z()},
-                    s.distances()};
-    if (mode == RunMode::kRealtime) {
-      if (s.tick() >= latest_row_tick[s.uav_id()]) {
-        latest_row_tick[s.uav_id()] = s.tick();
-        latest_rows[s.uav_id()] = row;
-      }
-    } else {
-      rows[s.tick()][s.uav_id()] = std::move(row);
-    }
-    cv.notify_all();
-    return true;
-  }
+  // ---- steps of run() ----
+  std::optional<ExitCode> join(const PolicyFactory& factory);
+  std::optional<ExitCode> wait_for_scenario();
+  std::optional<ExitCode> check_duplicate();
+  std::optional<ExitCode> make_endpoints();
+  ExitCode fly();
+  ExitCode finish(ExitCode code, const std::string& why);
+  void publish_status(msgs::AgentState state);
 
-  void on_pose(const msgs::Pose& s, const fdds::SampleInfo& info) {
-    std::lock_guard lock(m);
-    const GuidPrefix_t from = writer_participant(info);
-    if (s.run_id() != run_id || from == self) return;
-    on_pose_from(s, from);
-  }
-  // As on_distances_from, for a pose. Caller holds m.
-  void on_pose_from(const msgs::Pose& s, const GuidPrefix_t& from) {
-    take_or_keep(s, from, &Impl::accept_pose, early.poses, &Held::poses);
-  }
-  // Validates and stores a pose; false if it was rejected or a replay. Caller holds m.
-  bool accept_pose(const msgs::Pose& s, const GuidPrefix_t& from) {
-    validating("Pose", s.uav_id(), s.tick());
-    if (!id_ok(s.uav_id())) return false;
-    if (s.uav_id() == options.uav_id) {  // someone else speaking for this UAV
-      reject(stats.rejected_not_owner, "not from the owner of that uav id");
-      return false;
-    }
-    if (!all_finite({s.rx(), s.ry(), s.rz(), s.theta(), s.v(), s.vz(), s.gamma_x(), s.gamma_y(),
-                     s.gamma_z()})) {
-      reject(stats.rejected_nonfinite, "non-finite value");
-      return false;
-    }
-    // A lockstep Pose writer is TRANSIENT_LOCAL: when this agent becomes one of its
-    // recipients (a partition change) it is sent the writer's history, whose older ticks are
-    // a replay, not an error.
-    const auto owner = owners.find(s.uav_id());
-    if (mode == RunMode::kLockstep && window.current_tick >= 0 && s.tick() < window.current_tick &&
-        owner != owners.end() && owner->second == from) {
-      ++stats.poses_replayed;
-      return false;
-    }
-    if (!tick_accepted(s.tick())) return false;
-    if (!owner_ok(s.uav_id(), from)) return false;
-    ++stats.poses_received;
-    NeighbourBody body{s.uav_id(), {s.rx(), s.ry(), s.rz()}, {s.gamma_x(), s.gamma_y(), s.gamma_z()}};
-    if (mode == RunMode::kRealtime) {
-      if (s.tick() >= latest_pose_tick[s.uav_id()]) {
-        latest_pose_tick[s.uav_id()] = s.tick();
-        latest_poses[s.uav_id()] = body;
-      }
-    } else {
-      poses[s.tick()][s.uav_id()] = body;
-    }
-    cv.notify_all();
-    return true;
-  }
+  // ---- steps of a tick (caller holds `lock`) ----
+  Next check_sim(std::unique_lock<std::mutex>& lock);
+  void advance_tick();
+  Next wait_for_tick(const TickAnnouncement*& tick);
+  Next exchange_rows(std::unique_lock<std::mutex>& lock, const TickAnnouncement& tick);
+  Next exchange_poses(std::unique_lock<std::mutex>& lock);
+  Next decide_and_publish(std::unique_lock<std::mutex>& lock, const TickAnnouncement& tick);
+  Next work_on_tick(std::unique_lock<std::mutex>& lock);
 
-  void on_state(const msgs::UavState& s, const fdds::SampleInfo&) {
-    std::lock_guard lock(m);
-    if (s.run_id() != run_id) return;
-    validating("UavState", s.uav_id(), s.tick());
-    if (s.uav_id() != options.uav_id) {
-      reject(stats.rejected_malformed, "another UAV's state on this agent's topic");
-      return;
-    }
-    if (!all_finite({s.t(), s.rx(), s.ry(), s.theta(), s.v(), s.omega(), s.rz(), s.vz()})) {
-      reject(stats.rejected_nonfinite, "non-finite value");
-      return;
-    }
-    last_sim_activity = Clock::now();
-    ++stats.states_received;
-    states[s.tick()] = s;
-    cv.notify_all();
-  }
+  // ---- listeners (Fast DDS threads) ----
+  void on_scenario(const msgs::ScenarioInfo& info, const fdds::SampleInfo& si);
+  void on_status(const msgs::AgentStatus& st, const fdds::SampleInfo& si);
+  void on_run_status(const msgs::RunStatus& st, const fdds::SampleInfo& si);
+  void on_tick(const msgs::TickInfo& s);
+  void on_tick_liveliness(const fdds::LivelinessChangedStatus& st);
+  void on_state(const msgs::UavState& s);
+  void on_distances(const msgs::TargetDistances& s, const fdds::SampleInfo& info);
+  void on_pose(const msgs::Pose& s, const fdds::SampleInfo& info);
 
-  void on_tick(const msgs::TickInfo& s, const fdds::SampleInfo&) {
-    std::lock_guard lock(m);
-    if (s.run_id() != run_id) return;
-    last_sim_activity = Clock::now();
-    ++stats.tick_infos_received;
-    if (!s.finished() && s.tick() > window.announced_tick) {
-      window.announced_tick = s.tick();
-      retry_early();
-    }
-    auto it = ticks.find(s.tick());
-    if (it == ticks.end() || s.round() > it->second.round() || s.finished()) ticks[s.tick()] = s;
-    cv.notify_all();
+  // Logs the first kMaxRejectionsLogged rejections (what and from where). Caller holds m.
+  void log_rejection(const char* topic, int uav, std::int64_t tick, const char* why) {
+    if (rejections_logged >= kMaxRejectionsLogged) return;
+    ++rejections_logged;
+    log->warn("rejected a {} sample (uav_id {}, tick {}): {}{}", topic, uav, tick, why,
+              rejections_logged == kMaxRejectionsLogged ? " (further rejections only counted)"
+                                                        : "");
   }
+  AgentStats stats_locked() const;
 };
+
+// ---------------------------------------------------------------- listeners
+
+void SwarmAgent::Impl::on_scenario(const msgs::ScenarioInfo& info, const fdds::SampleInfo& si) {
+  std::lock_guard lock(m);
+  scenario_info = info;
+  scenario_from = writer_participant(si);
+  cv.notify_all();
+}
+
+void SwarmAgent::Impl::on_status(const msgs::AgentStatus& st, const fdds::SampleInfo& si) {
+  std::lock_guard lock(m);
+  if (st.run_id() != run_id || st.state() != msgs::AGENT_READY) return;
+  const GuidPrefix_t from = writer_participant(si);
+  // The latest READY agent of that UAV owns it; what it sent before its READY is taken now.
+  if (const std::size_t taken = inbox->owner_ready(st.uav_id(), sender_key(from)); taken > 0) {
+    log->info("took {} sample(s) uav {}'s new agent sent before its READY", taken, st.uav_id());
+    cv.notify_all();
+  }
+  if (st.uav_id() == id && from != self && si.instance_state == fdds::ALIVE_INSTANCE_STATE) {
+    duplicate_seen = true;
+    cv.notify_all();
+  }
+}
+
+void SwarmAgent::Impl::on_run_status(const msgs::RunStatus& st, const fdds::SampleInfo& si) {
+  std::lock_guard lock(m);
+  if (st.run_id() != run_id || writer_participant(si) != sim_participant) return;
+  run_status = st;  // only the sim of this run may say which UAVs are live
+  cv.notify_all();
+}
+
+void SwarmAgent::Impl::on_tick(const msgs::TickInfo& s) {
+  std::lock_guard lock(m);
+  if (s.run_id() != run_id) return;
+  last_sim_activity = Clock::now();
+  ++counters.tick_infos_received;
+  if (!s.finished()) inbox->announce(s.tick());  // kept-early rows of that tick are due
+  auto it = ticks.find(s.tick());
+  if (it == ticks.end() || s.round() > it->second.round || s.finished()) ticks[s.tick()] = from_msg(s);
+  cv.notify_all();
+}
+
+// A lease that expires and does not come back within kSimGraceLeases means the sim is gone.
+// (A starved but living sim — 25 processes discovering each other on 2 cores — renews it.)
+void SwarmAgent::Impl::on_tick_liveliness(const fdds::LivelinessChangedStatus& st) {
+  std::lock_guard lock(m);
+  if (st.alive_count == 0 && st.not_alive_count_change > 0) {
+    sim_not_alive_since = Clock::now();
+  } else if (st.alive_count > 0) {
+    sim_not_alive_since.reset();
+  }
+  cv.notify_all();
+}
+
+void SwarmAgent::Impl::on_state(const msgs::UavState& s) {
+  std::lock_guard lock(m);
+  if (s.run_id() != run_id) return;
+  const UavStateSample state = from_msg(s);
+  if (state.uav_id != id) {
+    ++counters.rejected_malformed;
+    log_rejection("UavState", state.uav_id, state.tick, "another UAV's state on this agent's topic");
+    return;
+  }
+  if (!all_finite(state.x, state.t)) {
+    ++counters.rejected_nonfinite;
+    log_rejection("UavState", state.uav_id, state.tick, "non-finite value");
+    return;
+  }
+  last_sim_activity = Clock::now();
+  ++counters.states_received;
+  states[state.tick] = state;
+  cv.notify_all();
+}
+
+void SwarmAgent::Impl::on_distances(const msgs::TargetDistances& s, const fdds::SampleInfo& info) {
+  std::lock_guard lock(m);
+  if (s.run_id() != run_id) return;  // another run on this domain
+  const GuidPrefix_t from = writer_participant(info);
+  if (from == self) return;  // our own row, kept locally
+  if (inbox->offer_row(from_msg(s), sender_key(from)).verdict == Verdict::kAccepted) {
+    cv.notify_all();
+  }
+}
+
+void SwarmAgent::Impl::on_pose(const msgs::Pose& s, const fdds::SampleInfo& info) {
+  std::lock_guard lock(m);
+  const GuidPrefix_t from = writer_participant(info);
+  if (s.run_id() != run_id || from == self) return;
+  if (inbox->offer_pose(from_msg(s), sender_key(from)).verdict == Verdict::kAccepted) {
+    cv.notify_all();
+  }
+}
+
+// ---------------------------------------------------------------- joining
+
+// Waits for a sim's scenario (TRANSIENT_LOCAL: also for an agent started after the sim).
+std::optional<ExitCode> SwarmAgent::Impl::wait_for_scenario() {
+  scenario_listener.on_sample = [this](const msgs::ScenarioInfo& i, const fdds::SampleInfo& si) {
+    on_scenario(i, si);
+  };
+  try {
+    node->make_reader(TopicId::kScenarioInfo, QosSizing{1, RunMode::kLockstep, 8}, &scenario_listener);
+  } catch (const std::exception& e) {
+    log->error("cannot create its DDS endpoints: {}", e.what());
+    return kExitFailure;
+  }
+  msgs::ScenarioInfo info;
+  {
+    std::unique_lock lock(m);
+    const auto deadline = Clock::now() + seconds(options.join_timeout_s);
+    while (!scenario_info && !stop.load() && Clock::now() < deadline) {
+      cv.wait_for(lock, std::chrono::milliseconds(50));
+    }
+    if (stop.load()) return kExitInterrupted;
+    if (!scenario_info) {
+      log->error("no sim published a scenario on domain {} within {} s",
+                 options.transport.domain_id, options.join_timeout_s);
+      return kExitFailure;
+    }
+    info = *scenario_info;
+    sim_participant = scenario_from;  // the sim of that run (its RunStatus counts)
+  }
+  try {
+    run = from_scenario_info(info);
+  } catch (const std::exception& e) {
+    log->error("the sim's scenario is unusable: {}", e.what());
+    return kExitFailure;
+  }
+  return std::nullopt;
+}
+
+// The participant, the scenario, the policy and the protocol's own AgentCore.
+std::optional<ExitCode> SwarmAgent::Impl::join(const PolicyFactory& factory) {
+  try {
+    node = std::make_unique<DdsNode>("swarm-agent-" + std::to_string(id), options.transport);
+  } catch (const std::exception& e) {
+    log->error("cannot join the swarm: {}", e.what());
+    return kExitFailure;
+  }
+  self = node->guid_prefix();
+  log->info("joining domain {} ({})", options.transport.domain_id, describe(options.transport));
+  if (auto warning = ephemeral_port_warning(options.transport)) log->warn("{}", *warning);
+  if (auto code = wait_for_scenario()) return code;
+  const Scenario& scenario = run->scenario;
+  try {
+    policy = factory(scenario, id);
+  } catch (const std::exception& e) {
+    log->error("cannot fly in scenario {}: {}", scenario.name, e.what());
+    return kExitFailure;
+  }
+  core.emplace(scenario, id);
+  addressing.emplace(*core);
+  Inbox::Config config;
+  config.self_id = id;
+  for (const UavSpec& u : scenario.uavs) config.known_ids.insert(u.id);
+  config.num_targets = scenario.targets.size();
+  config.lockstep = run->mode == RunMode::kLockstep;
+  {
+    std::lock_guard lock(m);
+    run_id = run->run_id;
+    inbox.emplace(std::move(config));
+    inbox->set_refusal_observer([this](const Refusal& r) {
+      log_rejection(r.topic, r.uav_id, r.tick, to_string(r.reason));
+    });
+  }
+  sizing = QosSizing{static_cast<int>(scenario.uavs.size()), run->mode, 8};
+  sizing.liveliness_lease_s = run->liveliness_lease_s;
+  return std::nullopt;
+}
+
+// Is an agent with this id already live? agent/duplicate_check.hpp: (a) another
+// participant's READY for this id, or (b) the sim's RunStatus still counting a live agent for
+// it once a dead one would have been dropped. A restarted agent whose predecessor died waits
+// here until the sim has declared that one lost. TickInfo is read from here on: it matches
+// while the check runs.
+std::optional<ExitCode> SwarmAgent::Impl::check_duplicate() {
+  status_listener.on_sample = [this](const msgs::AgentStatus& st, const fdds::SampleInfo& si) {
+    on_status(st, si);
+  };
+  run_status_listener.on_sample = [this](const msgs::RunStatus& st, const fdds::SampleInfo& si) {
+    on_run_status(st, si);
+  };
+  tick_listener.on_sample = [this](const msgs::TickInfo& t, const fdds::SampleInfo&) { on_tick(t); };
+  tick_listener.on_liveliness = [this](const fdds::LivelinessChangedStatus& st) {
+    on_tick_liveliness(st);
+  };
+  try {
+    node->make_reader(TopicId::kAgentStatus, sizing, &status_listener);
+    node->make_reader(TopicId::kRunStatus, QosSizing{1, RunMode::kLockstep, 8}, &run_status_listener);
+    node->make_reader(TopicId::kTickInfo, sizing, &tick_listener);
+  } catch (const std::exception& e) {
+    log->error("cannot create its DDS endpoints: {}", e.what());
+    return kExitFailure;
+  }
+  const auto start = Clock::now();
+  const double lease_s = run->liveliness_lease_s;
+  const DuplicateDeadlines deadlines{start + seconds(options.duplicate_check_s),
+                                     start + seconds(1.6 * lease_s + 0.2),  // lease + 0.6 lease + margin
+                                     start + seconds(options.join_timeout_s)};
+  std::unique_lock lock(m);
+  DuplicateVerdict verdict;
+  while (!stop.load()) {
+    DuplicateEvidence evidence;
+    evidence.uav_id = id;
+    evidence.ready_seen = duplicate_seen;
+    if (run_status) {
+      evidence.phase = from_msg(run_status->phase());
+      const auto& live = run_status->live_uavs();
+      evidence.live_in_status = std::find(live.begin(), live.end(), id) != live.end();
+    }
+    verdict = judge_duplicate(evidence, deadlines, Clock::now());
+    if (verdict.kind != DuplicateVerdict::Kind::kWait) break;
+    cv.wait_for(lock, std::chrono::milliseconds(20));
+  }
+  if (stop.load()) return kExitInterrupted;
+  if (verdict.kind == DuplicateVerdict::Kind::kRefuse) {
+    log->error("refused: an agent with uav id {} is already live in run {:x} ({})", id, run_id,
+               verdict.why);
+    return kExitDuplicateId;
+  }
+  log->debug("no other agent flies uav {}: {}", id, verdict.why);
+  return std::nullopt;
+}
+
+// The endpoints of the tick protocol, the liveliness keeper, then READY.
+std::optional<ExitCode> SwarmAgent::Impl::make_endpoints() {
+  state_listener.on_sample = [this](const msgs::UavState& t, const fdds::SampleInfo&) { on_state(t); };
+  distances_listener.on_sample = [this](const msgs::TargetDistances& t, const fdds::SampleInfo& i) {
+    on_distances(t, i);
+  };
+  pose_listener.on_sample = [this](const msgs::Pose& t, const fdds::SampleInfo& i) { on_pose(t, i); };
+  try {
+    distances_writer = node->make_writer(TopicId::kTargetDistances, sizing);
+    // Addressed from the start to the pose peers of the scenario's initial states (known
+    // to every agent): the matching then happens during the join, not as a stall of tick
+    // 0 (measured: a recipient matched after the write waited for the 0.1 s heartbeat).
+    std::vector<std::string> partitions;
+    for (int p : addressing->initial_recipients()) partitions.push_back(pose_partition(p));
+    pose_writer = node->make_partitioned_writer(TopicId::kPose, sizing, partitions);
+    control_writer = node->make_writer(TopicId::kControl, sizing);
+    status_writer = node->make_writer(TopicId::kAgentStatus, sizing);
+    node->make_reader(TopicId::kUavState, sizing, &state_listener,
+                      get_uav_state_topic(node->participant(), id, sizing));
+    node->make_reader(TopicId::kTargetDistances, sizing, &distances_listener);
+    node->make_partitioned_reader(TopicId::kPose, sizing, &pose_listener, {pose_partition(id)});
+  } catch (const std::exception& e) {
+    log->error("cannot create its DDS endpoints: {}", e.what());
+    return kExitFailure;
+  }
+  keeper = std::make_unique<LivelinessKeeper>(run->liveliness_lease_s * kLivelinessPeriodFraction);
+  keeper->add(control_writer);
+  keeper->add(status_writer);
+  {
+    std::lock_guard lock(m);
+    last_sim_activity = Clock::now();
+  }
+  publish_status(msgs::AGENT_READY);
+  const Scenario& scenario = run->scenario;
+  log->info("joined run {:x}: scenario {} ({} UAVs, {} targets), {}", run_id, scenario.name,
+            scenario.uavs.size(), scenario.targets.size(), to_string(run->mode));
+  return std::nullopt;
+}
+
+void SwarmAgent::Impl::publish_status(msgs::AgentState state) {
+  msgs::AgentStatus st;
+  st.uav_id(id);
+  st.run_id(run_id);
+  st.state(state);
+  st.pid(static_cast<int32_t>(::getpid()));
+  {
+    std::lock_guard lock(m);
+    st.rejected_samples(stats_locked().rejected_total());
+  }
+  status_writer->write(&st);
+}
+
+AgentStats SwarmAgent::Impl::stats_locked() const {
+  AgentStats st = counters;
+  if (inbox) {
+    const InboxStats& in = inbox->stats();
+    st.rejected_nonfinite += in.rejected_nonfinite;
+    st.rejected_unknown_id += in.rejected_unknown_id;
+    st.rejected_stale_tick += in.rejected_stale_tick;
+    st.rejected_future_tick += in.rejected_future_tick;
+    st.rejected_malformed += in.rejected_malformed;
+    st.rejected_not_owner += in.rejected_not_owner;
+    st.rows_received += in.rows_received;
+    st.poses_received += in.poses_received;
+    st.poses_replayed += in.poses_replayed;
+  }
+  return st;
+}
+
+// Leaves the run: LEAVING unless it finished, the counters in the log. Caller does not hold m.
+ExitCode SwarmAgent::Impl::finish(ExitCode code, const std::string& why) {
+  if (code != kExitOk) publish_status(msgs::AGENT_LEAVING);
+  AgentStats st;
+  {
+    std::lock_guard lock(m);
+    st = stats_locked();
+  }
+  log->info(
+      "{}: {} ticks, rejected {} (nonfinite {}, unknown id {}, stale tick {}, future tick {}, "
+      "malformed {}, not owner {})",
+      why, st.ticks, st.rejected_total(), st.rejected_nonfinite, st.rejected_unknown_id,
+      st.rejected_stale_tick, st.rejected_future_tick, st.rejected_malformed, st.rejected_not_owner);
+  log->info(
+      "received: tick infos {}, states {}, rows {}, poses {} (+{} replayed); poses needed {}; "
+      "pose recipient changes {}",
+      st.tick_infos_received, st.states_received, st.rows_received, st.poses_received,
+      st.poses_replayed, st.poses_needed, st.pose_recipient_changes);
+  keeper.reset();
+  return code;
+}
+
+// ---------------------------------------------------------------- the ticks
+
+// Stop requested, sim lost (TickInfo lease) or silent: kLeave; else kProceed.
+SwarmAgent::Impl::Next SwarmAgent::Impl::check_sim(std::unique_lock<std::mutex>&) {
+  if (stop.load()) return leave_with(kExitInterrupted, "stopped");
+  if (sim_not_alive_since &&
+      Clock::now() - *sim_not_alive_since > seconds(kSimGraceLeases * run->liveliness_lease_s)) {
+    log->error("lost the sim (TickInfo liveliness expired); leaving");
+    return leave_with(kExitFailure, "sim lost");
+  }
+  // Before tick 0 the sim is silent while it waits for every agent to join (up to its
+  // --join-timeout, which the launcher gives the agents too): wait at least that long.
+  const double limit_s = work.k < 0 ? std::max(options.sim_timeout_s, options.join_timeout_s)
+                                    : options.sim_timeout_s;
+  if (Clock::now() - last_sim_activity > seconds(limit_s)) {
+    log->error("heard nothing from the sim for {} s; leaving", limit_s);
+    return leave_with(kExitFailure, "sim silent");
+  }
+  return Next::kProceed;
+}
+
+// Moves on to the newest tick the sim has announced (lockstep: the next one; realtime:
+// possibly skipping ticks this agent was too slow for) and forgets older ones.
+void SwarmAgent::Impl::advance_tick() {
+  if (ticks.empty() || ticks.rbegin()->first <= work.k) return;
+  const bool lockstep = run->mode == RunMode::kLockstep;
+  const std::int64_t next =
+      lockstep && work.k >= 0 && ticks.count(work.k + 1) ? work.k + 1 : ticks.rbegin()->first;
+  work = TickWork{};
+  work.k = next;
+  inbox->begin_tick(next);
+  ticks.erase(ticks.begin(), ticks.lower_bound(next));
+  states.erase(states.begin(), states.lower_bound(next));
+}
+
+// The TickInfo of the current tick, this UAV in its roster with a round not yet answered,
+// and this UAV's state of the tick. kLeave when the run is over.
+SwarmAgent::Impl::Next SwarmAgent::Impl::wait_for_tick(const TickAnnouncement*& tick) {
+  const auto it = work.k >= 0 ? ticks.find(work.k) : ticks.end();
+  if (it == ticks.end()) return Next::kWait;
+  tick = &it->second;
+  if (tick->finished) return leave_with(kExitOk, "run finished");
+  const bool in_roster = std::binary_search(tick->roster.begin(), tick->roster.end(), id);
+  if (in_roster) inbox->joined_roster();
+  if (!in_roster || tick->round <= work.done_round) return Next::kWait;
+  if (!work.own_state) {
+    const auto st = states.find(work.k);
+    if (st == states.end()) return Next::kWait;
+    work.own_state = st->second;
+  }
+  return Next::kProceed;
+}
+
+// Publishes this UAV's row once per tick, then builds the table: this UAV's row and the
+// tick's row of every other roster member (realtime: the newest row of each, if any).
+SwarmAgent::Impl::Next SwarmAgent::Impl::exchange_rows(std::unique_lock<std::mutex>& lock,
+                                                       const TickAnnouncement& tick) {
+  if (!work.row_sent) {
+    work.own_row = core->own_row(work.own_state->t, work.own_state->x);
+    msgs::TargetDistances td = to_msg(run_id, RowSample{work.k, *work.own_row});
+    lock.unlock();
+    distances_writer->write(&td);
+    lock.lock();
+    work.row_sent = true;
+    return Next::kAgain;  // re-check the inbox
+  }
+  work.table.clear();
+  work.table.reserve(tick.roster.size());
+  for (int member : tick.roster) {
+    if (member == id) {
+      work.table.push_back(*work.own_row);
+    } else if (const DistanceRow* row = inbox->row(work.k, member)) {
+      work.table.push_back(*row);
+    } else if (run->mode == RunMode::kLockstep) {
+      return Next::kWait;
+    }
+  }
+  return Next::kProceed;
+}
+
+// Peers are symmetric: whoever needs this pose is a peer of this UAV, so the pose goes to
+// this UAV's peers, and an agent with no peers publishes none. The writer is addressed ahead
+// of need: to the UAVs that may become peers within kLeadTicks and to recent peers
+// (PoseRecipients), so that a new recipient is matched before it waits. Then the peers' poses
+// of the tick (realtime: the newest of each, if any).
+SwarmAgent::Impl::Next SwarmAgent::Impl::exchange_poses(std::unique_lock<std::mutex>& lock) {
+  const Eigen::Vector3d gamma = work.own_row->gamma;
+  work.peers = core->pose_peers(work.table, gamma);
+  if (!work.pose_sent) {
+    work.pose_sent = true;  // this tick's pose step: addressing, and the pose if anyone needs it
+    if (auto changed = addressing->update(work.k, work.table, gamma)) {
+      std::vector<std::string> partitions;
+      partitions.reserve(changed->size());
+      for (int r : *changed) partitions.push_back(pose_partition(r));
+      lock.unlock();
+      try {
+        node->set_partitions(*pose_writer, partitions);
+      } catch (const std::exception& e) {
+        log->error("cannot address its pose at tick {}: {}", work.k, e.what());
+        lock.lock();
+        return leave_with(kExitFailure, "DDS failure");
+      }
+      lock.lock();
+      ++counters.pose_recipient_changes;
+    }
+    if (!work.peers.empty()) {
+      counters.poses_needed += work.peers.size();
+      msgs::Pose pose = to_pose(run_id, work.k, id, work.own_state->x, gamma);
+      lock.unlock();
+      pose_writer->write(&pose);
+      lock.lock();
+      return Next::kAgain;
+    }
+  }
+  work.neighbours.clear();
+  work.neighbours.reserve(work.peers.size());
+  for (int p : work.peers) {
+    if (const NeighbourBody* body = inbox->pose(work.k, p)) {
+      work.neighbours.push_back(*body);
+    } else if (run->mode == RunMode::kLockstep) {
+      return Next::kWait;
+    }
+  }
+  return Next::kProceed;
+}
+
+// Calls the policy and publishes Control(k, round).
+SwarmAgent::Impl::Next SwarmAgent::Impl::decide_and_publish(std::unique_lock<std::mutex>& lock,
+                                                            const TickAnnouncement& tick) {
+  std::sort(work.table.begin(), work.table.end(),
+            [](const DistanceRow& a, const DistanceRow& b) { return a.uav_id < b.uav_id; });
+  const std::int32_t round = tick.round;
+  lock.unlock();
+  TickContext ctx;
+  ctx.tick = work.k;
+  ctx.t = work.own_state->t;
+  ctx.scenario = &run->scenario;
+  ctx.uav_id = id;
+  ctx.state = work.own_state->x;
+  ctx.table = work.table;
+  ctx.neighbours = work.neighbours;
+  TickOutput out;
+  try {
+    out = policy(ctx);
+  } catch (const std::exception& e) {
+    log->error("policy failed at tick {}: {}", work.k, e.what());
+    lock.lock();
+    return leave_with(kExitFailure, "policy failed");
+  }
+  msgs::Control c = to_msg(
+      run_id, ControlSample{id, work.k, round, out.u, out.assigned_target, out.assignment_digest});
+  control_writer->write(&c);
+  keeper->note_write(control_writer);
+  lock.lock();
+  work.done_round = round;
+  ++counters.ticks;
+  return Next::kProceed;
+}
+
+// One pass over the current tick: as far as the inbox allows.
+SwarmAgent::Impl::Next SwarmAgent::Impl::work_on_tick(std::unique_lock<std::mutex>& lock) {
+  const TickAnnouncement* tick = nullptr;
+  if (const Next n = wait_for_tick(tick); n != Next::kProceed) return n;
+  const TickAnnouncement current = *tick;  // the map may change while the lock is released
+  if (const Next n = exchange_rows(lock, current); n != Next::kProceed) return n;
+  if (const Next n = exchange_poses(lock); n != Next::kProceed) return n;
+  return decide_and_publish(lock, current);
+}
+
+ExitCode SwarmAgent::Impl::fly() {
+  std::unique_lock lock(m);
+  while (true) {
+    Next next = check_sim(lock);
+    if (next == Next::kProceed) {
+      advance_tick();
+      next = work_on_tick(lock);
+    }
+    if (next == Next::kLeave) {
+      lock.unlock();
+      return finish(leave.code, leave.why);
+    }
+    if (next == Next::kWait) cv.wait_for(lock, kInboxPoll);
+  }
+}
+
+// ---------------------------------------------------------------- SwarmAgent
 
 SwarmAgent::SwarmAgent(AgentOptions options, PolicyFactory policy_factory)
     : options_(std::move(options)), factory_(std::move(policy_factory)) {}
@@ -434,456 +710,16 @@ SwarmAgent::~SwarmAgent() {
 AgentStats SwarmAgent::stats() const {
   if (!impl_) return {};
   std::lock_guard lock(impl_->m);
-  return impl_->stats;
+  return impl_->stats_locked();
 }
 
 int SwarmAgent::run() {
-  impl_ = std::make_unique<Impl>(options_);
+  impl_ = std::make_unique<Impl>(options_, stop_);
   Impl& s = *impl_;
-  const int id = options_.uav_id;
-  const std::string who = "[agent " + std::to_string(id) + "]";
-  try {
-    s.node = std::make_unique<DdsNode>("swarm-agent-" + std::to_string(id), options_.transport);
-  } catch (const std::exception& e) {
-    spdlog::error("{} cannot join the swarm: {}", who, e.what());
-    return kAgentError;
-  }
-  s.self = s.node->guid_prefix();
-  spdlog::info("{} joining domain {} ({})", who, options_.transport.domain_id,
-               describe(options_.transport));
-  if (auto warning = ephemeral_port_warning(options_.transport)) spdlog::warn("{} {}", who, *warning);
-
-  // 1. The scenario (TRANSIENT_LOCAL: also for an agent started after the sim).
-  s.scenario_listener.on_sample = [&s](const msgs::ScenarioInfo& info, const fdds::SampleInfo& si) {
-    std::lock_guard lock(s.m);
-    s.scenario_info = info;
-    s.scenario_from = writer_participant(si);
-    s.cv.notify_all();
-  };
-  const QosSizing one{1, RunMode::kLockstep, 8};
-  msgs::ScenarioInfo info;  // the run this agent joins
-  fdds::DataReader* scenario_reader =
-      s.node->make_reader(TopicId::kScenarioInfo, one, &s.scenario_listener);
-  {
-    std::unique_lock lock(s.m);
-    const auto deadline = Clock::now() + std::chrono::duration<double>(options_.join_timeout_s);
-    while (!s.scenario_info && !stop_.load() && Clock::now() < deadline) {
-      s.cv.wait_for(lock, std::chrono::milliseconds(50));
-    }
-    if (stop_.load()) return kAgentStopped;
-    if (!s.scenario_info) {
-      spdlog::error("{} no sim published a scenario on domain {} within {} s", who,
-                    options_.transport.domain_id, options_.join_timeout_s);
-      return kAgentError;
-    }
-    info = *s.scenario_info;
-    s.sim_participant = s.scenario_from;  // the sim of that run (its RunStatus counts)
-  }
-  try {
-    s.scenario = parse_scenario(info.scenario_yaml(), "ScenarioInfo(" + info.name() + ")");
-    s.mode = parse_run_mode(info.mode());
-    s.window.lockstep = s.mode == RunMode::kLockstep;
-    if (!(info.liveliness_lease_s() > 0.0) || !(info.liveliness_lease_s() <= 3600.0)) {
-      throw std::invalid_argument("liveliness lease " + std::to_string(info.liveliness_lease_s()) +
-                                  " s is not in (0, 3600]");
-    }
-  } catch (const std::exception& e) {
-    spdlog::error("{} the sim's scenario is unusable: {}", who, e.what());
-    return kAgentError;
-  }
-  const Scenario& scenario = *s.scenario;
-  Policy policy;
-  try {
-    policy = factory_(scenario, id);
-  } catch (const std::exception& e) {
-    spdlog::error("{} cannot fly in scenario {}: {}", who, scenario.name, e.what());
-    return kAgentError;
-  }
-  AgentCore core(scenario, id);  // own row and pose peers: protocol, not policy
-  PoseAddressing addressing(core);
-  {
-    std::lock_guard lock(s.m);
-    s.run_id = info.run_id();
-    for (const UavSpec& u : scenario.uavs) s.known_ids.insert(u.id);
-    s.num_targets = scenario.targets.size();
-  }
-  const double lease_s = info.liveliness_lease_s();
-  QosSizing sizing{static_cast<int>(scenario.uavs.size()), s.mode, 8};
-  sizing.liveliness_lease_s = lease_s;
-
-  // 2. Is an agent with this id already live? (AgentStatus is TRANSIENT_LOCAL with a lease.)
-  s.status_listener.on_sample = [&s, id](const msgs::AgentStatus& st, const fdds::SampleInfo& si) {
-    std::lock_guard lock(s.m);
-    if (st.run_id() == s.run_id && st.state() == msgs::AGENT_READY) {
-      s.owners[st.uav_id()] = writer_participant(si);  // the latest READY agent of that UAV
-      s.take_held_from(writer_participant(si), st.uav_id());
-    }
-    if (st.uav_id() == id && st.run_id() == s.run_id && writer_participant(si) != s.self &&
-        st.state() == msgs::AGENT_READY &&
-        si.instance_state == fdds::ALIVE_INSTANCE_STATE) {
-      s.duplicate_seen = true;
-      s.cv.notify_all();
-    }
-  };
-  // The sim's RunStatus: which UAVs it counts as live (only the sim of this run may say).
-  s.run_status_listener.on_sample = [&s](const msgs::RunStatus& st, const fdds::SampleInfo& si) {
-    std::lock_guard lock(s.m);
-    if (st.run_id() != s.run_id || writer_participant(si) != s.sim_participant) return;
-    s.run_status = st;
-    s.cv.notify_all();
-  };
-  // TickInfo before the check: it matches while the check runs.
-  s.tick_listener.on_sample = [&s](const msgs::TickInfo& t, const fdds::SampleInfo& i) { s.on_tick(t, i); };
-  // A lease that expires and does not come back within kSimGraceLeases means the sim is gone.
-  // (A starved but living sim — 25 processes discovering each other on 2 cores — renews it.)
-  s.tick_listener.on_liveliness = [&s](const fdds::LivelinessChangedStatus& st) {
-    std::lock_guard lock(s.m);
-    if (st.alive_count == 0 && st.not_alive_count_change > 0) {
-      s.sim_not_alive_since = Clock::now();
-    } else if (st.alive_count > 0) {
-      s.sim_not_alive_since.reset();
-    }
-    s.cv.notify_all();
-  };
-  try {
-    s.node->make_reader(TopicId::kAgentStatus, sizing, &s.status_listener);
-    s.node->make_reader(TopicId::kRunStatus, one, &s.run_status_listener);
-    s.node->make_reader(TopicId::kTickInfo, sizing, &s.tick_listener);
-  } catch (const std::exception& e) {
-    spdlog::error("{} cannot create its DDS endpoints: {}", who, e.what());
-    return kAgentError;
-  }
-  {
-    // agent/duplicate_check.hpp: (a) another participant's READY for this id, or (b) the
-    // sim's RunStatus still counting a live agent for it once a dead one would have been
-    // dropped. A restarted agent whose predecessor died waits here until the sim has
-    // declared that one lost.
-    const auto start = Clock::now();
-    auto after = [start](double seconds) {
-      return start + std::chrono::duration_cast<Clock::duration>(
-                         std::chrono::duration<double>(seconds));
-    };
-    const DuplicateDeadlines deadlines{after(options_.duplicate_check_s),
-                                       after(1.6 * lease_s + 0.2),  // lease + 0.6 lease + margin
-                                       after(options_.join_timeout_s)};
-    std::unique_lock lock(s.m);
-    DuplicateVerdict verdict;
-    while (!stop_.load()) {
-      DuplicateEvidence evidence;
-      evidence.uav_id = id;
-      evidence.ready_seen = s.duplicate_seen;
-      if (s.run_status) {
-        switch (s.run_status->phase()) {
-          case msgs::RUN_GATHERING: evidence.phase = RunPhaseSeen::kGathering; break;
-          case msgs::RUN_RUNNING: evidence.phase = RunPhaseSeen::kRunning; break;
-          case msgs::RUN_FINISHED: evidence.phase = RunPhaseSeen::kFinished; break;
-        }
-        const auto& live = s.run_status->live_uavs();
-        evidence.live_in_status = std::find(live.begin(), live.end(), id) != live.end();
-      }
-      verdict = judge_duplicate(evidence, deadlines, Clock::now());
-      if (verdict.kind != DuplicateVerdict::Kind::kWait) break;
-      s.cv.wait_for(lock, std::chrono::milliseconds(20));
-    }
-    if (stop_.load()) return kAgentStopped;
-    if (verdict.kind == DuplicateVerdict::Kind::kRefuse) {
-      spdlog::error("{} refused: an agent with uav id {} is already live in run {:x} ({})", who,
-                    id, s.run_id, verdict.why);
-      return kAgentDuplicate;
-    }
-    spdlog::debug("{} no other agent flies uav {}: {}", who, id, verdict.why);
-  }
-
-  // 3. Endpoints of the tick protocol.
-  s.state_listener.on_sample = [&s](const msgs::UavState& t, const fdds::SampleInfo& i) { s.on_state(t, i); };
-  s.distances_listener.on_sample = [&s](const msgs::TargetDistances& t, const fdds::SampleInfo& i) {
-    s.on_distances(t, i);
-  };
-  s.pose_listener.on_sample = [&s](const msgs::Pose& t, const fdds::SampleInfo& i) { s.on_pose(t, i); };
-  try {
-    s.distances_writer = s.node->make_writer(TopicId::kTargetDistances, sizing);
-    // Addressed from the start to the pose peers of the scenario's initial states (known
-    // to every agent): the matching then happens during the join, not as a stall of tick
-    // 0 (measured: a recipient matched after the write waited for the 0.1 s heartbeat).
-    std::vector<std::string> partitions;
-    for (int p : addressing.initial_recipients()) partitions.push_back(pose_partition(p));
-    s.pose_writer = s.node->make_partitioned_writer(TopicId::kPose, sizing, partitions);
-    s.control_writer = s.node->make_writer(TopicId::kControl, sizing);
-    s.status_writer = s.node->make_writer(TopicId::kAgentStatus, sizing);
-    s.node->make_reader(TopicId::kUavState, sizing, &s.state_listener,
-                        get_uav_state_topic(s.node->participant(), id, sizing));
-    s.node->make_reader(TopicId::kTargetDistances, sizing, &s.distances_listener);
-    s.node->make_partitioned_reader(TopicId::kPose, sizing, &s.pose_listener,
-                                    {pose_partition(id)});
-  } catch (const std::exception& e) {
-    spdlog::error("{} cannot create its DDS endpoints: {}", who, e.what());
-    return kAgentError;
-  }
-  (void)scenario_reader;
-  s.keeper = std::make_unique<LivelinessKeeper>(lease_s * kLivelinessPeriodFraction);
-  s.keeper->add(s.control_writer);
-  s.keeper->add(s.status_writer);
-
-  auto publish_status = [&](msgs::AgentState state) {
-    msgs::AgentStatus st;
-    st.uav_id(id);
-    st.run_id(s.run_id);
-    st.state(state);
-    st.pid(static_cast<int32_t>(::getpid()));
-    {
-      std::lock_guard lock(s.m);
-      st.rejected_samples(s.stats.rejected_total());
-    }
-    s.status_writer->write(&st);
-  };
-  {
-    std::lock_guard lock(s.m);
-    s.last_sim_activity = Clock::now();
-  }
-  publish_status(msgs::AGENT_READY);
-  spdlog::info("{} joined run {:x}: scenario {} ({} UAVs, {} targets), {}", who, s.run_id,
-               scenario.name, scenario.uavs.size(), scenario.targets.size(), info.mode());
-
-  auto finish = [&](int code, const std::string& why) {
-    if (code != kAgentDone) publish_status(msgs::AGENT_LEAVING);
-    const AgentStats st = stats();
-    spdlog::info(
-        "{} {}: {} ticks, rejected {} (nonfinite {}, unknown id {}, stale tick {}, future tick "
-        "{}, malformed {}, not owner {})",
-        who, why, st.ticks, st.rejected_total(), st.rejected_nonfinite, st.rejected_unknown_id,
-        st.rejected_stale_tick, st.rejected_future_tick, st.rejected_malformed,
-        st.rejected_not_owner);
-    spdlog::info(
-        "{} received: tick infos {}, states {}, rows {}, poses {} (+{} replayed); poses needed "
-        "{}; pose recipient changes {}",
-        who, st.tick_infos_received, st.states_received, st.rows_received, st.poses_received,
-        st.poses_replayed, st.poses_needed, st.pose_recipient_changes);
-    s.keeper.reset();
-    return code;
-  };
-
-  // 4. The ticks.
-  std::int64_t k = -1;           // tick being worked on
-  std::int32_t done_round = -1;  // round of k whose Control was published
-  bool row_sent = false;
-  bool pose_sent = false;
-  std::optional<DistanceRow> own_row;
-  std::optional<msgs::UavState> own_state;
-  const auto sim_timeout = std::chrono::duration<double>(options_.sim_timeout_s);
-  const auto join_timeout = std::chrono::duration<double>(options_.join_timeout_s);
-
-  std::unique_lock lock(s.m);
-  while (true) {
-    if (stop_.load()) return lock.unlock(), finish(kAgentStopped, "stopped");
-    if (s.sim_not_alive_since &&
-        Clock::now() - *s.sim_not_alive_since >
-            std::chrono::duration<double>(kSimGraceLeases * lease_s)) {
-      s.sim_lost = true;
-    }
-    if (s.sim_lost) {
-      lock.unlock();
-      spdlog::error("{} lost the sim (TickInfo liveliness expired); leaving", who);
-      return finish(kAgentError, "sim lost");
-    }
-    // Before tick 0 the sim is silent while it waits for every agent to join (up to its
-    // --join-timeout, which the launcher gives the agents too): wait at least that long.
-    const auto silence_limit = k < 0 ? std::max(sim_timeout, join_timeout) : sim_timeout;
-    if (Clock::now() - s.last_sim_activity > silence_limit) {
-      lock.unlock();
-      spdlog::error("{} heard nothing from the sim for {} s; leaving", who,
-                    std::chrono::duration<double>(silence_limit).count());
-      return finish(kAgentError, "sim silent");
-    }
-    // Move on to the newest tick the sim has announced (lockstep: the next one; realtime:
-    // possibly skipping ticks we were too slow for).
-    if (!s.ticks.empty() && s.ticks.rbegin()->first > k) {
-      const std::int64_t next = s.mode == RunMode::kLockstep && k >= 0 && s.ticks.count(k + 1)
-                                    ? k + 1
-                                    : s.ticks.rbegin()->first;
-      k = next;
-      s.window.current_tick = k;
-      done_round = -1;
-      row_sent = false;
-      pose_sent = false;
-      own_row.reset();
-      own_state.reset();
-      // Forget what is older than this tick.
-      s.ticks.erase(s.ticks.begin(), s.ticks.lower_bound(k));
-      s.states.erase(s.states.begin(), s.states.lower_bound(k));
-      s.rows.erase(s.rows.begin(), s.rows.lower_bound(k));
-      s.poses.erase(s.poses.begin(), s.poses.lower_bound(k));
-    }
-    const auto tick_it = k >= 0 ? s.ticks.find(k) : s.ticks.end();
-    if (tick_it == s.ticks.end()) {
-      s.cv.wait_for(lock, std::chrono::milliseconds(100));
-      continue;
-    }
-    const msgs::TickInfo tick = tick_it->second;
-    if (tick.finished()) {
-      lock.unlock();
-      return finish(kAgentDone, "run finished");
-    }
-    const auto& roster = tick.roster();
-    const bool in_roster = std::binary_search(roster.begin(), roster.end(), id);
-    s.window.in_swarm = s.window.in_swarm || in_roster;
-    if (!in_roster || tick.round() <= done_round) {
-      s.cv.wait_for(lock, std::chrono::milliseconds(100));
-      continue;
-    }
-    if (!own_state) {
-      const auto st = s.states.find(k);
-      if (st == s.states.end()) {
-        s.cv.wait_for(lock, std::chrono::milliseconds(100));
-        continue;
-      }
-      own_state = st->second;
-    }
-    StateVector x;
-    x << own_state->rx(), own_state->ry(), own_state->theta(), own_state->v(), own_state->omega(),
-        own_state->rz(), own_state->vz();
-    const double t = own_state->t();
-
-    if (!row_sent) {
-      own_row = core.own_row(t, x);
-      msgs::TargetDistances td;
-      td.uav_id(id);
-      td.run_id(s.run_id);
-      td.tick(k);
-      td.inside_area(own_row->inside_area);
-      td.gamma_x(own_row->gamma.x());
-      td.gamma_y(own_row->gamma.y());
-      td.gamma_z(own_row->gamma.z());
-      td.distances(own_row->distances);
-      lock.unlock();
-      s.distances_writer->write(&td);
-      lock.lock();
-      row_sent = true;
-      continue;  // re-check the inbox
-    }
-
-    // The table: this UAV's row and the tick's row of every other roster member.
-    std::vector<DistanceRow> table;
-    table.reserve(roster.size());
-    bool complete = true;
-    for (int member : roster) {
-      if (member == id) {
-        table.push_back(*own_row);
-        continue;
-      }
-      if (s.mode == RunMode::kLockstep) {
-        const auto rit = s.rows.find(k);
-        const auto row = rit == s.rows.end() ? decltype(rit->second)::const_iterator{}
-                                             : rit->second.find(member);
-        if (rit == s.rows.end() || row == rit->second.end()) {
-          complete = false;
-          break;
-        }
-        table.push_back(row->second);
-      } else if (auto row = s.latest_rows.find(member); row != s.latest_rows.end()) {
-        table.push_back(row->second);
-      }
-    }
-    if (!complete) {
-      s.cv.wait_for(lock, std::chrono::milliseconds(100));
-      continue;
-    }
-    const std::vector<int> peers = core.pose_peers(table, own_row->gamma);
-    // Peers are symmetric: whoever needs this pose is a peer of this UAV, so the pose goes
-    // to this UAV's peers, and an agent with no peers publishes none. The writer is
-    // addressed ahead of need: to the UAVs that may become peers within kLeadTicks and to
-    // recent peers (PoseRecipients), so that a new recipient is matched before it waits.
-    if (!pose_sent) {
-      pose_sent = true;  // this tick's pose step: addressing, and the pose if anyone needs it
-      if (auto changed = addressing.update(k, table, own_row->gamma)) {
-        std::vector<std::string> partitions;
-        partitions.reserve(changed->size());
-        for (int r : *changed) partitions.push_back(pose_partition(r));
-        lock.unlock();
-        try {
-          s.node->set_partitions(*s.pose_writer, partitions);
-        } catch (const std::exception& e) {
-          spdlog::error("{} cannot address its pose at tick {}: {}", who, k, e.what());
-          return finish(kAgentError, "DDS failure");
-        }
-        lock.lock();
-        ++s.stats.pose_recipient_changes;
-      }
-      if (!peers.empty()) {
-        s.stats.poses_needed += peers.size();
-        msgs::Pose pose;
-        pose.uav_id(id);
-        pose.run_id(s.run_id);
-        pose.tick(k);
-        pose.rx(x[kRx]);
-        pose.ry(x[kRy]);
-        pose.rz(x[kRz]);
-        pose.theta(x[kTheta]);
-        pose.v(x[kV]);
-        pose.vz(x[kVz]);
-        pose.gamma_x(own_row->gamma.x());
-        pose.gamma_y(own_row->gamma.y());
-        pose.gamma_z(own_row->gamma.z());
-        lock.unlock();
-        s.pose_writer->write(&pose);
-        lock.lock();
-        continue;
-      }
-    }
-    std::vector<NeighbourBody> neighbours;
-    neighbours.reserve(peers.size());
-    for (int p : peers) {
-      if (s.mode == RunMode::kLockstep) {
-        const auto pit = s.poses.find(k);
-        if (pit == s.poses.end() || pit->second.count(p) == 0) {
-          complete = false;
-          break;
-        }
-        neighbours.push_back(pit->second.at(p));
-      } else if (auto pose = s.latest_poses.find(p); pose != s.latest_poses.end()) {
-        neighbours.push_back(pose->second);
-      }
-    }
-    if (!complete) {
-      s.cv.wait_for(lock, std::chrono::milliseconds(100));
-      continue;
-    }
-
-    // Decide and publish Control(k, round).
-    std::sort(table.begin(), table.end(),
-              [](const DistanceRow& a, const DistanceRow& b) { return a.uav_id < b.uav_id; });
-    const std::int32_t round = tick.round();
-    lock.unlock();
-    TickContext ctx;
-    ctx.tick = k;
-    ctx.t = t;
-    ctx.scenario = &scenario;
-    ctx.uav_id = id;
-    ctx.state = x;
-    ctx.table = table;
-    ctx.neighbours = neighbours;
-    TickOutput out;
-    try {
-      out = policy(ctx);
-    } catch (const std::exception& e) {
-      spdlog::error("{} policy failed at tick {}: {}", who, k, e.what());
-      return finish(kAgentError, "policy failed");
-    }
-    msgs::Control c;
-    c.uav_id(id);
-    c.run_id(s.run_id);
-    c.tick(k);
-    c.round(round);
-    c.u1(out.u[0]);
-    c.u2(out.u[1]);
-    c.u3(out.u[2]);
-    c.assigned_target(out.assigned_target);
-    c.assignment_digest(out.assignment_digest);
-    s.control_writer->write(&c);
-    s.keeper->note_write(s.control_writer);
-    lock.lock();
-    done_round = round;
-    ++s.stats.ticks;
-  }
+  if (auto code = s.join(factory_)) return *code;
+  if (auto code = s.check_duplicate()) return *code;
+  if (auto code = s.make_endpoints()) return *code;
+  return s.fly();
 }
 
 }  // namespace swarm::middleware

@@ -20,7 +20,8 @@
 #include <string>
 
 #include "agent/agent_core.hpp"
-#include "agent/participant.hpp"
+#include "agent/participant.hpp"  // TransportOptions
+#include "common/exit_code.hpp"
 
 namespace swarm::middleware {
 
@@ -86,14 +87,6 @@ struct AgentStats {
   }
 };
 
-enum AgentExit : int {
-  kAgentDone = 0,       ///< the run finished
-  kAgentError = 1,      ///< sim lost, no scenario, DDS failure
-  kAgentBadArgs = 2,
-  kAgentDuplicate = 3,  ///< an agent with this id is already live
-  kAgentStopped = 130,  ///< stop() (SIGINT / SIGTERM)
-};
-
 class SwarmAgent {
  public:
   SwarmAgent(AgentOptions options, PolicyFactory policy_factory);
@@ -101,14 +94,17 @@ class SwarmAgent {
   SwarmAgent(const SwarmAgent&) = delete;
   SwarmAgent& operator=(const SwarmAgent&) = delete;
 
-  /// Joins and flies until the run ends. Returns an AgentExit code; logs with spdlog.
+  /// Joins and flies until the run ends. Returns a swarm::ExitCode: kExitOk (the run
+  /// finished), kExitFailure (sim lost or silent, no or unusable scenario, DDS or policy
+  /// failure), kExitDuplicateId (another live agent flies this id), kExitInterrupted (stop()).
+  /// Logs with spdlog (a logger "agent" whose lines carry "[agent <id>]").
   int run();
   /// Asks run() to leave cleanly; async-signal-safe (sets an atomic flag).
   void stop() { stop_.store(true); }
   AgentStats stats() const;
 
  private:
-  struct Impl;
+  struct Impl;  // DDS endpoints, inbox and tick state (agent/swarm_agent.cpp)
   AgentOptions options_;
   PolicyFactory factory_;
   std::atomic<bool> stop_{false};

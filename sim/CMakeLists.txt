@@ -4,13 +4,19 @@ swarm_add_library(swarm_plant SOURCES plant.cpp DEPS swarm_rk4 swarm_scenario)
 swarm_add_library(swarm_swarm_guidance SOURCES swarm_guidance.cpp
   DEPS swarm_plant swarm_guidance swarm_neighbour_grid swarm_run_metrics)
 swarm_add_library(swarm_run_outputs SOURCES run_outputs.cpp DEPS swarm_run_metrics)
+# Which agent flies which UAV (ready / lost / rejoin / lease flaps), without DDS.
+swarm_add_library(swarm_seats SOURCES seats.cpp)
+# summary.json's "distributed" section, without DDS.
+swarm_add_library(swarm_distributed_summary SOURCES distributed_summary.cpp
+  DEPS nlohmann_json::nlohmann_json)
 swarm_add_library(swarm_in_process_run SOURCES in_process_run.cpp
   DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs)
 
 # swarm-sim: the distributed plant process (needs the DDS middleware of agent/).
 if(SWARM_BUILD_DDS)
   swarm_add_library(swarm_sim_app SOURCES swarm_sim_app.cpp
-    DEPS swarm_plant swarm_run_outputs swarm_dds_node swarm_agent swarm_scenario_yaml spdlog::spdlog)
+    DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs swarm_seats swarm_distributed_summary
+      swarm_dds_node swarm_conversions swarm_agent swarm_scenario_yaml spdlog::spdlog)
   add_executable(swarm-sim swarm_sim_main.cpp)
   target_link_libraries(swarm-sim PRIVATE swarm_sim_app CLI11::CLI11 spdlog::spdlog)
   swarm_warnings(swarm-sim)

@@ -10,15 +10,13 @@ SwarmGuidance::SwarmGuidance(const Scenario& scenario)
       cutoff_(repulsion_cutoff(config_.repulsion)),
       grid_(std::max(cutoff_, 1.0)) {}
 
-void SwarmGuidance::decide(const Plant& plant, TickRecord& record,
-                           std::vector<InputVector>& controls) {
+const Assignment& SwarmGuidance::assign_active(const Plant& plant, TickRecord& record) {
   const auto vehicles = plant.vehicles();
   record.k = plant.tick();
   record.t = plant.time();
   record.uavs.resize(vehicles.size());
-  controls.assign(vehicles.size(), InputVector::Zero());
 
-  const TargetField field = evaluate_targets(scenario_, record.t);
+  field_ = evaluate_targets(scenario_, record.t);
   bodies_.clear();
   body_vehicle_.clear();
   positions_.clear();
@@ -38,9 +36,18 @@ void SwarmGuidance::decide(const Plant& plant, TickRecord& record,
     bodies_.push_back(NeighbourBody{v.id, body_position(v.x), r.gamma});
     body_vehicle_.push_back(i);
     positions_.push_back(bodies_.back().p);
-    table_.push_back(make_distance_report(v.id, r.gamma, field));
+    table_.push_back(make_distance_report(v.id, r.gamma, field_));
   }
-  const Assignment assignment = assign(config_.assignment, table_, config_.num_targets);
+  assignment_ = assign(config_.assignment, table_, config_.num_targets);
+  return assignment_;
+}
+
+void SwarmGuidance::decide(const Plant& plant, TickRecord& record,
+                           std::vector<InputVector>& controls) {
+  const auto vehicles = plant.vehicles();
+  controls.assign(vehicles.size(), InputVector::Zero());
+  const Assignment& assignment = assign_active(plant, record);
+  const TargetField& field = field_;
   const bool culling = cutoff_ > 0.0;
   if (culling) grid_.rebuild(positions_);
 

@@ -22,7 +22,15 @@ class SwarmGuidance {
   /// it reaches the floor).
   void decide(const Plant& plant, TickRecord& record, std::vector<InputVector>& controls);
 
+  /// The first half of decide(): fills `record`'s k, t and every vehicle's id, status, x,
+  /// gamma (u = 0; ref and target_index untouched) and returns the allocator's assignment of
+  /// the active vehicles at t = plant.time() (valid until the next call). The distributed sim
+  /// checks the agents' assignments against it.
+  const Assignment& assign_active(const Plant& plant, TickRecord& record);
+
   const GuidanceConfig& config() const { return config_; }
+  /// The targets at the time of the last assign_active() / decide().
+  const TargetField& field() const { return field_; }
 
  private:
   const Scenario& scenario_;
@@ -35,6 +43,8 @@ class SwarmGuidance {
   std::vector<DistanceReport> table_;
   std::vector<int> candidates_;
   std::vector<NeighbourBody> neighbours_;
+  TargetField field_;
+  Assignment assignment_;
 };
 
 }  // namespace swarm

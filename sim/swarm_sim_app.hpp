@@ -12,6 +12,7 @@
 
 #include "agent/participant.hpp"
 #include "agent/topics.hpp"
+#include "common/exit_code.hpp"
 #include "common/scenario.hpp"
 
 namespace swarm::middleware {
@@ -31,15 +32,16 @@ struct SimOptions {
   bool quiet = false;
 };
 
-enum SimExit : int { kSimOk = 0, kSimFailure = 1, kSimBadInput = 2, kSimInterrupted = 130 };
-
 class SwarmSimApp {
  public:
   explicit SwarmSimApp(SimOptions options);
   ~SwarmSimApp();
-  /// Runs the whole scenario; returns a SimExit code. Logs progress to stderr.
+  /// Runs the whole scenario; returns a swarm::ExitCode: kExitOk, kExitBadInput (scenario),
+  /// kExitFailure (DDS, outputs, agents missing at the join timeout, a stalled tick),
+  /// kExitInterrupted (stop()). Logs with spdlog (a logger "sim" whose lines carry
+  /// "[swarm-sim]"); progress lines to stderr.
   int run();
-  /// Async-signal-safe request to stop (the run then ends with kSimInterrupted, no outputs).
+  /// Async-signal-safe request to stop (the run then ends with kExitInterrupted, no outputs).
   void stop() { stop_.store(true); }
 
  private:

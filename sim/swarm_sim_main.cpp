@@ -44,10 +44,10 @@ int main(int argc, char** argv) {
     }
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : swarm::middleware::kSimBadInput;
+    return rc == 0 ? 0 : swarm::kExitBadInput;
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("{}", e.what());
-    return swarm::middleware::kSimBadInput;
+    return swarm::kExitBadInput;
   }
   options.mode = swarm::middleware::parse_run_mode(mode);
   spdlog::set_pattern("%H:%M:%S.%e %^%l%$ %v");

@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : mw::kAgentBadArgs;
+    return rc == 0 ? 0 : swarm::kExitBadInput;
   }
   mw::SwarmAgent agent(options, nearest_saturated_policy(u_limit));
   g_agent = &agent;

@@ -1,0 +1,51 @@
+#include "sim/distributed_summary.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace swarm {
+
+nlohmann::json distributed_summary(const DistributedRunStats& s) {
+  std::vector<double> lat = s.tick_latency_ms;
+  std::sort(lat.begin(), lat.end());
+  auto pct = [&](double p) {
+    return lat.empty() ? 0.0 : lat[static_cast<std::size_t>(p * static_cast<double>(lat.size() - 1))];
+  };
+  nlohmann::json losses = nlohmann::json::array();
+  for (const AgentLoss& l : s.losses) {
+    losses.push_back({{"uav", l.uav}, {"tick", l.tick}, {"t", l.t}, {"silent_s", l.silent_s}});
+  }
+  nlohmann::json missed_by_uav = nlohmann::json::object();
+  std::uint64_t missed_total = 0;
+  for (const auto& [uav, missed] : s.missed_controls) {
+    missed_total += missed;
+    if (missed) missed_by_uav[std::to_string(uav)] = missed;
+  }
+  return {
+      {"run_id", s.run_id},
+      {"domain", s.domain},
+      {"liveliness_lease_s", s.liveliness_lease_s},
+      {"heartbeat_period_s", s.heartbeat_period_s},
+      {"agents", s.agents},
+      {"join_s", s.join_s},
+      {"wall_s", s.wall_s},
+      {"ticks_per_s", static_cast<double>(s.ticks) / s.wall_s},
+      {"tick_latency_ms", {{"p50", pct(0.5)}, {"p99", pct(0.99)}, {"max", lat.empty() ? 0.0 : lat.back()}}},
+      {"losses", losses},
+      {"rounds_repeated", s.rounds_repeated},
+      {"assignment_mismatch_ticks", s.assignment_mismatch_ticks},
+      {"missed_controls", missed_total},
+      {"missed_controls_by_uav", missed_by_uav},
+      {"missed_fraction", static_cast<double>(missed_total) /
+                              std::max<double>(1.0, static_cast<double>(s.ticks * s.agents))},
+      {"late_controls", s.late_controls},
+      {"lease_flaps", s.lease_flaps},
+      {"rejected_controls",
+       {{"nonfinite", s.rejected_controls.nonfinite},
+        {"unknown_id", s.rejected_controls.unknown_id},
+        {"not_owner", s.rejected_controls.not_owner},
+        {"future", s.rejected_controls.future},
+        {"malformed", s.rejected_controls.malformed}}}};
+}
+
+}  // namespace swarm

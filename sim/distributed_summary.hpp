@@ -1,0 +1,45 @@
+#pragma once
+// The "distributed" section of a distributed run's summary.json (README "Outputs"): what the
+// sim measured and counted while running the tick protocol. Pure; never throws (except
+// std::bad_alloc).
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+namespace swarm {
+
+/// A vehicle the sim froze because its agent was lost.
+struct AgentLoss {
+  int uav = 0;
+  std::int64_t tick = 0;
+  double t = 0.0;         ///< [s] sim time of the tick it was applied at
+  double silent_s = 0.0;  ///< [s] since the agent's last Control
+};
+
+struct DistributedRunStats {
+  std::uint64_t run_id = 0;
+  int domain = 0;
+  double liveliness_lease_s = 0.0;  ///< [s]
+  double heartbeat_period_s = 0.0;  ///< [s]
+  int agents = 0;
+  double join_s = 0.0;               ///< [s] until every agent was READY
+  double wall_s = 0.0;               ///< [s] tick 0 to the last tick
+  std::int64_t ticks = 0;            ///< ticks run (num_steps + 1)
+  std::vector<double> tick_latency_ms;  ///< [ms] per tick, any order
+  std::vector<AgentLoss> losses;
+  std::uint64_t rounds_repeated = 0;
+  std::uint64_t assignment_mismatch_ticks = 0;
+  std::vector<std::pair<int, std::uint64_t>> missed_controls;  ///< (uav id, count), id order
+  std::uint64_t late_controls = 0;
+  std::uint64_t lease_flaps = 0;
+  struct Rejected {
+    std::uint64_t nonfinite = 0, unknown_id = 0, not_owner = 0, future = 0, malformed = 0;
+  } rejected_controls;
+};
+
+/// summary.json's "distributed" object: the fields above, tick latency as p50 / p99 / max,
+/// missed controls as a total, by UAV (non-zero only) and as a fraction of ticks x agents.
+nlohmann::json distributed_summary(const DistributedRunStats& stats);
+
+}  // namespace swarm

@@ -1,0 +1,108 @@
+// msgs <-> model conversions: every field survives a round trip.
+#include "middleware/conversions.hpp"
+
+#include <gtest/gtest.h>
+
+namespace swarm::middleware {
+namespace {
+
+StateVector some_state() {
+  StateVector x;
+  x << 1.5, -2.25, 0.3, 4.0, -0.01, 12.5, 0.2;
+  return x;
+}
+
+TEST(Conversions, VehicleStatusRoundTrips) {
+  for (VehicleStatus s : {VehicleStatus::kActive, VehicleStatus::kFaultMinAltitude,
+                          VehicleStatus::kLost, VehicleStatus::kFaultDiverged}) {
+    EXPECT_EQ(from_msg(to_msg(s)), s);
+  }
+}
+
+TEST(Conversions, UavStateRoundTrips) {
+  UavStateSample s{7, 42, 0.42, some_state(), VehicleStatus::kFaultMinAltitude};
+  const msgs::UavState m = to_msg(99, s);
+  EXPECT_EQ(m.run_id(), 99u);
+  EXPECT_EQ(m.rz(), 12.5);
+  const UavStateSample back = from_msg(m);
+  EXPECT_EQ(back.uav_id, 7);
+  EXPECT_EQ(back.tick, 42);
+  EXPECT_EQ(back.t, 0.42);
+  EXPECT_EQ(back.x, s.x);
+  EXPECT_EQ(back.status, s.status);
+}
+
+TEST(Conversions, RowRoundTrips) {
+  RowSample s;
+  s.tick = 5;
+  s.row = DistanceRow{3, true, {1.0, 2.0, 3.0}, {4.5, 6.25}};
+  const msgs::TargetDistances m = to_msg(11, s);
+  EXPECT_EQ(m.run_id(), 11u);
+  const RowSample back = from_msg(m);
+  EXPECT_EQ(back.tick, 5);
+  EXPECT_EQ(back.row.uav_id, 3);
+  EXPECT_TRUE(back.row.inside_area);
+  EXPECT_EQ(back.row.gamma, s.row.gamma);
+  EXPECT_EQ(back.row.distances, s.row.distances);
+}
+
+TEST(Conversions, PoseRoundTrips) {
+  const StateVector x = some_state();
+  const msgs::Pose m = to_pose(1, 9, 4, x, {7.0, 8.0, 9.0});
+  const PoseSample back = from_msg(m);
+  EXPECT_EQ(back.tick, 9);
+  EXPECT_EQ(back.body.id, 4);
+  EXPECT_EQ(back.body.p, body_position(x));
+  EXPECT_EQ(back.body.gamma, Eigen::Vector3d(7.0, 8.0, 9.0));
+  EXPECT_EQ(back.theta, x[kTheta]);
+  EXPECT_EQ(back.v, x[kV]);
+  EXPECT_EQ(back.vz, x[kVz]);
+}
+
+TEST(Conversions, ControlRoundTrips) {
+  ControlSample c{2, 17, 3, InputVector(0.5, -1.5, 2.5), 1, 0xdeadbeefcafeull};
+  const ControlSample back = from_msg(to_msg(5, c));
+  EXPECT_EQ(back.uav_id, 2);
+  EXPECT_EQ(back.tick, 17);
+  EXPECT_EQ(back.round, 3);
+  EXPECT_EQ(back.u, c.u);
+  EXPECT_EQ(back.assigned_target, 1);
+  EXPECT_EQ(back.assignment_digest, c.assignment_digest);
+}
+
+TEST(Conversions, TickInfoRoundTrips) {
+  TickAnnouncement t{12, 0.12, 1, {1, 3, 4}, false};
+  const TickAnnouncement back = from_msg(to_msg(8, t));
+  EXPECT_EQ(back.tick, 12);
+  EXPECT_EQ(back.t, 0.12);
+  EXPECT_EQ(back.round, 1);
+  EXPECT_EQ(back.roster, t.roster);
+  EXPECT_FALSE(back.finished);
+}
+
+TEST(Conversions, RunPhases) {
+  EXPECT_EQ(from_msg(msgs::RUN_GATHERING), RunPhaseSeen::kGathering);
+  EXPECT_EQ(from_msg(msgs::RUN_RUNNING), RunPhaseSeen::kRunning);
+  EXPECT_EQ(from_msg(msgs::RUN_FINISHED), RunPhaseSeen::kFinished);
+}
+
+TEST(Conversions, ScenarioInfoRoundTripsAndRejectsABadLease) {
+  const Scenario scenario = load_scenario("paper_fig5");
+  const msgs::ScenarioInfo info = to_scenario_info(77, scenario, RunMode::kRealtime, 0.5);
+  EXPECT_EQ(info.num_uavs(), static_cast<int>(scenario.uavs.size()));
+  const RunDescription run = from_scenario_info(info);
+  EXPECT_EQ(run.run_id, 77u);
+  EXPECT_EQ(run.mode, RunMode::kRealtime);
+  EXPECT_EQ(run.liveliness_lease_s, 0.5);
+  EXPECT_EQ(run.scenario.name, scenario.name);
+  EXPECT_EQ(run.scenario.uavs.size(), scenario.uavs.size());
+  msgs::ScenarioInfo bad = info;
+  bad.liveliness_lease_s(0.0);
+  EXPECT_THROW(from_scenario_info(bad), std::invalid_argument);
+  bad = info;
+  bad.mode("sometimes");
+  EXPECT_THROW(from_scenario_info(bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace swarm::middleware
