@@ -1,0 +1,48 @@
+// distributed_summary: summary.json's "distributed" section from the sim's counters.
+#include "sim/distributed_summary.hpp"
+
+#include <gtest/gtest.h>
+
+namespace swarm {
+namespace {
+
+TEST(DistributedSummary, LatencyPercentilesMissedControlsAndCounters) {
+  DistributedRunStats s;
+  s.run_id = 0xabc;
+  s.domain = 7;
+  s.agents = 2;
+  s.ticks = 10;
+  s.wall_s = 2.0;
+  for (int i = 10; i >= 1; --i) s.tick_latency_ms.push_back(i);  // any order
+  s.losses.push_back({1, 4, 0.04, 0.8});
+  s.missed_controls = {{1, 3}, {2, 0}};
+  s.rejected_controls.future = 5;
+  const nlohmann::json j = distributed_summary(s);
+  EXPECT_EQ(j["run_id"], 0xabc);
+  EXPECT_EQ(j["domain"], 7);
+  EXPECT_DOUBLE_EQ(j["ticks_per_s"].get<double>(), 5.0);
+  EXPECT_DOUBLE_EQ(j["tick_latency_ms"]["p50"].get<double>(), 5.0);  // index 4 of 1..10
+  EXPECT_DOUBLE_EQ(j["tick_latency_ms"]["p99"].get<double>(), 9.0);  // index 8
+  EXPECT_DOUBLE_EQ(j["tick_latency_ms"]["max"].get<double>(), 10.0);
+  ASSERT_EQ(j["losses"].size(), 1u);
+  EXPECT_EQ(j["losses"][0]["uav"], 1);
+  EXPECT_EQ(j["losses"][0]["tick"], 4);
+  EXPECT_EQ(j["missed_controls"], 3);
+  EXPECT_EQ(j["missed_controls_by_uav"], (nlohmann::json{{"1", 3}}));
+  EXPECT_DOUBLE_EQ(j["missed_fraction"].get<double>(), 3.0 / 20.0);
+  EXPECT_EQ(j["rejected_controls"]["future"], 5);
+  EXPECT_EQ(j["rejected_controls"]["nonfinite"], 0);
+}
+
+TEST(DistributedSummary, NoTicksNoLatency) {
+  DistributedRunStats s;
+  s.wall_s = 1.0;
+  const nlohmann::json j = distributed_summary(s);
+  EXPECT_EQ(j["tick_latency_ms"]["max"], 0.0);
+  EXPECT_TRUE(j["losses"].is_array());
+  EXPECT_TRUE(j["missed_controls_by_uav"].is_object());
+  EXPECT_EQ(j["missed_fraction"], 0.0);
+}
+
+}  // namespace
+}  // namespace swarm
