@@ -12,10 +12,10 @@
 
 #include "agent/duplicate_check.hpp"  // RunPhaseSeen
 #include "agent/inbox.hpp"            // RowSample, PoseSample
-#include "agent/topics.hpp"           // RunMode
 #include "common/scenario.hpp"
 #include "common/vehicle_state.hpp"
 #include "idl/swarm_msgs.h"
+#include "middleware/qos_sizing.hpp"  // RunMode
 
 namespace swarm::middleware {
 

@@ -12,13 +12,14 @@ swarm_add_library(swarm_distributed_summary SOURCES distributed_summary.cpp
 swarm_add_library(swarm_in_process_run SOURCES in_process_run.cpp
   DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs)
 
-# swarm-sim: the distributed plant process (needs the DDS middleware of agent/).
+# swarm-sim: the distributed plant process (needs the DDS middleware of middleware/).
 if(SWARM_BUILD_DDS)
   swarm_add_library(swarm_sim_app SOURCES swarm_sim_app.cpp
     DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs swarm_seats swarm_distributed_summary
-      swarm_dds_node swarm_conversions swarm_agent swarm_scenario_yaml spdlog::spdlog)
+      swarm_dds_node swarm_liveliness_keeper swarm_assignment_digest swarm_conversions
+      swarm_scenario_yaml spdlog::spdlog)
   add_executable(swarm-sim swarm_sim_main.cpp)
-  target_link_libraries(swarm-sim PRIVATE swarm_sim_app CLI11::CLI11 spdlog::spdlog)
+  target_link_libraries(swarm-sim PRIVATE swarm_sim_app swarm_transport_cli spdlog::spdlog)
   swarm_warnings(swarm-sim)
   set_target_properties(swarm-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   install(TARGETS swarm-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "agent/participant.hpp"
-#include "agent/topics.hpp"
 #include "common/exit_code.hpp"
+#include "middleware/qos_sizing.hpp"        // RunMode
+#include "middleware/transport_options.hpp"
 #include "common/scenario.hpp"
 
 namespace swarm::middleware {
