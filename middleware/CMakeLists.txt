@@ -15,4 +15,8 @@ if(SWARM_BUILD_DDS)
   swarm_add_library(swarm_liveliness_keeper SOURCES liveliness_keeper.cpp
     DEPS fastrtps swarm_qos_sizing)
   swarm_add_library(swarm_dds_node SOURCES dds_node.cpp DEPS swarm_participant swarm_topics)
+  # msgs <-> model conversions used by swarm-sim and SwarmAgent (no validation, no endpoints).
+  swarm_add_library(swarm_conversions SOURCES conversions.cpp
+    DEPS swarm_idl swarm_qos_sizing swarm_inbox swarm_duplicate_check swarm_scenario
+    swarm_scenario_yaml)
 endif()

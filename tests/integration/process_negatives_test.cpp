@@ -76,8 +76,8 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"sim_set_bad_value", "swarm-sim", {"paper_fig5", "--out", kOut, "--set", "kappa=abc"}, 2, "kappa"},
         Refusal{"sim_no_such_scenario", "swarm-sim", {"no_such_scenario", "--out", kOut}, 2, "no_such_scenario"},
         Refusal{"sim_missing_profile", "swarm-sim",
-                {"paper_fig5", "--out", kOut, "--dds-profile", "{dir}/missing.xml"}, 1,
-                "missing.xml' does not exist"},  // refused when DDS starts: exit 1
+                {"paper_fig5", "--out", kOut, "--dds-profile", "{dir}/missing.xml"}, 2,
+                "File does not exist: "},  // refused while parsing the arguments: bad input
         Refusal{"sim_every_interface_profile", "swarm-sim",
                 {"paper_fig5", "--out", kOut, "--dds-profile", "{dir}/everywhere.xml"}, 1,
                 "builtin transports"},

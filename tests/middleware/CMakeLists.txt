@@ -13,3 +13,5 @@ swarm_add_test(topics_qos_test SOURCES topics_qos_test.cpp
   DEPS swarm_topics LABELS unit)
 swarm_add_test(participant_pubsub_test SOURCES participant_pubsub_test.cpp
   DEPS swarm_participant swarm_topics swarm_idl LABELS integration SERIAL)
+# msgs <-> model round trips.
+swarm_add_test(conversions_test SOURCES conversions_test.cpp DEPS swarm_conversions LABELS unit)
