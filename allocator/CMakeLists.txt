@@ -1,2 +1,3 @@
 swarm_add_library(swarm_search_area SOURCES search_area.cpp)
 swarm_add_library(swarm_assignment SOURCES assignment.cpp DEPS swarm_search_area)
+swarm_add_library(swarm_sparse_table SOURCES sparse_table.cpp DEPS swarm_assignment)

@@ -2,6 +2,7 @@
 swarm_add_library(swarm_vehicle_model SOURCES vehicle_model.cpp DEPS Eigen3::Eigen)
 swarm_add_library(swarm_footprint_output SOURCES footprint_output.cpp DEPS Eigen3::Eigen)
 swarm_add_library(swarm_rk4 SOURCES rk4.cpp DEPS swarm_vehicle_model)
+swarm_add_library(swarm_vehicle_step SOURCES vehicle_step.cpp DEPS swarm_rk4)
 swarm_add_library(swarm_controller SOURCES controller.cpp DEPS swarm_footprint_output)
 swarm_add_library(swarm_repulsion SOURCES repulsion.cpp DEPS Eigen3::Eigen)
 swarm_add_library(swarm_neighbour_grid SOURCES neighbour_grid.cpp DEPS Eigen3::Eigen)
@@ -9,6 +10,8 @@ swarm_add_library(swarm_neighbour_candidates SOURCES neighbour_candidates.cpp DE
 swarm_add_library(swarm_target_motion SOURCES target_motion.cpp DEPS swarm_scenario)
 swarm_add_library(swarm_guidance SOURCES guidance.cpp
   DEPS swarm_controller swarm_repulsion swarm_target_motion swarm_assignment swarm_scenario)
+swarm_add_library(swarm_next_row SOURCES next_row.cpp
+  DEPS swarm_vehicle_step swarm_guidance swarm_footprint_output swarm_target_motion)
 swarm_add_library(swarm_run_metrics SOURCES run_metrics.cpp
   DEPS swarm_guidance nlohmann_json::nlohmann_json)
 include(scenario.cmake)

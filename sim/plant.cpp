@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "common/rk4.hpp"
+#include "common/vehicle_step.hpp"
 
 namespace swarm {
 
@@ -27,14 +27,9 @@ void Plant::step(std::span<const InputVector> controls) {
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
     PlantVehicle& v = vehicles_[i];
     if (v.status != VehicleStatus::kActive) continue;
-    const StateVector next = rk4_step(v.x, controls[i], dt_, params_);
-    // Runaway dynamics (see kDivergenceLimit): keep the last sound state, fault the vehicle.
-    if (!next.allFinite() || next.cwiseAbs().maxCoeff() > kDivergenceLimit) {
-      v.status = VehicleStatus::kFaultDiverged;
-      continue;
-    }
-    v.x = next;
-    if (!(v.x[kRz] > rz_min_)) v.status = VehicleStatus::kFaultMinAltitude;
+    const VehicleStepResult next = step_vehicle(v.x, controls[i], dt_, params_, rz_min_);
+    v.x = next.x;
+    v.status = next.status;
   }
   ++tick_;
 }
