@@ -409,6 +409,8 @@ struct RowCounts {
   std::int64_t full = 0;
   std::int64_t published_max_after_0 = 0;  // tick 0 publishes everything (no predictions yet)
   std::int64_t predicted_faults = 0;       // publishers that predicted their own fault
+  std::int64_t peak_tick = 0;              // first tick > 0 with published_max_after_0 rows
+  bool peak_unbounded = false;             // whether the rule there was unbounded (< M inside)
 };
 
 // Runs the scenario as run_in_process does (Plant + SwarmGuidance, the full table), and
@@ -461,9 +463,11 @@ RowCounts run_sparse(const Scenario& s) {
     ++c.ticks;
     c.published += static_cast<std::int64_t>(pub.size());
     c.published_max = std::max<std::int64_t>(c.published_max, static_cast<std::int64_t>(pub.size()));
-    if (k > 0)
-      c.published_max_after_0 =
-          std::max<std::int64_t>(c.published_max_after_0, static_cast<std::int64_t>(pub.size()));
+    if (k > 0 && static_cast<std::int64_t>(pub.size()) > c.published_max_after_0) {
+      c.published_max_after_0 = static_cast<std::int64_t>(pub.size());
+      c.peak_tick = k;
+      c.peak_unbounded = !rule.bounded();
+    }
     c.relevant += static_cast<std::int64_t>(relevant.size());
     c.relevant_max = std::max<std::int64_t>(c.relevant_max, static_cast<std::int64_t>(relevant.size()));
     c.full += static_cast<std::int64_t>(full.size());
@@ -492,7 +496,8 @@ void report_counts(const Scenario& s, const RowCounts& c) {
   std::cout << "[sparse] " << s.name << ": N " << s.uavs.size() << ", M " << s.targets.size()
             << ", " << c.ticks << " ticks; rows published per tick mean "
             << static_cast<double>(c.published) / t << " max " << c.published_max
-            << " (after tick 0: " << c.published_max_after_0 << ")"
+            << " (after tick 0: " << c.published_max_after_0 << " at tick " << c.peak_tick
+            << (c.peak_unbounded ? ", fewer than M inside predicted" : "") << ")"
             << "; relevant mean " << static_cast<double>(c.relevant) / t << " max "
             << c.relevant_max << "; full table mean " << static_cast<double>(c.full) / t
             << "; predicted faults " << c.predicted_faults << "\n";
@@ -522,7 +527,11 @@ TEST(SparseLockstep, Lattice100) { check_scenario(load_scenario(bench_scenario("
 TEST(SparseLockstep, Lattice30Long) {
   check_scenario(load_scenario(bench_scenario("lattice_30"), {{"t_end", "40"}}));
 }
-// Commanded below the floor: the UAVs fault one after another, each predicting its own fault.
+TEST(SparseLockstep, Lattice60Long) {
+  check_scenario(load_scenario(bench_scenario("lattice_60"), {{"t_end", "40"}}));
+}
+// A floor just under the flight altitude: the UAVs fault one after another, each predicting
+// its own fault (and dropping out of the next tick's thresholds).
 TEST(SparseLockstep, Swarm24x4WithFaults) {
   const Scenario s = load_scenario("swarm_24x4", {{"rz_min", "19.9"}, {"t_end", "20"}});
   const RowCounts c = run_sparse(s);
