@@ -410,7 +410,7 @@ struct RowCounts {
   std::int64_t published_max_after_0 = 0;  // tick 0 publishes everything (no predictions yet)
   std::int64_t predicted_faults = 0;       // publishers that predicted their own fault
   std::int64_t peak_tick = 0;              // first tick > 0 with published_max_after_0 rows
-  bool peak_unbounded = false;             // whether the rule there was unbounded (< M inside)
+  bool peak_unbounded = false;             // whether everyone inside had to publish there
 };
 
 // Runs the scenario as run_in_process does (Plant + SwarmGuidance, the full table), and
@@ -450,8 +450,16 @@ RowCounts run_sparse(const Scenario& s) {
     const std::vector<int> relevant = relevant_rows(full, m, method);
     EXPECT_TRUE(includes(pub, relevant)) << s.name << " k " << k;
     const std::vector<int> roster = ids_of(full);
-    const Assignment sparse = assign_greedy_published(rows_with_ids(full, pub), roster, m);
-    const Assignment expected = assign_greedy(full, m);
+    const Assignment expected = assign(method, full, m);
+    Assignment sparse;
+    if (method == kGreedy) {
+      sparse = assign_greedy_published(rows_with_ids(full, pub), roster, m);
+    } else {  // the fallback: everyone publishes, the full table is used
+      EXPECT_EQ(pub, roster) << s.name << " k " << k;
+      sparse = assign(method, rows_with_ids(full, pub), m);
+    }
+    EXPECT_EQ(sparse.entries.size(), expected.entries.size()) << s.name << " k " << k;
+    if (sparse.entries.size() != expected.entries.size()) return c;
     for (std::size_t e = 0; e < expected.entries.size(); ++e)
       EXPECT_EQ(sparse.entries.at(e).target_index, expected.entries[e].target_index)
           << s.name << " k " << k;
@@ -493,11 +501,12 @@ RowCounts run_sparse(const Scenario& s) {
 
 void report_counts(const Scenario& s, const RowCounts& c) {
   const double t = static_cast<double>(c.ticks);
-  std::cout << "[sparse] " << s.name << ": N " << s.uavs.size() << ", M " << s.targets.size()
+  std::cout << "[sparse] " << ::testing::UnitTest::GetInstance()->current_test_info()->name()
+            << " (" << s.name << "): N " << s.uavs.size() << ", M " << s.targets.size()
             << ", " << c.ticks << " ticks; rows published per tick mean "
             << static_cast<double>(c.published) / t << " max " << c.published_max
             << " (after tick 0: " << c.published_max_after_0 << " at tick " << c.peak_tick
-            << (c.peak_unbounded ? ", fewer than M inside predicted" : "") << ")"
+            << (c.peak_unbounded ? ", rule unbounded" : "") << ")"
             << "; relevant mean " << static_cast<double>(c.relevant) / t << " max "
             << c.relevant_max << "; full table mean " << static_cast<double>(c.full) / t
             << "; predicted faults " << c.predicted_faults << "\n";
@@ -510,7 +519,9 @@ void check_scenario(const Scenario& s) {
   report_counts(s, c);
   const auto m = static_cast<std::int64_t>(s.targets.size());
   EXPECT_EQ(c.ticks, s.params.num_steps() + 1);
-  EXPECT_LE(c.relevant_max, m * m);
+  if (s.params.assignment == kGreedy) {
+    EXPECT_LE(c.relevant_max, m * m);
+  }
 }
 
 std::string bench_scenario(const std::string& name) {
@@ -520,6 +531,14 @@ std::string bench_scenario(const std::string& name) {
 TEST(SparseLockstep, Swarm24x4) { check_scenario(load_scenario("swarm_24x4")); }
 TEST(SparseLockstep, MovingTargets) { check_scenario(load_scenario("moving_targets")); }
 TEST(SparseLockstep, PaperFig5) { check_scenario(load_scenario("paper_fig5")); }
+// D of 60 m x 60 m around the centroid: all four targets lie outside D.
+TEST(SparseLockstep, Swarm24x4TargetsOutsideD) {
+  check_scenario(load_scenario("swarm_24x4", {{"D.l", "60"}, {"D.w", "60"}, {"t_end", "20"}}));
+}
+// Optimal assignment: the rule falls back to every UAV publishing.
+TEST(SparseLockstep, PaperFig5OptimalFallsBackToTheFullTable) {
+  check_scenario(load_scenario("paper_fig5", {{"assignment", "optimal"}}));
+}
 TEST(SparseLockstep, Lattice30) { check_scenario(load_scenario(bench_scenario("lattice_30"))); }
 TEST(SparseLockstep, Lattice60) { check_scenario(load_scenario(bench_scenario("lattice_60"))); }
 TEST(SparseLockstep, Lattice100) { check_scenario(load_scenario(bench_scenario("lattice_100"))); }
