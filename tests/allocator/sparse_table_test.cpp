@@ -29,8 +29,10 @@
 #include "common/footprint_output.hpp"
 #include "common/guidance.hpp"
 #include "common/next_row.hpp"
+#include "common/rk4.hpp"
 #include "common/scenario.hpp"
 #include "common/target_motion.hpp"
+#include "common/vehicle_step.hpp"
 #include "sim/plant.hpp"
 #include "sim/swarm_guidance.hpp"
 
@@ -398,6 +400,29 @@ TEST(SparsePublication, MarginCoversPredictionErrors) {
       rule = PublicationRule(predicted, m, kGreedy, delta);
     }
   }
+}
+
+// --- the agent's own prediction ----------------------------------------------------------------
+
+TEST(SparsePrediction, StepVehicleIsRk4WithThePlantsFaultPolicy) {
+  StateVector x;
+  x << 0.0, 0.0, 0.0, 10.0, 0.0, 20.0, 0.0;
+  const VehicleParams p{};
+  const VehicleStepResult ok = step_vehicle(x, InputVector::Zero(), 0.01, p, 1.0);
+  EXPECT_EQ(ok.status, VehicleStatus::kActive);
+  EXPECT_EQ(ok.x, rk4_step(x, InputVector::Zero(), 0.01, p));
+  const VehicleStepResult low = step_vehicle(x, InputVector::Zero(), 0.01, p, 20.0);
+  EXPECT_EQ(low.status, VehicleStatus::kFaultMinAltitude);  // rz = 20 is not above 20
+  EXPECT_EQ(low.x, ok.x);
+  const VehicleStepResult diverged = step_vehicle(x, InputVector(1e300, 0.0, 0.0), 0.01, p, 1.0);
+  EXPECT_EQ(diverged.status, VehicleStatus::kFaultDiverged);
+  EXPECT_EQ(diverged.x, x);  // the last sound state is kept
+  const Scenario s = load_scenario("paper_fig5");
+  // u3 = -1e6 m/s^2 drops it ~50 m in one step: below the floor, it predicts no row.
+  EXPECT_FALSE(predict_next_row(1, x, InputVector(0.0, 0.0, -1e6), s, 0).has_value());
+  const std::optional<DistanceReport> r = predict_next_row(1, x, InputVector::Zero(), s, 0);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->distances.size(), s.targets.size());
 }
 
 // --- the rule through the in-process model ---------------------------------------------------
