@@ -42,10 +42,10 @@ Assignment assign_greedy_published(std::span<const DistanceReport> published,
 ///
 /// A UAV with own tick-(k+1) row r must publish iff
 ///   - the rule is publish_all() (tick 0, previous tick unknown), or it is joining/rejoining;
-///   - or r is inside D and, for some target j, fewer than M predicted inside rows are known,
-///     or (r.distances[j], r.uav_id) <= tau_j, the M-th smallest (distance, uav_id) key of
-///     the predicted inside rows for j (margin 0); with a margin delta > 0, the test is
-///     r.distances[j] <= tau_j.distance + 2 delta;
+///   - or r is inside D and either fewer than M of the predicted rows are inside D, or for
+///     some target j (r.distances[j], r.uav_id) <= tau_j, the M-th smallest (distance,
+///     uav_id) key of the predicted inside rows for j (margin 0); with a margin delta > 0,
+///     the test is r.distances[j] <= tau_j.distance + 2 delta;
 ///   - or r is malformed (a non-finite or negative inside distance): publishing it makes the
 ///     published table fail exactly as the full one would.
 /// Otherwise it stays silent, and it is then not a relevant row of tick k+1 — provided that
