@@ -1,3 +1,4 @@
 swarm_add_library(swarm_search_area SOURCES search_area.cpp)
 swarm_add_library(swarm_assignment SOURCES assignment.cpp DEPS swarm_search_area)
 swarm_add_library(swarm_assignment_digest SOURCES assignment_digest.cpp DEPS swarm_assignment)
+swarm_add_library(swarm_sparse_table SOURCES sparse_table.cpp DEPS swarm_assignment)
