@@ -9,6 +9,10 @@ swarm_add_library(swarm_neighbour_candidates SOURCES neighbour_candidates.cpp DE
 swarm_add_library(swarm_target_motion SOURCES target_motion.cpp DEPS swarm_scenario)
 swarm_add_library(swarm_guidance SOURCES guidance.cpp
   DEPS swarm_controller swarm_repulsion swarm_target_motion swarm_assignment swarm_scenario)
+# Emulated links and the age rule (MODEL.md §9, §10), and what the summary reports of them.
+swarm_add_library(swarm_links SOURCES links.cpp DEPS Eigen3::Eigen)
+swarm_add_library(swarm_link_metrics SOURCES link_metrics.cpp
+  DEPS swarm_links swarm_assignment nlohmann_json::nlohmann_json)
 swarm_add_library(swarm_run_metrics SOURCES run_metrics.cpp
-  DEPS swarm_guidance nlohmann_json::nlohmann_json)
+  DEPS swarm_guidance swarm_link_metrics nlohmann_json::nlohmann_json)
 include(scenario.cmake)

@@ -42,6 +42,11 @@ RunMetrics::RunMetrics(const Scenario& scenario)
     p.id = u.id;
     uavs_.push_back(p);
   }
+  if (scenario.links) {
+    links_.emplace(*scenario.links,
+                   age_limit_ticks(scenario.params.row_age_limit, scenario.params.dt),
+                   scenario.params.dt);
+  }
 }
 
 void RunMetrics::observe(const TickRecord& record, bool sample_costs) {
@@ -56,6 +61,11 @@ void RunMetrics::observe(const TickRecord& record, bool sample_costs) {
       events_.push_back({record.t, r.id,
                          r.status == VehicleStatus::kActive ? "rejoined" : to_string(r.status)});
       m.last_status = r.status;
+      status_event_ = true;
+    }
+    if (r.failsafe != m.last_failsafe) {
+      events_.push_back({record.t, r.id, r.failsafe ? "failsafe_entered" : "failsafe_left"});
+      m.last_failsafe = r.failsafe;
     }
     if (r.status == VehicleStatus::kActive) {
       if (m.seen && r.target_index != m.last_target) ++m.switches;
@@ -103,11 +113,13 @@ void RunMetrics::observe(const TickRecord& record, bool sample_costs) {
     ++cost_samples_;
     have_cost_ = true;
   }
+  if (links_ && record.links) links_->observe(*record.links);
   last_ = record;
+  last_.links.reset();
   ++ticks_;
 }
 
-bool RunMetrics::any_vehicle_fault() const { return !events_.empty(); }
+bool RunMetrics::any_vehicle_fault() const { return status_event_; }
 
 namespace {
 
@@ -208,6 +220,7 @@ nlohmann::json RunMetrics::summary() const {
   json events = json::array();
   for (const Event& e : events_) events.push_back({{"t", e.t}, {"uav", e.uav_id}, {"event", e.what}});
   out["events"] = events;
+  if (links_) out["links"] = links_->summary();
   return out;
 }
 

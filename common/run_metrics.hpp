@@ -4,11 +4,13 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <vector>
 
 #include "common/guidance.hpp"
+#include "common/link_metrics.hpp"
 #include "common/scenario.hpp"
 #include "common/vehicle_state.hpp"
 
@@ -23,6 +25,7 @@ struct UavTickRecord {
   Eigen::Vector3d ref = Eigen::Vector3d::Zero();    ///< reference R [m]
   int target_index = kCentroid;                     ///< assignment (index; kCentroid = -1)
   InputVector u = InputVector::Zero();              ///< control held over [t_k, t_k+1)
+  bool failsafe = false;  ///< the plant applies the safe law of MODEL.md §8 to this vehicle
 };
 
 /// Every UAV (sorted by id, inactive ones included) at tick k, t = k dt.
@@ -30,6 +33,8 @@ struct TickRecord {
   std::int64_t k = 0;
   double t = 0.0;
   std::vector<UavTickRecord> uavs;
+  /// The agents' decisions under emulated links (scenario `links:`), else null.
+  std::shared_ptr<const LinkTick> links;
 };
 
 /// Closest pair of active bodies at one tick (ids ascending); none if < 2 active.
@@ -56,7 +61,7 @@ class RunMetrics {
   /// The summary.json document. `status` is the run's outcome word.
   nlohmann::json summary() const;
 
-  /// True when some vehicle ended faulted or lost at some point.
+  /// True when some vehicle ended faulted or lost at some point (failsafe events aside).
   bool any_vehicle_fault() const;
 
  private:
@@ -69,6 +74,7 @@ class RunMetrics {
     double max_abs_u = 0.0;
     UavTickRecord last;
     VehicleStatus last_status = VehicleStatus::kActive;
+    bool last_failsafe = false;
   };
   struct Event {
     double t;
@@ -83,6 +89,8 @@ class RunMetrics {
   std::vector<std::pair<int, int>> collision_pairs_;  // unique, sorted
   std::vector<double> collision_first_t_;
   std::vector<Event> events_;
+  bool status_event_ = false;  // some event of events_ is a status change
+  std::optional<LinkMetrics> links_;
   TickRecord last_;
   std::int64_t ticks_ = 0;
   double cost_greedy_sum_ = 0.0, cost_optimal_sum_ = 0.0;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "allocator/assignment.hpp"
+#include "common/links.hpp"
 #include "common/vehicle_state.hpp"
 #include "common/repulsion.hpp"  // RepulsionProfile, PsiMode
 
@@ -68,6 +69,15 @@ struct ScenarioParams {
   double rz_min = 1.0;          ///< [m] altitude floor: at or below it a vehicle faults
   double converge_tol = 1.0;    ///< [m]
   AssignmentMethod assignment = AssignmentMethod::kGreedy;
+  // Vehicle-side failsafe for lost controls (MODEL.md §8; sim/failsafe.hpp).
+  double failsafe_timeout = 0.5;  ///< [s] T_fs, > 0
+  double failsafe_kv = 0.5;       ///< [1/s] speed damping, >= 0
+  double failsafe_komega = 2.0;   ///< [1/s] yaw rate damping, >= 0
+  double failsafe_kz = 1.0;       ///< [1/s^2] altitude stiffness, >= 0
+  double failsafe_dz = 2.0;       ///< [1/s] climb rate damping, >= 0
+  /// [s] age rule (MODEL.md §9): another UAV's newest row / pose is used while its age is
+  /// at most round(row_age_limit / dt) ticks; older, that UAV is out of the table. >= 0.
+  double row_age_limit = 0.1;
 
   /// K as used by the controller: params.K if given, else -k2 I.
   Eigen::Matrix3d gain_matrix() const;
@@ -82,6 +92,8 @@ struct Scenario {
   ScenarioParams params;
   std::vector<UavSpec> uavs;        ///< sorted by increasing id
   std::vector<TargetSpec> targets;  ///< sorted by increasing id
+  /// Emulated agent-to-agent links (the `links:` section, MODEL.md §10); absent: ideal links.
+  std::optional<LinkParams> links;
 };
 
 /// A scenario error names the file, the line (1-based, 0 if unknown) and the key path

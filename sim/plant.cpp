@@ -8,6 +8,8 @@ namespace swarm {
 
 Plant::Plant(const Scenario& scenario)
     : params_{scenario.params.m, scenario.params.J},
+      failsafe_(FailsafeParams::from_scenario(scenario.params)),
+      failsafe_ticks_(failsafe_.timeout_ticks(scenario.params.dt)),
       dt_(scenario.params.dt),
       rz_min_(scenario.params.rz_min) {
   vehicles_.reserve(scenario.uavs.size());
@@ -27,16 +29,36 @@ void Plant::step(std::span<const InputVector> controls) {
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
     PlantVehicle& v = vehicles_[i];
     if (v.status != VehicleStatus::kActive) continue;
-    const StateVector next = rk4_step(v.x, controls[i], dt_, params_);
-    // Runaway dynamics (see kDivergenceLimit): keep the last sound state, fault the vehicle.
-    if (!next.allFinite() || next.cwiseAbs().maxCoeff() > kDivergenceLimit) {
-      v.status = VehicleStatus::kFaultDiverged;
-      continue;
-    }
-    v.x = next;
-    if (!(v.x[kRz] > rz_min_)) v.status = VehicleStatus::kFaultMinAltitude;
+    v.watch.resolve(controls[i], v.x, v.altitude_cmd, failsafe_, params_, failsafe_ticks_);
+    advance(v, controls[i]);
   }
   ++tick_;
+}
+
+void Plant::step(std::span<const std::optional<InputVector>> controls) {
+  if (controls.size() != vehicles_.size()) {
+    throw std::invalid_argument("Plant::step: one control slot per vehicle expected");
+  }
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    PlantVehicle& v = vehicles_[i];
+    if (v.status != VehicleStatus::kActive) continue;
+    const InputVector u =
+        v.watch.resolve(controls[i], v.x, v.altitude_cmd, failsafe_, params_, failsafe_ticks_);
+    advance(v, u);
+  }
+  ++tick_;
+}
+
+void Plant::advance(PlantVehicle& v, const InputVector& u) {
+  v.applied_u = u;
+  const StateVector next = rk4_step(v.x, u, dt_, params_);
+  // Runaway dynamics (see kDivergenceLimit): keep the last sound state, fault the vehicle.
+  if (!next.allFinite() || next.cwiseAbs().maxCoeff() > kDivergenceLimit) {
+    v.status = VehicleStatus::kFaultDiverged;
+    return;
+  }
+  v.x = next;
+  if (!(v.x[kRz] > rz_min_)) v.status = VehicleStatus::kFaultMinAltitude;
 }
 
 }  // namespace swarm

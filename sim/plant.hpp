@@ -3,11 +3,13 @@
 // Used by the in-process simulator and by the swarm-sim process alike.
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "common/scenario.hpp"
 #include "common/vehicle_state.hpp"
+#include "sim/failsafe.hpp"
 
 namespace swarm {
 
@@ -16,6 +18,8 @@ struct PlantVehicle {
   double altitude_cmd = 0.0;  ///< [m]
   StateVector x = StateVector::Zero();
   VehicleStatus status = VehicleStatus::kActive;
+  ControlWatch watch;  ///< ticks without a fresh control, failsafe flag (MODEL.md §8)
+  InputVector applied_u = InputVector::Zero();  ///< the control held over the last step
 };
 
 /// Fault policy (docs/faults.md): a vehicle whose altitude reaches rz <= rz_min after a step
@@ -38,9 +42,19 @@ class Plant {
   /// std::invalid_argument if controls.size() != vehicles().size().
   void step(std::span<const InputVector> controls);
 
+  /// As step(controls), but controls[i] empty means no control reached vehicle i for this
+  /// tick: the plant then applies the failsafe of MODEL.md §8 (sim/failsafe.hpp) with the
+  /// vehicle's altitude_cmd as the altitude to hold. Every control present: identical to
+  /// step() bit for bit. Same throw as step().
+  void step(std::span<const std::optional<InputVector>> controls);
+
  private:
+  void advance(PlantVehicle& v, const InputVector& u);
+
   std::vector<PlantVehicle> vehicles_;
   VehicleParams params_;
+  FailsafeParams failsafe_;
+  std::int64_t failsafe_ticks_;
   double dt_;
   double rz_min_;
   std::int64_t tick_ = 0;

@@ -8,7 +8,9 @@ SwarmGuidance::SwarmGuidance(const Scenario& scenario)
     : scenario_(scenario),
       config_(GuidanceConfig::from_scenario(scenario)),
       cutoff_(repulsion_cutoff(config_.repulsion)),
-      grid_(std::max(cutoff_, 1.0)) {}
+      grid_(std::max(cutoff_, 1.0)) {
+  if (scenario.links) links_.emplace(scenario);
+}
 
 void SwarmGuidance::decide(const Plant& plant, TickRecord& record,
                            std::vector<InputVector>& controls) {
@@ -31,6 +33,7 @@ void SwarmGuidance::decide(const Plant& plant, TickRecord& record,
     r.x = v.x;
     r.gamma = footprint_output(v.x, config_.sensor);
     r.u.setZero();
+    r.failsafe = v.watch.failsafe;
     if (v.status != VehicleStatus::kActive) {
       // Frozen vehicles keep the reference they last had in the record.
       continue;
@@ -41,6 +44,10 @@ void SwarmGuidance::decide(const Plant& plant, TickRecord& record,
     table_.push_back(make_distance_report(v.id, r.gamma, field));
   }
   const Assignment assignment = assign(config_.assignment, table_, config_.num_targets);
+  if (links_) {
+    decide_linked(plant, record, controls, field, assignment);
+    return;
+  }
   const bool culling = cutoff_ > 0.0;
   if (culling) grid_.rebuild(positions_);
 
@@ -63,6 +70,69 @@ void SwarmGuidance::decide(const Plant& plant, TickRecord& record,
     r.u = g.control.u;
     controls[i] = g.control.u;
   }
+}
+
+void SwarmGuidance::decide_linked(const Plant& plant, TickRecord& record,
+                                  std::vector<InputVector>& controls, const TargetField& field,
+                                  const Assignment& reference) {
+  const auto vehicles = plant.vehicles();
+  all_positions_.clear();
+  active_.clear();
+  for (const PlantVehicle& v : vehicles) {
+    all_positions_.push_back(body_position(v.x));
+    active_.push_back(v.status == VehicleStatus::kActive ? 1 : 0);
+  }
+  links_->exchange(record.k, all_positions_, active_, table_, bodies_, body_vehicle_);
+  const std::int64_t age_limit = links_->age_limit();
+
+  auto tick = std::make_shared<LinkTick>();
+  tick->k = record.k;
+  tick->t = record.t;
+  tick->reference = reference;
+  tick->num_targets = config_.num_targets;
+  tick->decisions.reserve(bodies_.size());
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const std::size_t i = body_vehicle_[b];
+    const PlantVehicle& v = vehicles[i];
+    LinkDecision d;
+    d.uav_id = v.id;
+    // This UAV's table: its own current row, merged in id order with the usable rows.
+    view_.clear();
+    bool own_placed = false;
+    std::int64_t active_rows = 1;
+    for (const auto& e : links_->rows(i).entries()) {
+      if (!usable(record.k, e.sent_tick, age_limit)) continue;
+      if (!own_placed && e.sender > v.id) {
+        view_.push_back(table_[b]);
+        own_placed = true;
+      }
+      view_.push_back(e.sample);
+      const std::int64_t age = record.k - e.sent_tick;
+      ++d.rows_used;
+      d.age_sum += age;
+      d.age_max = std::max(d.age_max, age);
+      if (active_[links_->index_of(e.sender)]) ++active_rows;
+    }
+    if (!own_placed) view_.push_back(table_[b]);
+    d.complete = active_rows == static_cast<std::int64_t>(view_.size()) &&
+                 active_rows == static_cast<std::int64_t>(bodies_.size());
+    d.assignment = assign(config_.assignment, view_, config_.num_targets);
+    const int target = d.assignment.target_of(v.id);
+
+    neighbours_.clear();
+    for (const auto& e : links_->poses(i).entries()) {
+      if (usable(record.k, e.sent_tick, age_limit)) neighbours_.push_back(e.sample);
+    }
+    const GuidanceResult g =
+        compute_guidance(v.id, v.altitude_cmd, v.x, target, field, neighbours_, config_);
+    UavTickRecord& r = record.uavs[i];
+    r.ref = g.ref.R;
+    r.target_index = g.target_index;
+    r.u = g.control.u;
+    controls[i] = g.control.u;
+    tick->decisions.push_back(std::move(d));
+  }
+  record.links = std::move(tick);
 }
 
 }  // namespace swarm

@@ -3,11 +3,14 @@
 // allocator once, culls neighbours with a uniform grid and calls compute_guidance() for
 // every active vehicle — the same functions each distributed agent calls for itself.
 
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include "common/guidance.hpp"
 #include "common/neighbour_grid.hpp"
 #include "common/run_metrics.hpp"
+#include "sim/linked_tables.hpp"
 #include "sim/plant.hpp"
 
 namespace swarm {
@@ -20,11 +23,17 @@ class SwarmGuidance {
   /// id) and `controls` (index-aligned with plant.vehicles(); zero for inactive vehicles).
   /// A vehicle whose control cannot be computed gets u = 0 (the plant then faults it when
   /// it reaches the floor).
+  /// With a `links:` section each vehicle decides on its own table (MODEL.md §10): its own
+  /// current row and pose plus what the emulated links delivered, under the age rule; the
+  /// record then carries a LinkTick. Without it, one assignment on the full table (§5).
   void decide(const Plant& plant, TickRecord& record, std::vector<InputVector>& controls);
 
   const GuidanceConfig& config() const { return config_; }
 
  private:
+  void decide_linked(const Plant& plant, TickRecord& record, std::vector<InputVector>& controls,
+                     const TargetField& field, const Assignment& reference);
+
   const Scenario& scenario_;
   GuidanceConfig config_;
   double cutoff_;
@@ -35,6 +44,10 @@ class SwarmGuidance {
   std::vector<DistanceReport> table_;
   std::vector<int> candidates_;
   std::vector<NeighbourBody> neighbours_;
+  std::optional<LinkedTables> links_;
+  std::vector<Eigen::Vector3d> all_positions_;  // every vehicle, plant order
+  std::vector<char> active_;                    // plant order
+  std::vector<DistanceReport> view_;            // one receiver's table
 };
 
 }  // namespace swarm
