@@ -34,7 +34,7 @@ struct TickRecord {
   double t = 0.0;
   std::vector<UavTickRecord> uavs;
   /// The agents' decisions under emulated links (scenario `links:`), else null.
-  std::shared_ptr<const LinkTick> links;
+  std::shared_ptr<const LinkTick> links = nullptr;
 };
 
 /// Closest pair of active bodies at one tick (ids ascending); none if < 2 active.

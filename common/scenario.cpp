@@ -138,7 +138,9 @@ std::string suggestion(std::string_view name, std::span<const std::string_view> 
 // ---------------------------------------------------------------------------------------
 
 // The keys under `params:` come from the parameter table (common/scenario_params.hpp).
-constexpr std::string_view kTopKeys[] = {"name", "description", "params", "uavs", "targets"};
+constexpr std::string_view kTopKeys[] = {"name", "description", "params", "uavs", "targets",
+                                         "links"};
+constexpr std::string_view kLinkKeys[] = {"loss", "delay_ticks", "range_m", "seed"};
 constexpr std::string_view kUavKeys[] = {"id", "x", "y", "z", "theta_deg",
                                          "v",  "omega", "vz", "altitude_cmd"};
 constexpr std::string_view kTargetKeys[] = {"id", "x", "y", "z", "motion"};
@@ -683,6 +685,48 @@ std::vector<TargetSpec> parse_targets(const Context& ctx, const MapReader& root)
 }
 
 // ---------------------------------------------------------------------------------------
+// Emulated links (MODEL.md §10)
+// ---------------------------------------------------------------------------------------
+
+/// The `links:` section; null (`links:` alone) means ideal links with the counters on.
+LinkParams parse_links(const Context& ctx, const Field& field, const ScenarioParams& p) {
+  LinkParams l;
+  if (field.node.IsNull()) return l;
+  const MapReader m(ctx, field, kLinkKeys, "link fields");
+  if (auto f = m.get("loss")) {
+    l.loss = ctx.number(*f);
+    if (!(l.loss >= 0.0 && l.loss < 1.0)) {
+      ctx.fail(*f, "loss probability must lie in [0, 1), got " + shortest_number(l.loss));
+    }
+  }
+  if (auto f = m.get("range_m")) {
+    l.range_m = ctx.number(*f);
+    if (!(l.range_m > 0.0)) {
+      ctx.fail(*f, "communication range must be > 0 m (leave it out for no limit), got " +
+                       shortest_number(l.range_m));
+    }
+  }
+  if (auto f = m.get("seed")) {
+    const int seed = ctx.integer(*f);
+    if (seed < 0) ctx.fail(*f, "must be >= 0, got " + std::to_string(seed));
+    l.seed = static_cast<std::uint64_t>(seed);
+  }
+  if (auto f = m.get("delay_ticks")) {
+    const int d = ctx.integer(*f);
+    if (d < 0) ctx.fail(*f, "must be >= 0 ticks, got " + std::to_string(d));
+    l.delay_ticks = d;
+    const std::int64_t age_limit = age_limit_ticks(p.row_age_limit, p.dt);
+    if (l.delay_ticks > age_limit) {
+      ctx.fail(*f, "delay of " + std::to_string(d) + " ticks exceeds the age limit of " +
+                       std::to_string(age_limit) + " ticks (params.row_age_limit = " +
+                       shortest_number(p.row_age_limit) +
+                       " s): no row would ever be used; raise row_age_limit");
+    }
+  }
+  return l;
+}
+
+// ---------------------------------------------------------------------------------------
 // Overrides
 // ---------------------------------------------------------------------------------------
 
@@ -855,6 +899,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source,
   s.params = pp.params;
   s.uavs = parse_uavs(ctx, top, s.params);
   s.targets = parse_targets(ctx, top);
+  if (auto f = top.get("links")) s.links = parse_links(ctx, *f, s.params);
   return s;
 }
 

@@ -97,6 +97,25 @@ const ParamDescriptor kTable[] = {
      .number = &P::converge_tol},
     {.key = "assignment", .type = T::kChoice, .description = "target assignment method",
      .choice = &kAssignmentChoice},
+    {.key = "failsafe.timeout", .unit = "s", .rule = R::kPositive,
+     .description = "T_fs: time without a control reaching the vehicle before its safe law "
+                    "(MODEL.md §8)",
+     .number = &P::failsafe_timeout},
+    {.key = "failsafe.k_v", .unit = "1/s", .rule = R::kNonNegative,
+     .description = "safe law: planar speed damping, u1 = −m k_v v", .number = &P::failsafe_kv},
+    {.key = "failsafe.k_omega", .unit = "1/s", .rule = R::kNonNegative,
+     .description = "safe law: yaw rate damping, u2 = −J k_omega ω",
+     .number = &P::failsafe_komega},
+    {.key = "failsafe.k_z", .unit = "1/s^2", .rule = R::kNonNegative,
+     .description = "altitude hold stiffness, u3 = −k_z (rz − altitude_cmd) − d_z vz",
+     .number = &P::failsafe_kz},
+    {.key = "failsafe.d_z", .unit = "1/s", .rule = R::kNonNegative,
+     .description = "altitude hold climb-rate damping", .number = &P::failsafe_dz},
+    {.key = "row_age_limit", .unit = "s", .rule = R::kNonNegative,
+     .also = ">= links.delay_ticks · dt",
+     .description = "age rule: another UAV's newest row / pose is used up to round(this / dt) "
+                    "ticks old, then it is out of the table (MODEL.md §9)",
+     .number = &P::row_age_limit},
 };
 
 std::string_view type_text(ParamType t) {

@@ -1,5 +1,6 @@
 #include "common/scenario_yaml.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -87,6 +88,12 @@ std::string scenario_to_yaml(const Scenario& s) {
         << ", phase_deg: " << num(t.motion.phase_deg);
     }
     y << "}}\n";
+  }
+  if (s.links) {
+    const LinkParams& l = *s.links;
+    y << "links: {loss: " << num(l.loss) << ", delay_ticks: " << l.delay_ticks;
+    if (!std::isinf(l.range_m)) y << ", range_m: " << num(l.range_m);
+    y << ", seed: " << l.seed << "}\n";
   }
   return y.str();
 }

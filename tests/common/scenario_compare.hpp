@@ -37,6 +37,13 @@ inline void expect_same_scenario(const Scenario& a, const Scenario& b) {
               std::tie(n.type, n.vx, n.vy, n.radius, n.omega, n.phase_deg))
         << "targets[" << i << "].motion";
   }
+  ASSERT_EQ(a.links.has_value(), b.links.has_value()) << "links";
+  if (a.links) {
+    const LinkParams &l = *a.links, &m = *b.links;
+    EXPECT_EQ(std::tie(l.loss, l.delay_ticks, l.range_m, l.seed),
+              std::tie(m.loss, m.delay_ticks, m.range_m, m.seed))
+        << "links";
+  }
 }
 
 }  // namespace swarm::scenario_testing

@@ -492,7 +492,8 @@ bool starts_outside_area(const Scenario& s, const UavSpec& u) {
 TEST(BuiltinScenarios, NamesAreTheShippedFiles) {
   const std::vector<std::string> names = builtin_scenario_names();
   const std::set<std::string> expected = {"moving_targets", "paper_fig2", "paper_fig3",
-                                          "paper_fig4",     "paper_fig5", "swarm_24x4"};
+                                          "paper_fig4",     "paper_fig5", "range_split",
+                                          "swarm_24x4"};
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()), expected);
   EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
   EXPECT_NE(std::find(names.begin(), names.end(), kDefaultScenario), names.end());
@@ -1140,8 +1141,9 @@ TEST(ScenarioParamTable, KeyLists) {
   EXPECT_EQ(param_keys_under(""),
             (Keys{"m", "J", "phi_deg", "k1", "k2", "K", "repulsion", "kappa", "rs", "psi",
                   "psi_mode", "S", "dt", "t_end", "altitude", "D", "collision_radius", "rz_min",
-                  "converge_tol", "assignment"}));
+                  "converge_tol", "assignment", "failsafe", "row_age_limit"}));
   EXPECT_EQ(param_keys_under("D"), (Keys{"l", "w"}));
+  EXPECT_EQ(param_keys_under("failsafe"), (Keys{"timeout", "k_v", "k_omega", "k_z", "d_z"}));
   EXPECT_EQ(param_keys_under("kappa"), Keys{});
   const Keys overrides = param_override_keys();
   ASSERT_EQ(overrides.size(), scenario_param_table().size());
@@ -1200,6 +1202,12 @@ TEST(ScenarioParamTable, EveryParameterCanBeSetByOverride) {
       {"rz_min", {"2", "2"}},
       {"converge_tol", {"0.5", "0.5"}},
       {"assignment", {"optimal", "optimal"}},
+      {"failsafe.timeout", {"0.25", "0.25"}},
+      {"failsafe.k_v", {"1", "1"}},
+      {"failsafe.k_omega", {"3", "3"}},
+      {"failsafe.k_z", {"4", "4"}},
+      {"failsafe.d_z", {"5", "5"}},
+      {"row_age_limit", {"0.2", "0.2"}},
   };
   const Scenario base = parse_scenario(kBase, kFile);
   EXPECT_EQ(values.size(), scenario_param_table().size()) << "a row without a test value";
