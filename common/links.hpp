@@ -15,7 +15,7 @@
 namespace swarm {
 
 /// The `links:` scenario section. Checked by the loader: 0 <= loss < 1, delay_ticks >= 0,
-/// range_m > 0 (infinity: no range limit), seed any unsigned 64-bit value.
+/// range_m > 0 (infinity: no range limit), 0 <= seed <= INT_MAX (an integer in YAML).
 struct LinkParams {
   double loss = 0.0;              ///< probability that one sample on one directed link is lost
   std::int64_t delay_ticks = 0;   ///< [ticks] a sample sent at tick j arrives at j + delay
