@@ -12,3 +12,5 @@ swarm_add_library(swarm_guidance SOURCES guidance.cpp
 swarm_add_library(swarm_run_metrics SOURCES run_metrics.cpp
   DEPS swarm_guidance nlohmann_json::nlohmann_json)
 include(scenario.cmake)
+# The default output folder out/<scenario name> and the safe-name rule (no I/O).
+swarm_add_library(swarm_output_folder SOURCES output_folder.cpp DEPS swarm_scenario)

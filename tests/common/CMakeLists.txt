@@ -6,3 +6,4 @@ swarm_add_test(repulsion_test SOURCES repulsion_test.cpp
   DEPS swarm_repulsion swarm_neighbour_grid swarm_neighbour_candidates swarm_footprint_output LABELS unit)
 swarm_add_test(target_motion_test SOURCES target_motion_test.cpp DEPS swarm_target_motion LABELS unit)
 include(scenario_tests.cmake)
+swarm_add_test(output_folder_test SOURCES output_folder_test.cpp DEPS swarm_output_folder LABELS unit)

@@ -1,16 +1,22 @@
 // `swarm compose`: the generated Docker Compose file, parsed back with yaml-cpp. For every
 // N = 1..60 it holds the sim and N agent services, each on the internal network with a
 // unique address in the subnet, each process whitelisted to its own address with every
-// other container as a unicast peer; bad scenarios and options are refused with a clear
-// error, a non-zero exit and nothing written.
+// other container as a unicast peer; every container is hardened (cap_drop ALL,
+// no-new-privileges, read-only root, tmpfs /tmp; /out the only writable mount); every '$' is
+// written "$$" (Compose substitutes nothing); a scenario name that is not safe for the default
+// out/<name> needs --out, and a writable bind outside the output folder is refused; bad
+// scenarios and options are refused with a clear error, a non-zero exit and nothing written.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <arpa/inet.h>
 
-#include <cstdlib>
+#include <algorithm>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -248,6 +254,161 @@ TEST(Compose, BadOptionsAreRefusedNamingTheOption) {
   EXPECT_THROW(plan_compose(too_big, ComposeOptions{}, ""), ComposeError);
 }
 
+// ---- hardening, '$' escaping, bind mounts (issue 13) --------------------------------------
+
+std::vector<std::string> strings_of(const YAML::Node& seq) {
+  std::vector<std::string> v;
+  for (const auto& e : seq) v.push_back(e.as<std::string>());
+  return v;
+}
+
+TEST(ComposeHardening, EveryServiceDropsAllCapabilitiesGainsNoPrivilegesAndHasAReadOnlyRoot) {
+  ComposeOptions o;
+  o.out_dir = "/tmp/compose_test_out";
+  for (int n : {1, 3, 17}) {
+    SCOPED_TRACE("N = " + std::to_string(n));
+    const YAML::Node doc = generate(parse_scenario(scenario_text(n), "gen.yaml"), o);
+    ASSERT_EQ(doc["services"].size(), static_cast<std::size_t>(n) + 1);
+    for (const auto& kv : doc["services"]) {
+      const std::string name = kv.first.as<std::string>();
+      const YAML::Node svc = kv.second;
+      EXPECT_EQ(strings_of(svc["cap_drop"]), std::vector<std::string>{"ALL"}) << name;
+      EXPECT_FALSE(svc["cap_add"]) << name;
+      EXPECT_FALSE(svc["privileged"]) << name;
+      EXPECT_EQ(strings_of(svc["security_opt"]), std::vector<std::string>{"no-new-privileges:true"}) << name;
+      EXPECT_TRUE(svc["read_only"].as<bool>()) << name;
+      const auto tmpfs = strings_of(svc["tmpfs"]);
+      ASSERT_EQ(tmpfs.size(), 1u) << name;
+      EXPECT_EQ(tmpfs[0].rfind("/tmp:", 0), 0u) << name << ": " << tmpfs[0];
+      EXPECT_NE(tmpfs[0].find("noexec"), std::string::npos) << tmpfs[0];
+      EXPECT_NE(tmpfs[0].find("size="), std::string::npos) << tmpfs[0];
+      // The only writable mount: the sim's /out.
+      if (name == "sim") {
+        ASSERT_EQ(svc["volumes"].size(), 1u);
+        EXPECT_EQ(svc["volumes"][0]["target"].as<std::string>(), "/out");
+        EXPECT_FALSE(svc["volumes"][0]["read_only"]);
+      } else {
+        EXPECT_FALSE(svc["volumes"]) << name;
+      }
+    }
+    EXPECT_TRUE(doc["networks"]["swarm"]["internal"].as<bool>());
+  }
+}
+
+/// What Compose makes of a value: "$$" is one literal '$' (a lone '$' would start a variable).
+std::string compose_value(const std::string& v) {
+  std::string out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (v[i] == '$') {
+      EXPECT_TRUE(i + 1 < v.size() && v[i + 1] == '$') << "a lone '$' in " << v;
+      ++i;
+    }
+    out += v[i];
+  }
+  return out;
+}
+
+/// Every scalar of the document (keys and values) in document order.
+void scalars(const YAML::Node& n, std::vector<std::string>& out) {
+  if (n.IsScalar()) {
+    out.push_back(n.Scalar());
+  } else if (n.IsSequence()) {
+    for (const auto& e : n) scalars(e, out);
+  } else if (n.IsMap()) {
+    for (const auto& kv : n) {
+      scalars(kv.first, out);
+      scalars(kv.second, out);
+    }
+  }
+}
+
+TEST(ComposeEscaping, EveryDollarIsDoubledSoComposeSubstitutesNothing) {
+  const fs::path dir = fs::temp_directory_path() / ("compose_dollar_$HOME_${USER}_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / "s$PATH ${X:-y}.yaml";
+  std::ofstream(file) << scenario_text(2);
+  const Scenario sc = load_scenario(file.string());
+  ComposeOptions o;
+  o.out_dir = (dir / "out$USER$$").string();
+  o.image = "reg$ISTRY/img:${TAG}";
+  o.sets = {"kappa=3"};
+  const std::string text = render_compose(plan_compose(sc, o, file.string()), o);
+  const YAML::Node doc = YAML::Load(text);
+  std::vector<std::string> all;
+  scalars(doc, all);
+  std::size_t dollars = 0;
+  for (const std::string& v : all) {
+    compose_value(v);  // fails on a lone '$'
+    dollars += static_cast<std::size_t>(std::count(v.begin(), v.end(), '$'));
+  }
+  EXPECT_GT(dollars, 0u);
+  const YAML::Node sim = doc["services"]["sim"];
+  EXPECT_EQ(compose_value(sim["image"].as<std::string>()), o.image);
+  EXPECT_EQ(compose_value(doc["services"]["uav-10"]["image"].as<std::string>()), o.image);
+  EXPECT_EQ(compose_value(sim["volumes"][0]["source"].as<std::string>()), o.out_dir);
+  EXPECT_EQ(compose_value(sim["volumes"][1]["source"].as<std::string>()), file.string());
+  EXPECT_EQ(compose_value(sim["volumes"][1]["target"].as<std::string>()), "/scenario/s$PATH ${X:-y}.yaml");
+  EXPECT_EQ(compose_value(command_of(sim)[1]), "/scenario/s$PATH ${X:-y}.yaml");
+  fs::remove_all(dir);
+}
+
+TEST(ComposeOutput, AnUnsafeScenarioNameNeedsOut) {
+  for (const char* bad : {"x'$(touch PWNED)'y", "..", "../../x", "/abs/dir", ".hidden", "a b"}) {
+    SCOPED_TRACE(bad);
+    std::string text = scenario_text(2);
+    text.replace(0, text.find('\n'), "name: \"" + std::string(bad) + "\"");
+    const Scenario sc = parse_scenario(text, "hostile.yaml");
+    ASSERT_EQ(sc.name, bad);
+    try {
+      plan_compose(sc, ComposeOptions{}, "");
+      ADD_FAILURE() << "a plan without --out";
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(e.key(), "name");
+      EXPECT_EQ(e.file(), "hostile.yaml");
+      EXPECT_NE(std::string(e.what()).find("--out"), std::string::npos) << e.what();
+    }
+    ComposeOptions o;
+    o.out_dir = "/tmp/compose_hostile";
+    EXPECT_EQ(plan_compose(sc, o, "").out_dir, "/tmp/compose_hostile");
+  }
+}
+
+TEST(ComposeOutput, AWritableBindOutsideTheOutputFolderIsRefused) {
+  const Scenario sc = load_scenario("paper_fig5");
+  ComposeOptions o;
+  o.out_dir = "/tmp/compose_bind/out";
+  ComposePlan plan = plan_compose(sc, o, "");
+  EXPECT_NO_THROW(render_compose(plan, o));
+  for (const char* elsewhere : {"/etc", "/tmp/compose_bind", "/tmp/compose_bind/outside", "/"}) {
+    plan.out_dir = elsewhere;
+    EXPECT_THROW(render_compose(plan, o), ComposeError) << elsewhere;
+  }
+  // Default output folder: <cwd>/out/<name>; anywhere else is refused.
+  const ComposeOptions d;
+  plan = plan_compose(sc, d, "");
+  EXPECT_EQ(plan.out_dir, (fs::current_path() / "out" / "paper_fig5").string());
+  EXPECT_NO_THROW(render_compose(plan, d));
+  plan.out_dir = (fs::current_path() / "elsewhere").string();
+  EXPECT_THROW(render_compose(plan, d), ComposeError);
+  // The read-only bind must be a regular file.
+  plan = plan_compose(sc, o, "");
+  plan.scenario_host_path = "/tmp";
+  EXPECT_THROW(render_compose(plan, o), ComposeError);
+}
+
+TEST(ComposeOutput, ALinkFromOutToElsewhereIsRefused) {
+  const fs::path old = fs::current_path();
+  const fs::path dir = fs::temp_directory_path() / ("compose_link_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "out");
+  fs::create_directories(dir / "elsewhere");
+  fs::create_directory_symlink(dir / "elsewhere", dir / "out" / "paper_fig5");
+  fs::current_path(dir);
+  EXPECT_THROW(plan_compose(load_scenario("paper_fig5"), ComposeOptions{}, ""), ScenarioError);
+  fs::current_path(old);
+  fs::remove_all(dir);
+}
+
 // ---- the `swarm compose` command itself --------------------------------------------------
 
 struct Result {
@@ -255,12 +416,32 @@ struct Result {
   std::string out, err;
 };
 
-Result run_swarm(const std::string& args, const fs::path& work) {
+/// Runs `swarm ARGS...` (posix_spawn from an argument vector, no shell) in `cwd`, with stdout
+/// and stderr captured in files of `work`.
+Result run_swarm(const std::vector<std::string>& args, const fs::path& work, const fs::path& cwd = {}) {
   const fs::path out = work / "stdout.txt", err = work / "stderr.txt";
-  const std::string cmd = "'" SWARM_EXECUTABLE "' " + args + " >'" + out.string() + "' 2>'" +
-                          err.string() + "'";
-  const int status = std::system(cmd.c_str());
+  std::vector<std::string> argv_s = {SWARM_EXECUTABLE};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());  // glibc >= 2.29
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
   Result r;
+  if (rc != 0) {
+    r.err = "posix_spawn failed: " + std::to_string(rc);
+    return r;
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
   r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   auto slurp = [](const fs::path& p) {
     std::ifstream in(p);
@@ -283,7 +464,7 @@ class ComposeCommand : public ::testing::Test {
 };
 
 TEST_F(ComposeCommand, PrintsAFileThatParses) {
-  const Result r = run_swarm("compose paper_fig5 --out /tmp/x --domain 3", work_);
+  const Result r = run_swarm({"compose", "paper_fig5", "--out", "/tmp/x", "--domain", "3"}, work_);
   ASSERT_EQ(r.rc, 0) << r.err;
   const YAML::Node doc = YAML::Load(r.out);
   EXPECT_EQ(doc["services"].size(), 4u);
@@ -294,40 +475,61 @@ TEST_F(ComposeCommand, BadScenarioIsAClearErrorWithNothingOnStdout) {
   const fs::path bad = work_ / "bad.yaml";
   std::ofstream(bad) << "name: bad\nparams: {dt: 0.01, phi_deg: 95}\nuavs:\n  - {id: 1, x: 0, y: 0, z: 20}\n"
                         "targets:\n  - {id: 1, x: 10, y: 0}\n";
-  Result r = run_swarm("compose '" + bad.string() + "'", work_);
+  Result r = run_swarm({"compose", bad.string()}, work_);
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("bad.yaml:2: params.phi_deg"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
 
-  r = run_swarm("compose no_such_scenario", work_);
+  r = run_swarm({"compose", "no_such_scenario"}, work_);
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("no_such_scenario"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());
 
-  r = run_swarm("compose paper_fig5 --set nonsense=1", work_);
+  r = run_swarm({"compose", "paper_fig5", "--set", "nonsense=1"}, work_);
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("nonsense"), std::string::npos) << r.err;
 
-  r = run_swarm("compose paper_fig5 --subnet 10.0.0.0/29x", work_);
+  r = run_swarm({"compose", "paper_fig5", "--subnet", "10.0.0.0/29x"}, work_);
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("--subnet"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());
 
-  r = run_swarm("compose paper_fig5 --domain 300", work_);
+  r = run_swarm({"compose", "paper_fig5", "--domain", "300"}, work_);
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("--domain"), std::string::npos) << r.err;
 }
 
 TEST_F(ComposeCommand, OutputFileIsWrittenOnlyOnSuccess) {
   const fs::path file = work_ / "compose.yaml";
-  Result r = run_swarm("compose paper_fig5 --subnet 10.9.9.9/24 -o '" + file.string() + "'", work_);
+  Result r = run_swarm({"compose", "paper_fig5", "--subnet", "10.9.9.9/24", "-o", file.string()}, work_);
   EXPECT_EQ(r.rc, 2);
   EXPECT_FALSE(fs::exists(file));
-  r = run_swarm("compose paper_fig5 -o '" + file.string() + "'", work_);
+  r = run_swarm({"compose", "paper_fig5", "-o", file.string()}, work_);
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_TRUE(r.out.empty());
   EXPECT_EQ(YAML::LoadFile(file.string())["services"].size(), 4u);
   EXPECT_FALSE(fs::exists(file.string() + ".tmp"));
+}
+
+TEST_F(ComposeCommand, AHostileScenarioNameWritesNothingWithoutOut) {
+  const fs::path file = work_ / "hostile.yaml";
+  std::ofstream(file) << "name: \"../../x'$(touch PWNED)'y\"\nparams: {dt: 0.01, t_end: 1}\n"
+                         "uavs:\n  - {id: 1, x: 0, y: 0, z: 20}\ntargets:\n  - {id: 1, x: 10, y: 0}\n";
+  const fs::path yaml = work_ / "compose.yaml";
+  Result r = run_swarm({"compose", file.string(), "-o", yaml.string()}, work_, work_);
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("hostile.yaml:0: name:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_FALSE(fs::exists(yaml));
+  EXPECT_FALSE(fs::exists(work_ / "PWNED"));
+  EXPECT_FALSE(fs::exists(work_ / "out"));
+  // With --out it is an ordinary scenario.
+  r = run_swarm({"compose", file.string(), "--out", (work_ / "o").string(), "-o", yaml.string()}, work_, work_);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const YAML::Node doc = YAML::LoadFile(yaml.string());
+  EXPECT_EQ(doc["services"]["sim"]["volumes"][0]["source"].as<std::string>(), (work_ / "o").string());
+  EXPECT_FALSE(fs::exists(work_ / "PWNED"));
 }
 
 }  // namespace

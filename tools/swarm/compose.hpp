@@ -4,7 +4,7 @@
 // on one compose network. Accepted by Debian's docker-compose 1.29 and by `docker compose`
 // v2 (no `version:` key: the Compose Specification).
 //
-// Network (README "Compose swarm"):
+// Network (docs/docker.md):
 //   - by default a bridge network with `internal: true` (no route off the host, no NAT) and a
 //     fixed IPAM subnet (--subnet, default 10.210.0.0/24): gateway .1, sim .2, the agents
 //     .3, .4, ... in id order;
@@ -15,10 +15,15 @@
 //   - --external-network NAME (explicit only) attaches to an existing network instead, e.g. a
 //     macvlan network on a real NIC; the addresses still come from --subnet.
 // Outputs: the sim writes trajectory.csv and summary.json to /out, a bind mount of --out
-// (default out/<scenario name>, made absolute; it must exist when the swarm starts). A
-// scenario given as a file is bind-mounted read-only into the sim. The sim runs as --user
-// (default: the caller's uid:gid unless that is root, else the image's user swarm, 10001),
-// so its outputs belong to the caller; the agents run as the image's user.
+// (default out/<scenario name>, made absolute, for a safe name only: common/output_folder.hpp;
+// it must exist when the swarm starts). A scenario given as a file is bind-mounted read-only
+// into the sim. The sim runs as --user (default: the caller's uid:gid unless that is root,
+// else the image's user swarm, 10001), so its outputs belong to the caller; the agents run
+// as the image's user.
+// Hardening (docs/docker.md "Container hardening"): every service has cap_drop [ALL],
+// security_opt [no-new-privileges:true], read_only: true and a small tmpfs on /tmp; the
+// sim's /out is the only writable bind mount. Every value is a double-quoted YAML scalar
+// with '$' written as "$$", so Compose's variable substitution changes nothing.
 
 #include <cstdint>
 #include <stdexcept>
@@ -69,11 +74,14 @@ struct ComposePlan {
 /// The services, addresses and commands for `scenario` (already loaded with `options.sets`).
 /// `scenario_file` is the scenario argument if it names an existing file, else empty.
 /// Throws ComposeError on bad options (subnet syntax or too small for the swarm, domain,
-/// mode, every, image, user, names).
+/// mode, every, image, user, names, a bind mount outside the output folder) and
+/// ScenarioError (key `name`) when there is no --out and the scenario's name is not safe.
 ComposePlan plan_compose(const Scenario& scenario, const ComposeOptions& options,
                          const std::string& scenario_file);
 
-/// The YAML text of `plan` (deterministic: the same input gives the same bytes).
+/// The YAML text of `plan` (deterministic: the same input gives the same bytes). Throws
+/// ComposeError if the plan's writable bind mount is not inside the output folder of
+/// `options` (--out, else <cwd>/out) or its scenario path is not a regular file.
 std::string render_compose(const ComposePlan& plan, const ComposeOptions& options);
 
 /// `swarm compose`: loads the scenario, plans and renders; writes the YAML to `output_file`
