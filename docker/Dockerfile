@@ -12,6 +12,13 @@
 #
 # Every DDS participant is loopback-only unless given --dds-interface / --dds-profile;
 # `swarm compose` gives each container its own address on an internal compose network.
+#
+# Hardening (docs/docker.md "Container hardening"): the runtime image has no setuid/setgid
+# file, and nothing in it needs a capability or a writable root file system: the generated
+# compose file runs every container with cap_drop ALL, no-new-privileges, read_only and a
+# tmpfs on /tmp; the sim writes only to its /out bind mount. By hand:
+#   docker run --rm --network none --cap-drop ALL --security-opt no-new-privileges:true \
+#     --read-only --tmpfs /tmp:rw,noexec,nosuid,nodev,size=16m dds-swarm:latest swarm list
 
 FROM debian:bookworm AS builder
 ARG DEBIAN_FRONTEND=noninteractive
@@ -38,7 +45,9 @@ COPY --from=builder /out/runtime-packages.txt /tmp/runtime-packages.txt
 RUN apt-get update \
  && xargs -a /tmp/runtime-packages.txt apt-get install -y --no-install-recommends \
  && rm -rf /var/lib/apt/lists/* /tmp/runtime-packages.txt \
- && useradd --uid 10001 --user-group --create-home --home-dir /home/swarm --shell /usr/sbin/nologin swarm
+ && useradd --uid 10001 --user-group --create-home --home-dir /home/swarm --shell /usr/sbin/nologin swarm \
+ && find / -xdev -type f -perm /6000 -exec chmod ug-s {} + \
+ && test -z "$(find / -xdev -type f -perm /6000 -print -quit)"
 COPY --from=builder /out/bin/ /usr/local/bin/
 USER 10001:10001
 WORKDIR /home/swarm

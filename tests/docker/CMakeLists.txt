@@ -20,3 +20,14 @@ foreach(mode fig5 fault stop)
     LABELS docker TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
     FIXTURES_REQUIRED dds_swarm_image)
 endforeach()
+
+# The container hardening of the generated compose file on a real daemon: docker inspect
+# (CapDrop ALL, no-new-privileges, ReadonlyRootfs, tmpfs /tmp, /out the only writable mount),
+# the processes' capabilities and NoNewPrivs inside the running containers, and paper_fig5
+# still equal to the in-process run.
+add_test(NAME docker_hardening
+  COMMAND ${SWARM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/hardening_test.sh $<TARGET_FILE:swarm>
+          ${CMAKE_CURRENT_BINARY_DIR}/hardening ${PROJECT_SOURCE_DIR})
+set_tests_properties(docker_hardening PROPERTIES
+  LABELS docker TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+  FIXTURES_REQUIRED dds_swarm_image)
