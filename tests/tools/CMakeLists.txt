@@ -41,3 +41,12 @@ set_tests_properties(swarm_launcher PROPERTIES LABELS "tools;integration" TIMEOU
 swarm_add_test(compose_test SOURCES compose_test.cpp DEPS swarm_compose yaml-cpp LABELS "unit;tools")
 target_compile_definitions(compose_test PRIVATE SWARM_EXECUTABLE="$<TARGET_FILE:swarm>")
 add_dependencies(compose_test swarm)
+
+# Hostile scenario names (shell metacharacters, "..", absolute paths) and folder names with
+# quotes: refused without --out (exit 2 naming the key), nothing runs, nothing is written
+# elsewhere; `swarm run --plot` / `swarm plot` spawn the plot script without a shell.
+# In-process runs only (no DDS).
+add_test(NAME hostile_names
+  COMMAND ${SWARM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/hostile_names_test.sh $<TARGET_FILE:swarm>
+          ${CMAKE_CURRENT_BINARY_DIR}/hostile_names ${SWARM_PLOT_PYTHON})
+set_tests_properties(hostile_names PROPERTIES LABELS tools TIMEOUT 300)
