@@ -20,12 +20,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "common/scenario.hpp"
+#include "tests/support/test_dir.hpp"
 #include "tools/swarm/compose.hpp"
 
 namespace swarm::cli {
@@ -180,8 +182,7 @@ TEST(Compose, OptionsReachTheServices) {
 }
 
 TEST(Compose, ScenarioFileIsMountedReadOnlyIntoTheSim) {
-  const fs::path dir = fs::temp_directory_path() / ("compose_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const swarm::testing::TestDir dir;  // <build tree>/test-tmp/<test>, removed afterwards
   const fs::path file = dir / "my scenario.yaml";
   std::ofstream(file) << scenario_text(4);
   const Scenario sc = load_scenario(file.string());
@@ -195,7 +196,6 @@ TEST(Compose, ScenarioFileIsMountedReadOnlyIntoTheSim) {
   EXPECT_TRUE(sim["volumes"][1]["read_only"].as<bool>());
   // Default output folder: out/<scenario name>, absolute.
   EXPECT_EQ(sim["volumes"][0]["source"].as<std::string>(), (fs::current_path() / "out/swarm_n4").string());
-  fs::remove_all(dir);
 }
 
 TEST(Compose, ExternalNetworkOnlyWhenAskedAndNeverInternalThen) {
@@ -323,7 +323,8 @@ void scalars(const YAML::Node& n, std::vector<std::string>& out) {
 }
 
 TEST(ComposeEscaping, EveryDollarIsDoubledSoComposeSubstitutesNothing) {
-  const fs::path dir = fs::temp_directory_path() / ("compose_dollar_$HOME_${USER}_" + std::to_string(::getpid()));
+  const swarm::testing::TestDir test_dir;
+  const fs::path dir = test_dir / "compose_dollar_$HOME_${USER}";
   fs::create_directories(dir);
   const fs::path file = dir / "s$PATH ${X:-y}.yaml";
   std::ofstream(file) << scenario_text(2);
@@ -349,7 +350,6 @@ TEST(ComposeEscaping, EveryDollarIsDoubledSoComposeSubstitutesNothing) {
   EXPECT_EQ(compose_value(sim["volumes"][1]["source"].as<std::string>()), file.string());
   EXPECT_EQ(compose_value(sim["volumes"][1]["target"].as<std::string>()), "/scenario/s$PATH ${X:-y}.yaml");
   EXPECT_EQ(compose_value(command_of(sim)[1]), "/scenario/s$PATH ${X:-y}.yaml");
-  fs::remove_all(dir);
 }
 
 TEST(ComposeOutput, AnUnsafeScenarioNameNeedsOut) {
@@ -398,15 +398,14 @@ TEST(ComposeOutput, AWritableBindOutsideTheOutputFolderIsRefused) {
 
 TEST(ComposeOutput, ALinkFromOutToElsewhereIsRefused) {
   const fs::path old = fs::current_path();
-  const fs::path dir = fs::temp_directory_path() / ("compose_link_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const swarm::testing::TestDir test_dir;
+  const fs::path dir = test_dir.path();
   fs::create_directories(dir / "out");
   fs::create_directories(dir / "elsewhere");
   fs::create_directory_symlink(dir / "elsewhere", dir / "out" / "paper_fig5");
   fs::current_path(dir);
   EXPECT_THROW(plan_compose(load_scenario("paper_fig5"), ComposeOptions{}, ""), ScenarioError);
   fs::current_path(old);
-  fs::remove_all(dir);
 }
 
 // ---- the `swarm compose` command itself --------------------------------------------------
@@ -455,11 +454,11 @@ Result run_swarm(const std::vector<std::string>& args, const fs::path& work, con
 class ComposeCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    work_ = fs::temp_directory_path() / ("compose_cli_" + std::to_string(::getpid()));
-    fs::remove_all(work_);
-    fs::create_directories(work_);
+    dir_ = std::make_unique<swarm::testing::TestDir>();  // per tree and test, removed after
+    work_ = dir_->path();
   }
-  void TearDown() override { fs::remove_all(work_); }
+  void TearDown() override { dir_.reset(); }
+  std::unique_ptr<swarm::testing::TestDir> dir_;
   fs::path work_;
 };
 
