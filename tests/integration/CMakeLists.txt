@@ -21,9 +21,9 @@ endif()
 
 add_library(swarm_test_support STATIC child_process.cpp swarm_test_support.cpp)
 # Scratch folders: swarm_test_support_lib's per-tree test-tmp/ (each test a subfolder,
-# removed when it passes).
+# removed when it passes). ChildProcess: swarm_process.
 target_link_libraries(swarm_test_support PUBLIC swarm_in_process_run swarm_test_support_lib
-  GTest::gtest nlohmann_json::nlohmann_json)
+  swarm_process GTest::gtest nlohmann_json::nlohmann_json)
 target_include_directories(swarm_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(swarm_test_support PUBLIC SWARM_BIN_DIR="${PROJECT_BINARY_DIR}"
   SWARM_TEST_DOMAIN_BASE=${SWARM_TEST_DOMAIN_BASE})
