@@ -45,6 +45,9 @@ YAML
 }
 
 # What is where under WORK_DIR (paths, sizes, modification times), to see that nothing changed.
+# The two snapshot files exist from here on (rewriting them changes no folder's mtime).
+: >"$work/snap_before"
+: >"$work/snap_after"
 snapshot() { find "$work" -path "$work/snap_*" -prune -o -printf '%p %s %T@\n' | sort; }
 # Where an injected `touch PWNED…` would land: the working directories used and /.
 pwned() {

@@ -6,9 +6,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <string_view>
 
+#include "common/output_folder.hpp"
 #include "common/scenario.hpp"
 #include "sim/in_process_run.hpp"
+#include "tools/process/process.hpp"
 #include "tools/swarm/launcher.hpp"
 #include "tools/swarm/log.hpp"
 
@@ -19,6 +22,23 @@ std::vector<ParamOverride> parse_sets(const std::vector<std::string>& sets) {
   std::vector<ParamOverride> out;
   for (const std::string& s : sets) out.push_back(parse_override(s));
   return out;
+}
+
+/// Debian's python3-matplotlib lives with /usr/bin/python3 (a python3 earlier on PATH — pyenv,
+/// venv — may lack it); else the first executable python3 on PATH; empty if none.
+std::filesystem::path plot_python() {
+  if (process::is_executable("/usr/bin/python3")) return "/usr/bin/python3";
+  const char* path = std::getenv("PATH");
+  std::string_view rest = path != nullptr ? path : "";
+  while (!rest.empty()) {
+    const std::size_t colon = rest.find(':');
+    const std::string_view dir = rest.substr(0, colon);
+    rest = colon == std::string_view::npos ? std::string_view() : rest.substr(colon + 1);
+    if (dir.empty()) continue;  // an empty entry would mean the working directory: not trusted
+    const std::filesystem::path candidate = std::filesystem::path(dir) / "python3";
+    if (candidate.is_absolute() && process::is_executable(candidate)) return candidate;
+  }
+  return {};
 }
 
 std::filesystem::path plot_script() {
@@ -77,13 +97,26 @@ int plot_command(const std::string& out_dir) {
                 SWARM_PLOT_SCRIPT_INSTALLED);
     return kExitFailure;
   }
-  // Debian's python3-matplotlib lives with /usr/bin/python3; a python3 earlier on PATH
-  // (pyenv, venv) may lack it.
-  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = python + " '" + script.string() + "' '" + out_dir + "'";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    log().error("plotting failed ({})", cmd);
+  const std::filesystem::path python = plot_python();
+  if (python.empty()) {
+    log().error("plotting needs python3 (/usr/bin/python3 with python3-matplotlib): none found");
+    return kExitFailure;
+  }
+  // An argument vector, no shell: any folder name is passed as it is ("--": also one that
+  // starts with '-').
+  process::SpawnOptions spawn;
+  spawn.argv = {python.string(), script.string(), "--", out_dir};
+  try {
+    const process::DefaultSigchld sigchld;
+    process::Child child = process::Child::spawn(spawn);
+    const process::ExitStatus status = child.wait();
+    if (!status.ok()) {
+      log().error("plotting failed: {} {} -- {} {}", python.string(), script.string(), out_dir,
+                  status.describe());
+      return kExitFailure;
+    }
+  } catch (const process::SpawnError& e) {
+    log().error("plotting failed: {}", e.what());
     return kExitFailure;
   }
   return kExitOk;
@@ -156,16 +189,16 @@ int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
     return kExitBadInput;
   }
   Scenario scenario;
+  std::filesystem::path out;
   try {
     scenario = load_scenario(options.scenario.empty() ? kDefaultScenario : options.scenario,
                              parse_sets(options.sets));
+    // out/<name> only for a safe name (common/output_folder.hpp); else --out is needed.
+    out = options.out_dir.empty() ? default_output_folder(scenario) : std::filesystem::path(options.out_dir);
   } catch (const ScenarioError& e) {
     log().error("{}", e.what());
     return kExitBadInput;
   }
-  const std::filesystem::path out =
-      options.out_dir.empty() ? std::filesystem::path("out") / scenario.name
-                              : std::filesystem::path(options.out_dir);
   const int rc = options.in_process ? run_here(options, scenario, out, stop)
                                     : run_distributed(options, scenario, out, stop);
   if (rc != kExitOk) return rc;

@@ -23,7 +23,7 @@ using swarm::kExitOk;
 
 struct RunOptions {
   std::string scenario;             ///< path or builtin name; empty = default scenario
-  std::string out_dir;              ///< empty = out/<scenario name>
+  std::string out_dir;              ///< empty = out/<scenario name>, for a safe name only (exit 2 otherwise)
   std::vector<std::string> sets;    ///< --set key=value
   std::int64_t every = 1;           ///< trajectory every K-th tick
   bool plot = false;
@@ -46,7 +46,9 @@ int list_command();
 /// nlohmann::json::exception if a key it shows is missing or has the wrong type.
 void print_summary(const nlohmann::json& summary, const std::filesystem::path& out);
 
-/// Draws the PNG plots of a finished run with tools/plot_run.py (python3-matplotlib).
+/// Draws the PNG plots of a finished run with tools/plot_run.py (python3-matplotlib), started
+/// from an argument vector (fork/exec, no shell; any folder name). Exit 0, or 1 if the script
+/// is missing, cannot start or fails (its messages go to stderr).
 int plot_command(const std::string& out_dir);
 
 }  // namespace swarm::cli
