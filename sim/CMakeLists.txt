@@ -19,7 +19,7 @@ if(SWARM_BUILD_DDS)
   swarm_add_library(swarm_sim_app SOURCES swarm_sim_app.cpp
     DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs swarm_seats swarm_distributed_summary
       swarm_dds_node swarm_liveliness_keeper swarm_assignment_digest swarm_conversions
-      swarm_scenario_yaml spdlog::spdlog)
+      swarm_scenario_yaml swarm_output_folder spdlog::spdlog)
   target_link_libraries(swarm_sim_app PUBLIC swarm_sim_progress)  # --progress-fd
   add_executable(swarm-sim swarm_sim_main.cpp)
   target_link_libraries(swarm-sim PRIVATE swarm_sim_app swarm_transport_cli spdlog::spdlog)

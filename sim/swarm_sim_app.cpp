@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "allocator/assignment_digest.hpp"
+#include "common/output_folder.hpp"
 #include "middleware/dds_node.hpp"
 #include "middleware/liveliness_keeper.hpp"
 #include "idl/swarm_msgs.h"
@@ -242,6 +243,8 @@ std::optional<ExitCode> SwarmSimApp::Impl::load() {
   try {
     scenario = load_scenario(options.scenario.empty() ? kDefaultScenario : options.scenario,
                              options.sets);
+    // out/<name> only for a safe name (common/output_folder.hpp); else --out is needed.
+    out = options.out_dir.empty() ? default_output_folder(scenario) : std::filesystem::path(options.out_dir);
   } catch (const ScenarioError& e) {
     spdlog::error("{}", e.what());
     return kExitBadInput;
@@ -254,8 +257,6 @@ std::optional<ExitCode> SwarmSimApp::Impl::load() {
   sizing = QosSizing{n, options.mode, 8};
   sizing.liveliness_lease_s = lease_s;
   seats.emplace(scenario.uavs.size(), kLossConfirmFraction * lease_s);
-  out = options.out_dir.empty() ? std::filesystem::path("out") / scenario.name
-                                : std::filesystem::path(options.out_dir);
   return std::nullopt;
 }
 

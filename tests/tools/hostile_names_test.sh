@@ -5,7 +5,7 @@
 #
 # - A scenario whose `name:` is not safe for out/<name> (shell metacharacters
 #   x'$(touch PWNED)'y, "..", "../../x", an absolute path, ".hidden", "-rf", "a/b") is refused
-#   by `swarm run --in-process [--plot]` and `swarm compose` without --out: exit 2, a message
+#   by `swarm run --in-process [--plot]`, `swarm compose` and `swarm-sim` without --out: exit 2, a message
 #   naming the file and the key `name` and telling to pass --out; no command runs (no PWNED
 #   file), no file appears or changes anywhere under WORK_DIR (and an existing summary.json
 #   that the name points at is left as it was).
@@ -13,12 +13,14 @@
 #   and backticks, the plots are drawn there and nothing runs (no shell: fork/exec of an argv).
 # - `swarm plot` on such a folder, and on a folder whose name starts with '-', likewise.
 # The plot parts need PYTHON with matplotlib; without it they check only that nothing runs
-# (and say so). In-process runs only: no DDS participant is created.
+# (and say so). In-process runs only: no DDS participant is created (swarm-sim refuses the
+# name while loading the scenario, before it creates one).
 set -u
 swarm=$1
 work=$2
 python=$3
 start_dir=$PWD
+sim=$(dirname "$swarm")/swarm-sim  # absent with -DSWARM_BUILD_DDS=OFF: then not checked
 rm -rf "$work"
 mkdir -p "$work/cwd"
 work=$(cd "$work" && pwd)
@@ -90,6 +92,16 @@ for name in "${hostile[@]}"; do
     grep -qF -- "--out" <<<"$out" || { fail "$what: message does not mention --out: $out"; continue; }
     ok "$what: exit 2, names the file and the key"
   done
+  # swarm-sim itself (refused while loading, before it creates any DDS participant).
+  if [[ -x "$sim" ]]; then
+    out=$(cd "$cwd" && timeout 30 "$sim" "$file" 2>&1)
+    rc=$?
+    if [[ $rc -eq 2 ]] && grep -qF -- "hostile_$i.yaml:0: name:" <<<"$out"; then
+      ok "swarm-sim hostile_$i: exit 2, names the file and the key"
+    else
+      fail "swarm-sim hostile_$i: exit $rc, wanted 2 naming the key: $(head -3 <<<"$out")"
+    fi
+  fi
   snapshot >"$work/snap_after"
   if ! cmp -s "$work/snap_before" "$work/snap_after"; then
     fail "hostile_$i: files changed under $work:"; diff "$work/snap_before" "$work/snap_after" | head -10
