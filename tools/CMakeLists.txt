@@ -9,7 +9,7 @@ swarm_warnings(swarm_compose)
 add_executable(swarm swarm/main.cpp swarm/commands.cpp swarm/launcher.cpp)
 target_include_directories(swarm PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm PRIVATE swarm_compose swarm_in_process_run swarm_scenario
-  swarm_transport_cli swarm_topic_table CLI11::CLI11 spdlog::spdlog)
+  swarm_transport_cli swarm_topic_table swarm_replay CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(swarm PRIVATE
   SWARM_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plot_run.py"
   SWARM_PLOT_SCRIPT_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/dds_swarm/plot_run.py")

@@ -4,6 +4,8 @@
 #   tools/install_deps.sh --docker   also docker.io, docker-compose, mmdebstrap and uidmap
 #   tools/install_deps.sh --build    only what building swarm, swarm-sim and swarm-agent
 #                                    needs (the image's builder stage, docker/Dockerfile)
+#   tools/install_deps.sh --viewer   only what the replay page's browser test needs
+#                                    (tests/viewer: headless chromium driven by selenium)
 # Runs apt-get as root (through sudo when not root). Does nothing when all are present.
 set -euo pipefail
 
@@ -17,11 +19,13 @@ test_packages=(
   python3 python3-matplotlib
   iproute2 tcpdump util-linux procps
 )
+viewer_packages=(chromium chromium-driver python3-selenium)
 case "${1:-}" in
   "") packages=("${build_packages[@]}" "${test_packages[@]}") ;;
   --docker) packages=("${build_packages[@]}" "${test_packages[@]}" docker.io docker-compose mmdebstrap uidmap) ;;
   --build) packages=("${build_packages[@]}") ;;
-  *) echo "usage: tools/install_deps.sh [--docker | --build]" >&2; exit 2 ;;
+  --viewer) packages=("${viewer_packages[@]}") ;;
+  *) echo "usage: tools/install_deps.sh [--docker | --build | --viewer]" >&2; exit 2 ;;
 esac
 
 missing=()

@@ -11,6 +11,7 @@
 #include "common/scenario.hpp"
 #include "sim/in_process_run.hpp"
 #include "tools/swarm/launcher.hpp"
+#include "viewer/replay.hpp"
 
 namespace swarm::cli {
 namespace {
@@ -87,6 +88,25 @@ int plot_command(const std::string& out_dir) {
     return kExitFailure;
   }
   return kExitOk;
+}
+
+int view_command(const std::string& out_dir, const std::string& scenario_arg,
+                 const std::vector<std::string>& sets, bool quiet) {
+  try {
+    const Scenario scenario = viewer::scenario_of_run(out_dir, scenario_arg, parse_sets(sets));
+    const std::filesystem::path page = viewer::write_replay(out_dir, scenario);
+    if (!quiet) std::cout << "replay: " << page.string() << " (" << std::filesystem::file_size(page) << " bytes)\n";
+    return kExitOk;
+  } catch (const viewer::ReplayError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: replay: " << e.what() << "\n";
+    return kExitFailure;
+  }
 }
 
 namespace {
@@ -170,6 +190,13 @@ int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
   const int rc = options.in_process ? run_here(options, scenario, out, stop)
                                     : run_distributed(options, scenario, out, stop);
   if (rc != kExitOk) return rc;
+  if (options.replay) {
+    if (const int view_rc = view_command(out.string(), options.scenario.empty() ? kDefaultScenario : options.scenario,
+                                         options.sets, options.quiet);
+        view_rc != kExitOk) {
+      return kExitFailure;  // the run's outputs are complete; only the page failed
+    }
+  }
   if (options.plot) return plot_command(out.string());
   return kExitOk;
 }

@@ -24,6 +24,7 @@ struct RunOptions {
   std::vector<std::string> sets;    ///< --set key=value
   std::int64_t every = 1;           ///< trajectory every K-th tick
   bool plot = false;
+  bool replay = true;               ///< write OUT/replay.html after the run (--no-replay: false)
   bool quiet = false;
   bool in_process = false;          ///< true: run_in_process; false: the launcher (launcher.hpp)
   // Distributed run only (rejected with --in-process):
@@ -45,5 +46,11 @@ void print_summary(const nlohmann::json& summary, const std::filesystem::path& o
 
 /// Draws the PNG plots of a finished run with tools/plot_run.py (python3-matplotlib).
 int plot_command(const std::string& out_dir);
+
+/// Writes OUT/replay.html of a finished run (docs/viewer.md). `scenario` (file or builtin
+/// name, with `sets`) is the scenario the run flew; empty = the builtin named in summary.json.
+/// Exit 2 (a message naming the file and line) on a missing, truncated or mismatched run folder.
+int view_command(const std::string& out_dir, const std::string& scenario,
+                 const std::vector<std::string>& sets, bool quiet = false);
 
 }  // namespace swarm::cli

@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--every", run.every, "Write every K-th tick to trajectory.csv (plus the last)")
       ->check(CLI::PositiveNumber);
   run_cmd->add_flag("--plot", run.plot, "Draw PNG plots of the run (python3-matplotlib)");
+  bool no_replay = false;
+  run_cmd->add_flag("--no-replay", no_replay, "Do not write OUT/replay.html (docs/viewer.md)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress or summary output");
   auto* in_process = run_cmd->add_flag(
       "--in-process", run.in_process, "Compute the whole swarm in this process (default: one swarm-sim + one swarm-agent per UAV)");
@@ -94,6 +96,14 @@ int main(int argc, char** argv) {
   auto* plot_cmd = app.add_subcommand("plot", "Draw the PNG plots of a finished run");
   plot_cmd->add_option("out_dir", plot_dir, "Output folder of a run")->required()->check(CLI::ExistingDirectory);
 
+  std::string view_dir, view_scenario;
+  std::vector<std::string> view_sets;
+  auto* view_cmd = app.add_subcommand("view", "Write OUT_DIR/replay.html, the offline replay page of a finished run");
+  view_cmd->add_option("out_dir", view_dir, "Output folder of a run")->required();
+  view_cmd->add_option("--scenario", view_scenario,
+                       "The scenario file the run flew (default: the builtin named in summary.json)");
+  view_cmd->add_option("--set", view_sets, "The run's --set overrides")->take_all();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -103,7 +113,9 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
+  run.replay = !no_replay;
   if (*run_cmd) return swarm::cli::run_command(run, g_stop);
+  if (*view_cmd) return swarm::cli::view_command(view_dir, view_scenario, view_sets);
   if (*validate_cmd) return swarm::cli::validate_command(validate_scenario, validate_sets);
   if (*list_cmd) return swarm::cli::list_command();
   if (*params_cmd) {

@@ -1,0 +1,21 @@
+# The replay page (docs/viewer.md): viewer/page/ (HTML + CSS + plain JavaScript, no
+# dependency) is embedded into swarm_replay at build time by embed_page.cmake;
+# swarm_replay turns a run folder into OUT/replay.html.
+set(SWARM_PAGE_FILES
+  "${CMAKE_CURRENT_SOURCE_DIR}/page/replay.html"
+  "${CMAKE_CURRENT_SOURCE_DIR}/page/replay.css"
+  "${CMAKE_CURRENT_SOURCE_DIR}/page/replay.js")
+set(SWARM_PAGE_CPP "${CMAKE_CURRENT_BINARY_DIR}/page_template_data.cpp")
+add_custom_command(
+  OUTPUT "${SWARM_PAGE_CPP}"
+  COMMAND "${CMAKE_COMMAND}" "-DPAGE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/page"
+          "-DOUTPUT=${SWARM_PAGE_CPP}" -P "${CMAKE_CURRENT_SOURCE_DIR}/embed_page.cmake"
+  DEPENDS ${SWARM_PAGE_FILES} "${CMAKE_CURRENT_SOURCE_DIR}/embed_page.cmake"
+  COMMENT "Embedding viewer/page/ into swarm_replay"
+  VERBATIM)
+# Part of the `swarm` command (like swarm_compose), not of the installed package.
+add_library(swarm_replay STATIC replay.cpp "${SWARM_PAGE_CPP}")
+target_include_directories(swarm_replay PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_replay PUBLIC swarm_scenario nlohmann_json::nlohmann_json
+  PRIVATE swarm_target_motion)
+swarm_warnings(swarm_replay)
