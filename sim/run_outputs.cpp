@@ -33,6 +33,7 @@ RunRecorder::RunRecorder(const Scenario& scenario, std::filesystem::path out_dir
   // Outputs of an earlier run must not be mistaken for this run's.
   std::filesystem::remove(csv_final_, ec);
   std::filesystem::remove(summary_final_, ec);
+  std::filesystem::remove(out_dir_ / "replay.html", ec);  // `swarm run`'s page (docs/viewer.md)
   csv_.open(csv_tmp_, std::ios::out | std::ios::trunc);
   if (!csv_) throw std::runtime_error("cannot write " + csv_tmp_.string());
   csv_ << "t,id,rx,ry,theta,v,omega,rz,vz,gamma_x,gamma_y,ref_x,ref_y,ref_z,assigned\n";
