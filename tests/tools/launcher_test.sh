@@ -108,6 +108,8 @@ new_case() {
 }
 # start ARGS...: `swarm ARGS...` in the background with SWARM_BIN_DIR=$bin; sets lpid.
 start() {
+  # The fakes write placeholder outputs: no replay page (docs/viewer.md) of those.
+  [[ ${1:-} == run ]] && set -- "$@" --no-replay
   SWARM_BIN_DIR=${BIN_DIR:-$bin} "$swarm" "$@" >"$dir/stdout" 2>"$dir/stderr" &
   lpid=$!
   launcher_pids+=("$lpid")
