@@ -145,8 +145,8 @@ def main():
         s3 = driver.execute_script("return window.swarmReplay.state()")
         after = int(slider.get_attribute("value"))
         check(after != before and after == s3["frame"], f"a chart click moves the slider ({before} -> {after})")
-        # The chart's time axis spans [42 px, width - 10 px] (replay.js PAD) over 0 .. 80 s.
-        expected_t = (0.25 * cw - 42) / (cw - 52) * 80.0
+        # The chart's time axis spans [42 px, width - 16 px] (replay.js PAD) over 0 .. 80 s.
+        expected_t = (0.25 * cw - 42) / (cw - 58) * 80.0
         check(abs(s3["t"] - expected_t) < 0.5, f"the click time {s3['t']:.2f} s ~ {expected_t:.2f} s")
         compare_state(s3, traj, dt, f"frame {s3['frame']} (chart click)")
 

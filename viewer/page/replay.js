@@ -327,7 +327,7 @@
   }
 
   // ---- charts (x axis: time 0 .. tEnd) ----
-  const PAD = { l: 42, r: 10, t: 8, b: 20 };
+  const PAD = { l: 42, r: 16, t: 8, b: 20 };
   function chartX(t, w) { return PAD.l + (w - PAD.l - PAD.r) * (tEnd > 0 ? t / tEnd : 0); }
   function chartT(x, w) { return Math.max(0, Math.min(tEnd, (x - PAD.l) / (w - PAD.l - PAD.r) * tEnd)); }
   function timeAxis(ctx, w, h) {
@@ -356,9 +356,13 @@
   function drawSepChart() {
     const { ctx, w, h } = fit(sepChart);
     ctx.clearRect(0, 0, w, h);
-    let max = D.collision_radius * 1.5;
-    for (const v of D.min_sep) if (v !== null && v > max) max = v;
-    const Y = (v) => PAD.t + (h - PAD.t - PAD.b) * (1 - v / max);
+    // y range: up to 1.3 x the 90th percentile (the approach from far away is clipped, so
+    // close passes stay readable), at least 2.5 collision radii.
+    const vals = D.min_sep.filter((v) => v !== null).sort((a, b) => a - b);
+    let max = D.collision_radius * 2.5;
+    if (vals.length) max = Math.max(max, Math.min(vals[vals.length - 1], 1.3 * vals[Math.floor(0.9 * (vals.length - 1))]));
+    const clipped = vals.length && vals[vals.length - 1] > max;
+    const Y = (v) => PAD.t + (h - PAD.t - PAD.b) * (1 - Math.min(v, max) / max);
     ctx.fillStyle = '#6b7280'; ctx.font = '10px sans-serif';
     const step = niceStep(max / 4);
     ctx.strokeStyle = '#f0f1f4';
@@ -370,6 +374,7 @@
     ctx.beginPath(); ctx.moveTo(PAD.l, Y(D.collision_radius)); ctx.lineTo(w - PAD.r, Y(D.collision_radius)); ctx.stroke();
     ctx.setLineDash([]);
     ctx.fillStyle = '#d62728'; ctx.fillText('collision radius ' + D.collision_radius + ' m', PAD.l + 4, Y(D.collision_radius) - 3);
+    if (clipped) { ctx.fillStyle = '#6b7280'; ctx.fillText('(clipped above ' + (+max.toFixed(2)) + ' m)', w - PAD.r - 130, PAD.t + 10); }
     ctx.strokeStyle = '#1f77b4'; ctx.lineWidth = 1.5; ctx.beginPath();
     let pen = false;
     for (let f = 0; f < F; f++) {
