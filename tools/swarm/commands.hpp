@@ -1,6 +1,7 @@
 #pragma once
 // The `swarm` command's subcommands. main.cpp parses arguments and calls these; each
-// returns the process exit status (0 ok, 1 run failure, 2 bad input, 130 interrupted).
+// returns the process exit status (swarm::ExitCode: 0 ok, 1 run failure, 2 bad input, 130
+// interrupted).
 
 #include <atomic>
 #include <cstdint>
@@ -9,14 +10,16 @@
 #include <string>
 #include <vector>
 
+#include "common/exit_code.hpp"
 #include "middleware/transport_options.hpp"
 
 namespace swarm::cli {
 
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitBadInput = 2;
-inline constexpr int kExitInterrupted = 130;
+// The one exit-status table (common/exit_code.hpp), also spelled swarm::cli::kExit... here.
+using swarm::kExitBadInput;
+using swarm::kExitFailure;
+using swarm::kExitInterrupted;
+using swarm::kExitOk;
 
 struct RunOptions {
   std::string scenario;             ///< path or builtin name; empty = default scenario

@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : swarm::cli::kExitBadInput;
+    return rc == 0 ? 0 : swarm::kExitBadInput;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
   if (*list_cmd) return swarm::cli::list_command();
   if (*params_cmd) {
     std::cout << swarm::param_reference_markdown();
-    return std::cout ? swarm::cli::kExitOk : swarm::cli::kExitFailure;
+    return std::cout ? swarm::kExitOk : swarm::kExitFailure;
   }
   if (*topics_cmd) {
     std::cout << swarm::middleware::topic_table_markdown();
@@ -131,5 +131,5 @@ int main(int argc, char** argv) {
     compose.domain = static_cast<int>(compose_transport.domain_id);
     return swarm::cli::compose_command(compose, compose_output);
   }
-  return swarm::cli::kExitBadInput;
+  return swarm::kExitBadInput;
 }
