@@ -1,9 +1,14 @@
 # The plant and the in-process simulator: built from the same common/ and allocator/ code that
 # the distributed processes use.
-swarm_add_library(swarm_plant SOURCES plant.cpp DEPS swarm_rk4 swarm_scenario)
+swarm_add_library(swarm_plant SOURCES plant.cpp DEPS swarm_vehicle_step swarm_scenario)
 swarm_add_library(swarm_swarm_guidance SOURCES swarm_guidance.cpp
   DEPS swarm_plant swarm_guidance swarm_neighbour_grid swarm_run_metrics)
 swarm_add_library(swarm_run_outputs SOURCES run_outputs.cpp DEPS swarm_run_metrics)
+# Which agent flies which UAV (ready / lost / rejoin / lease flaps), without DDS.
+swarm_add_library(swarm_seats SOURCES seats.cpp)
+# summary.json's "distributed" section, without DDS.
+swarm_add_library(swarm_distributed_summary SOURCES distributed_summary.cpp
+  DEPS nlohmann_json::nlohmann_json)
 swarm_add_library(swarm_in_process_run SOURCES in_process_run.cpp
   DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs)
 # swarm-sim --progress-fd: JSON-lines progress for the launcher (no DDS).
@@ -12,8 +17,9 @@ swarm_add_library(swarm_sim_progress SOURCES progress.cpp PRIVATE_DEPS nlohmann_
 # swarm-sim: the distributed plant process (needs the DDS middleware of middleware/).
 if(SWARM_BUILD_DDS)
   swarm_add_library(swarm_sim_app SOURCES swarm_sim_app.cpp
-    DEPS swarm_plant swarm_run_outputs swarm_dds_node swarm_liveliness_keeper
-    swarm_assignment_digest swarm_scenario_yaml spdlog::spdlog)
+    DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs swarm_seats swarm_distributed_summary
+      swarm_dds_node swarm_liveliness_keeper swarm_assignment_digest swarm_conversions
+      swarm_scenario_yaml spdlog::spdlog)
   target_link_libraries(swarm_sim_app PUBLIC swarm_sim_progress)  # --progress-fd
   add_executable(swarm-sim swarm_sim_main.cpp)
   target_link_libraries(swarm-sim PRIVATE swarm_sim_app swarm_transport_cli spdlog::spdlog)
