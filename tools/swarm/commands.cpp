@@ -14,6 +14,7 @@
 #include "tools/process/process.hpp"
 #include "tools/swarm/launcher.hpp"
 #include "tools/swarm/log.hpp"
+#include "viewer/replay.hpp"
 
 namespace swarm::cli {
 namespace {
@@ -122,6 +123,25 @@ int plot_command(const std::string& out_dir) {
   return kExitOk;
 }
 
+int view_command(const std::string& out_dir, const std::string& scenario_arg,
+                 const std::vector<std::string>& sets, bool quiet) {
+  try {
+    const Scenario scenario = viewer::scenario_of_run(out_dir, scenario_arg, parse_sets(sets));
+    const std::filesystem::path page = viewer::write_replay(out_dir, scenario);
+    if (!quiet) std::cout << "replay: " << page.string() << " (" << std::filesystem::file_size(page) << " bytes)\n";
+    return kExitOk;
+  } catch (const viewer::ReplayError& e) {
+    log().error("{}", e.what());
+    return kExitBadInput;
+  } catch (const ScenarioError& e) {
+    log().error("{}", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    log().error("replay: {}", e.what());
+    return kExitFailure;
+  }
+}
+
 namespace {
 
 int run_distributed(const RunOptions& options, const Scenario& scenario,
@@ -202,6 +222,13 @@ int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
   const int rc = options.in_process ? run_here(options, scenario, out, stop)
                                     : run_distributed(options, scenario, out, stop);
   if (rc != kExitOk) return rc;
+  if (options.replay) {
+    if (const int view_rc = view_command(out.string(), options.scenario.empty() ? kDefaultScenario : options.scenario,
+                                         options.sets, options.quiet);
+        view_rc != kExitOk) {
+      return kExitFailure;  // the run's outputs are complete; only the page failed
+    }
+  }
   if (options.plot) return plot_command(out.string());
   return kExitOk;
 }
