@@ -1,7 +1,7 @@
 #pragma once
 // SwarmAgent: one UAV's membership of a dds-swarm run — the public library for writing an
 // agent. It joins the domain, receives the scenario (it needs nothing but its id and the
-// domain), takes part in the tick protocol (README "Distributed swarm"), validates every
+// domain), takes part in the tick protocol (docs/protocol.md), validates every
 // sample it receives, and calls a Policy for the decision of each tick.
 //
 // A custom agent (another controller or allocator) is a Policy: see

@@ -11,7 +11,7 @@
 //            kEarlyWindowTicks ahead — or any distance while the agent has not yet been in
 //            a roster, because a (re)joining agent's newest TickInfo can be far behind the
 //            swarm (a TickInfo reader that matched mid-run gets nothing while the sim writes
-//            flat out: README "Late joiners");
+//            flat out: docs/protocol.md "Late joiners");
 //   kStale   lockstep, older than the current tick: never used;
 //   kFuture  too far ahead to be real (a rogue or broken peer);
 //   kInvalid negative tick.

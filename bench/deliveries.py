@@ -49,7 +49,7 @@ def lattice_scenario(n, spacing, ticks):
                    "D": {"l": 1000.0, "w": 1000.0}},
         "uavs": uavs,
         # Targets inside the lattice: tracking errors stay within its size (a target 1 km
-        # away makes the paper's linear law run away, README "Faults").
+        # away makes the paper's linear law run away, docs/faults.md "Vehicle faults").
         "targets": [{"id": 1, "x": spacing / 2, "y": 0.0}, {"id": 2, "x": -spacing / 2, "y": 0.0}],
     }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The "distributed" section of a distributed run's summary.json (README "Outputs"): what the
+// The "distributed" section of a distributed run's summary.json (docs/outputs.md): what the
 // sim measured and counted while running the tick protocol. Pure; never throws (except
 // std::bad_alloc).
 

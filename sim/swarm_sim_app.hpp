@@ -1,6 +1,6 @@
 #pragma once
 // swarm-sim: the shared plant of a distributed swarm. It publishes the scenario, runs the
-// tick protocol (README "Distributed swarm") with one agent process per UAV, integrates every
+// tick protocol (docs/protocol.md) with one agent process per UAV, integrates every
 // vehicle with the controls it receives (the same Plant as the in-process simulator) and
 // records trajectory.csv and summary.json exactly as `swarm run --in-process` does.
 

@@ -5,7 +5,7 @@
 // briefly (a lease flap, no loss) and for long (lost; the orphan frozen and out of the
 // table), a stalled lockstep tick, tick 0's longer wait, and realtime's missed and held
 // controls. Every detector is shown to fire, not only to read zero; timing claims are
-// asserted at their claimed scale (README "Faults and their policies") with a stated margin.
+// asserted at their claimed scale (docs/faults.md) with a stated margin.
 // Tests wait on what they observe (a SwarmProbe's ticks and leases, log lines), not on
 // fixed sleeps, and runs are paced (--max-rate) where the test must act mid-run.
 #include <signal.h>
@@ -33,7 +33,7 @@ namespace mw = swarm::middleware;
 namespace msgs = swarm::msgs;
 
 // The sim's RunStatus samples, as a participant that joins mid-run sees them; and when its
-// first TickInfo arrived (for the record: see README "Late joiners").
+// first TickInfo arrived (for the record: see docs/protocol.md "Late joiners").
 class RunStatusObserver {
  public:
   explicit RunStatusObserver(int domain) {
@@ -94,7 +94,7 @@ class RunStatusObserver {
   std::unique_ptr<mw::DdsNode> node_;
 };
 
-// Margins of the timing claims (README "Faults and their policies", measured there on the
+// Margins of the timing claims (docs/faults.md, measured there on the
 // 2-core dev host): asserted at kMargin x the claim, loose enough for a loaded 2-core CI host,
 // tight enough that a detector off by its own scale (a lease of seconds, a grace of tens of
 // seconds) fails.
@@ -185,7 +185,7 @@ TEST(Faults, KilledAgentIsDroppedItsTargetReassignedAndItRejoins) {
   for (int id : {2, 3}) EXPECT_EQ(swarm.agent(id).wait_for(1s), 0);
   EXPECT_EQ(swarm.agent(1).wait_for(1s), 0) << read_file(swarm.agent_log(1, "_restarted"));
   EXPECT_TRUE(observer.wait_for(msgs::RUN_FINISHED, {1, 2, 3}, 5s)) << observer.dump();
-  // Not asserted (Fast DDS behaviour, README "Late joiners"): a TickInfo reader that matched
+  // Not asserted (Fast DDS behaviour, docs/protocol.md "Late joiners"): a TickInfo reader that matched
   // mid-run typically got its first sample only when the sim paused — for the rejoin.
   if (const auto first_tick = observer.first_tick_at()) {
     std::cout << "[ measured ] its first TickInfo came "

@@ -5,8 +5,8 @@
 // expired) instead of sleeping; and it can stand in for the agent of one UAV (act_as_agent).
 //
 // Create it after the sim and BEFORE the agents, then wait_for_scenario(): a reader that
-// matches a lockstep sim mid-run may get no TickInfo until the sim pauses (README "Late
-// joiners"), so a probe created late sees no ticks. Every wait is bounded; every method is
+// matches a lockstep sim mid-run may get no TickInfo until the sim pauses (docs/protocol.md
+// "Late joiners"), so a probe created late sees no ticks. Every wait is bounded; every method is
 // thread-safe. The probe must outlive nothing it was given; destroying it deletes its
 // participant (its agent, if any, then vanishes from the run like a killed process).
 

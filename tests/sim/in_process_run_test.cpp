@@ -136,7 +136,7 @@ TEST(InProcessRun, RepeatedRunsAreByteIdentical) {
   EXPECT_EQ(testing::read_text(thinned / "trajectory.csv"), expected);
 }
 
-// README "Outputs": outputs of an earlier run in the same folder are removed when a run
+// docs/outputs.md: outputs of an earlier run in the same folder are removed when a run
 // starts, so a run that then fails leaves nothing from the earlier one behind.
 TEST(RunRecorder, RemovesAnEarlierRunsOutputsWhenItStarts) {
   const Scenario s = parse_scenario(kTwoUavs, "two_uavs.yaml");

@@ -21,7 +21,7 @@
 
 namespace swarm::testing {
 
-/// One row of trajectory.csv (README "Outputs"): state order rx, ry, theta, v, omega, rz, vz.
+/// One row of trajectory.csv (docs/outputs.md): state order rx, ry, theta, v, omega, rz, vz.
 struct TrajectoryRow {
   double t = 0.0;
   int id = 0;
@@ -31,12 +31,12 @@ struct TrajectoryRow {
   int assigned = -1;  ///< target id, -1 = centroid
 };
 
-/// Reads trajectory.csv. Throws std::runtime_error if the header is not exactly the README's
-/// 15 columns, or on anything read_csv() / strict number parsing rejects.
+/// Reads trajectory.csv. Throws std::runtime_error if the header is not exactly the 15
+/// columns of docs/outputs.md, or on anything read_csv() / strict number parsing rejects.
 std::vector<TrajectoryRow> read_trajectory(const std::filesystem::path& csv);
 
 /// The summary.json metrics that trajectory.csv determines (max_abs_u does not: u is not
-/// recorded). Units as in README "summary.json".
+/// recorded). Units as in docs/outputs.md "summary.json".
 struct RecomputedMetrics {
   struct Uav {
     int id = 0;

@@ -42,7 +42,7 @@ int run_command(const RunOptions& options, const std::atomic<bool>& stop);
 int validate_command(const std::string& scenario, const std::vector<std::string>& sets);
 int list_command();
 
-/// Prints the end-of-run summary of a summary.json (README "Outputs") to stdout. Throws
+/// Prints the end-of-run summary of a summary.json (docs/outputs.md) to stdout. Throws
 /// nlohmann::json::exception if a key it shows is missing or has the wrong type.
 void print_summary(const nlohmann::json& summary, const std::filesystem::path& out);
 

@@ -4,7 +4,7 @@
 // on one compose network. Accepted by Debian's docker-compose 1.29 and by `docker compose`
 // v2 (no `version:` key: the Compose Specification).
 //
-// Network (README "Compose swarm"):
+// Network (docs/docker.md):
 //   - by default a bridge network with `internal: true` (no route off the host, no NAT) and a
 //     fixed IPAM subnet (--subnet, default 10.210.0.0/24): gateway .1, sim .2, the agents
 //     .3, .4, ... in id order;
