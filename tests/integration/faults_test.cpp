@@ -94,10 +94,9 @@ class RunStatusObserver {
   std::unique_ptr<mw::DdsNode> node_;
 };
 
-// Margins of the timing claims (docs/faults.md, measured there on the
-// 2-core dev host): asserted at kMargin x the claim, loose enough for a loaded 2-core CI host,
-// tight enough that a detector off by its own scale (a lease of seconds, a grace of tens of
-// seconds) fails.
+// Margins of the timing claims (docs/faults.md, measured there on the 2-core dev host):
+// asserted at kMargin x the claim, loose enough for a loaded 2-core CI host, tight enough
+// that a detector off by its own scale (a lease of seconds, a grace of tens of seconds) fails.
 constexpr double kMargin = 3.0;
 constexpr double kLossDetectedS = 0.8;     // lost 0.65-0.8 s after its last control (L = 0.5 s)
 constexpr double kAgentsLeaveS = 1.5;      // every agent gone within L + 2 L after the sim died
@@ -185,8 +184,9 @@ TEST(Faults, KilledAgentIsDroppedItsTargetReassignedAndItRejoins) {
   for (int id : {2, 3}) EXPECT_EQ(swarm.agent(id).wait_for(1s), 0);
   EXPECT_EQ(swarm.agent(1).wait_for(1s), 0) << read_file(swarm.agent_log(1, "_restarted"));
   EXPECT_TRUE(observer.wait_for(msgs::RUN_FINISHED, {1, 2, 3}, 5s)) << observer.dump();
-  // Not asserted (Fast DDS behaviour, docs/protocol.md "Late joiners"): a TickInfo reader that matched
-  // mid-run typically got its first sample only when the sim paused — for the rejoin.
+  // Not asserted (Fast DDS behaviour, docs/protocol.md "Late joiners"): a TickInfo reader
+  // that matched mid-run typically got its first sample only when the sim paused — for the
+  // rejoin.
   if (const auto first_tick = observer.first_tick_at()) {
     std::cout << "[ measured ] its first TickInfo came "
               << std::chrono::duration<double>(*first_tick - observer_start).count()

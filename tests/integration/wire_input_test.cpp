@@ -46,7 +46,8 @@ TEST(WireInput, BadSamplesAreRejectedForTheirReasonAndNeverApplied) {
   swarm.start_sim("paper_fig5", sets, {"--quiet", "--max-rate", "100"});
 
   // The intruder: a loopback participant on the same domain, there before the agents (a
-  // reader that matches a lockstep run mid-run may get no TickInfo: docs/protocol.md "Late joiners").
+  // reader that matches a lockstep run mid-run may get no TickInfo: docs/protocol.md "Late
+  // joiners").
   mw::TransportOptions transport;
   transport.domain_id = static_cast<std::uint32_t>(domain);
   mw::SampleListener<msgs::ScenarioInfo> scenario_listener;
