@@ -916,6 +916,13 @@ std::optional<std::string> builtin_scenario_text(const std::string& name) {
   return std::nullopt;
 }
 
+void require_distributed_support(const Scenario& scenario) {
+  if (!scenario.links) return;
+  throw ScenarioError(scenario.source, 0, "links",
+                      "emulated links are applied by the in-process run only (swarm run --in-process); "
+                      "a swarm of processes would fly with ideal links");
+}
+
 Scenario load_scenario(const std::string& path_or_name,
                        const std::vector<ParamOverride>& overrides) {
   namespace fs = std::filesystem;

@@ -8,6 +8,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "idl/swarm_msgsPubSubTypes.h"
+#include "middleware/guarded_type.hpp"
 
 namespace swarm::middleware {
 
@@ -81,7 +82,7 @@ void apply_common(Qos& q, const Common& c) {
 template <class PubSubType>
 void register_one(fdds::DomainParticipant& p, const char* expected_name) {
   if (p.find_type(expected_name).get() != nullptr) return;
-  fdds::TypeSupport ts(new PubSubType());
+  fdds::TypeSupport ts(new GuardedPubSubType<PubSubType>());
   if (ts.get_type_name() != expected_name) {
     throw std::logic_error(std::string("generated type name '") + ts.get_type_name() +
                            "' != '" + expected_name + "' (topic_table.hpp out of date with the IDL)");

@@ -245,6 +245,7 @@ std::optional<ExitCode> SwarmSimApp::Impl::load() {
                              options.sets);
     // out/<name> only for a safe name (common/output_folder.hpp); else --out is needed.
     out = options.out_dir.empty() ? default_output_folder(scenario) : std::filesystem::path(options.out_dir);
+    require_distributed_support(scenario);
   } catch (const ScenarioError& e) {
     spdlog::error("{}", e.what());
     return kExitBadInput;

@@ -15,3 +15,5 @@ swarm_add_test(participant_pubsub_test SOURCES participant_pubsub_test.cpp
   DEPS swarm_participant swarm_topics swarm_idl LABELS integration SERIAL)
 # msgs <-> model round trips.
 swarm_add_test(conversions_test SOURCES conversions_test.cpp DEPS swarm_conversions LABELS unit)
+# A malformed sample is refused by deserialize(), never thrown into a listener.
+swarm_add_test(guarded_type_test SOURCES guarded_type_test.cpp DEPS swarm_topics swarm_idl LABELS unit)

@@ -77,6 +77,11 @@ for f in trajectory.csv summary.json; do
   [[ -s "$work/out_ok/$f" ]] || { echo "FAIL run_short: no $f"; fails=$((fails + 1)); }
 done
 check progress_shown 0 "ticks/s" -- "$swarm" run paper_fig5 --set t_end=1 --out "$work/out_p" --in-process
+# Emulated links are in-process only: a swarm of processes refuses them before it starts.
+check links_distributed 2 "links: emulated links are applied by the in-process run only" -- \
+  "$swarm" run range_split --out "$work/out_links"
+[[ -e "$work/out_links" ]] && { echo "FAIL links_distributed left $work/out_links"; fails=$((fails + 1)); }
+check links_compose 2 "links: emulated links" -- "$swarm" compose range_split
 
 echo "$fails failed"
 [[ $fails -eq 0 ]] || exit 1
