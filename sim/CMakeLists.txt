@@ -6,6 +6,8 @@ swarm_add_library(swarm_swarm_guidance SOURCES swarm_guidance.cpp
 swarm_add_library(swarm_run_outputs SOURCES run_outputs.cpp DEPS swarm_run_metrics)
 # Which agent flies which UAV (ready / lost / rejoin / lease flaps), without DDS.
 swarm_add_library(swarm_seats SOURCES seats.cpp)
+# The verdict on one received Control (content first, then the sender), without DDS.
+swarm_add_library(swarm_control_check SOURCES control_check.cpp)
 # summary.json's "distributed" section, without DDS.
 swarm_add_library(swarm_distributed_summary SOURCES distributed_summary.cpp
   DEPS nlohmann_json::nlohmann_json)
@@ -17,7 +19,8 @@ swarm_add_library(swarm_sim_progress SOURCES progress.cpp PRIVATE_DEPS nlohmann_
 # swarm-sim: the distributed plant process (needs the DDS middleware of middleware/).
 if(SWARM_BUILD_DDS)
   swarm_add_library(swarm_sim_app SOURCES swarm_sim_app.cpp
-    DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs swarm_seats swarm_distributed_summary
+    DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs swarm_seats swarm_control_check
+      swarm_distributed_summary
       swarm_dds_node swarm_liveliness_keeper swarm_assignment_digest swarm_conversions
       swarm_scenario_yaml spdlog::spdlog)
   target_link_libraries(swarm_sim_app PUBLIC swarm_sim_progress)  # --progress-fd

@@ -21,6 +21,7 @@
 #include "idl/swarm_msgs.h"
 #include "idl/swarm_msgsPubSubTypes.h"
 #include "middleware/conversions.hpp"
+#include "sim/control_check.hpp"
 #include "sim/distributed_summary.hpp"
 #include "sim/plant.hpp"
 #include "sim/progress.hpp"
@@ -205,32 +206,27 @@ void SwarmSimApp::Impl::on_control(const msgs::Control& msg, const fdds::SampleI
   std::lock_guard lock(m);
   if (msg.run_id() != run_id) return;
   const ControlSample c = from_msg(msg);
-  // Content first, then who sent it: every kind of bad sample is counted as what it is.
+  // Content first, then who sent it (sim/control_check.hpp): every kind of bad sample is
+  // counted as what it is.
   const auto it = index_of.find(c.uav_id);
-  if (it == index_of.end()) {
-    ++rejected.unknown_id;
-    return;
+  const bool known = it != index_of.end();
+  const bool owner = known && seats->owned_by(it->second, sender_key(writer_participant(info)));
+  const ControlVerdict verdict = check_control(
+      {.known_id = known, .finite = c.u.allFinite(), .assigned_target = c.assigned_target,
+       .num_targets = static_cast<int>(scenario.targets.size()), .tick = c.tick,
+       .round = c.round, .current_tick = current_tick, .current_round = current_round,
+       .from_owner = owner});
+  if (owner && (verdict == ControlVerdict::kApply || verdict == ControlVerdict::kLate)) {
+    seats->note_control(it->second, Clock::now());  // the owner is alive, even if late
   }
-  if (!c.u.allFinite()) {
-    ++rejected.nonfinite;
-    return;
-  }
-  if (c.assigned_target < -1 || c.assigned_target >= static_cast<int>(scenario.targets.size())) {
-    ++rejected.malformed;
-    return;
-  }
-  if (c.tick > current_tick || (c.tick == current_tick && c.round > current_round)) {
-    ++rejected.future;
-    return;
-  }
-  if (!seats->owned_by(it->second, sender_key(writer_participant(info)))) {
-    ++rejected.not_owner;
-    return;
-  }
-  seats->note_control(it->second, Clock::now());
-  if (c.tick < current_tick || c.round < current_round) {
-    ++late_controls;  // an answer to a tick or round already closed
-    return;
+  switch (verdict) {
+    case ControlVerdict::kApply: break;
+    case ControlVerdict::kUnknownId: ++rejected.unknown_id; return;
+    case ControlVerdict::kNonfinite: ++rejected.nonfinite; return;
+    case ControlVerdict::kMalformed: ++rejected.malformed; return;
+    case ControlVerdict::kFuture: ++rejected.future; return;
+    case ControlVerdict::kLate: ++late_controls; return;  // a tick or round already closed
+    case ControlVerdict::kNotOwner: ++rejected.not_owner; return;
   }
   controls[c.uav_id] = c;
   cv.notify_all();

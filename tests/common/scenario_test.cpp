@@ -19,6 +19,7 @@
 
 #include "common/scenario_params.hpp"
 #include "tests/common/scenario_compare.hpp"
+#include "tests/support/test_dir.hpp"
 
 namespace swarm {
 namespace {
@@ -140,29 +141,19 @@ std::string read_file(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-/// A file in a fresh temporary directory, removed at the end of the test.
+/// The running test's own folder (swarm::testing::TestDir, under the build tree), with a
+/// helper that writes a file into it.
 class TempDir {
  public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("scenario_test_" + std::string(info->test_suite_name()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
   fs::path write(const std::string& name, const std::string& text) const {
     const fs::path p = dir_ / name;
     std::ofstream(p, std::ios::binary) << text;
     return p;
   }
-  const fs::path& path() const { return dir_; }
+  const fs::path& path() const { return dir_.path(); }
 
  private:
-  fs::path dir_;
+  swarm::testing::TestDir dir_;
 };
 
 // ---------------------------------------------------------------------------------------

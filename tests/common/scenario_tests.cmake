@@ -1,6 +1,6 @@
 # Owned by the scenario loader. Included from tests/common/CMakeLists.txt.
 swarm_add_test(scenario_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/scenario_test.cpp
-  DEPS swarm_scenario LABELS unit)
+  DEPS swarm_scenario swarm_test_support_lib LABELS unit)
 # The test compares the embedded builtins with the files on disk in scenarios/.
 cmake_path(SET _swarm_scenario_dir NORMALIZE "${CMAKE_CURRENT_LIST_DIR}/../../scenarios")
 target_compile_definitions(scenario_test PRIVATE "SWARM_SCENARIO_DIR=\"${_swarm_scenario_dir}\"")

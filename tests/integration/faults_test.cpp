@@ -275,7 +275,7 @@ TEST(Faults, DuplicateIdIsRefusedAndTheFirstKeepsFlying) {
   EXPECT_LE(s["distributed"]["ticks_per_s"].get<double>(), 401.0) << s["distributed"].dump();
   const auto ref_dir = swarm.dir() / "in_process";
   run_in_process_reference("paper_fig5", sets, ref_dir);
-  EXPECT_TRUE(trajectories_agree(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv", 1e-9));
+  EXPECT_TRUE(csv_files_agree(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv", 1e-9));
 }
 
 TEST(Faults, AgentsThatNeverJoinFailTheRunClearly) {
@@ -330,7 +330,7 @@ TEST(Faults, BriefStopIsALeaseFlapNotALoss) {
   EXPECT_NE(read_file(ps.sim_log()).find(came_back), std::string::npos) << read_file(ps.sim_log());
   const auto ref_dir = swarm.dir() / "in_process";
   run_in_process_reference("paper_fig5", sets, ref_dir);
-  EXPECT_TRUE(trajectories_agree(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv", 1e-9));
+  EXPECT_TRUE(csv_files_agree(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv", 1e-9));
 }
 
 // SIGSTOP for good: UAV 1 is lost like a dead agent. The orphaned vehicle is frozen (every
@@ -487,7 +487,7 @@ TEST(Faults, RealtimeCountsMissedControlsAndHoldsThePrevious) {
     for (int k = 0; k <= 200; ++k) {
       const auto& x = plant.vehicles()[0].x;
       for (int c = 0; c < 7; ++c) {
-        if (std::abs(std::stod(rows[static_cast<std::size_t>(k) + 1][2 + c]) - x[c]) > 1e-9) {
+        if (!values_agree(parse_double(rows[static_cast<std::size_t>(k) + 1][2 + c]), x[c], 1e-9)) {
           return false;
         }
       }

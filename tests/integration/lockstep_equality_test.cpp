@@ -1,6 +1,7 @@
 // Distributed lockstep == in-process: every shipped scenario flown by one swarm-sim and one
 // swarm-agent process per UAV over Fast DDS (loopback, its own domain) gives the same
-// trajectories to 1e-9, and at every tick all agents agree on the assignment.
+// trajectories to 1e-9 (paper_fig5: byte-identical trajectory.csv, the claim of README.md and
+// docs/cli.md), and at every tick all agents agree on the assignment.
 #include "tests/integration/swarm_test_support.hpp"
 
 namespace swarm::testing {
@@ -10,6 +11,7 @@ struct EqualityCase {
   std::string scenario;
   std::vector<std::string> sets;  // run lengths kept inside the suite's budget
   int domain_offset;  // test_domain(domain_offset)
+  bool byte_identical = false;  // trajectory.csv equal byte for byte, not only to 1e-9
 };
 
 // CTest names and failure messages show the scenario, not the struct's bytes.
@@ -34,15 +36,19 @@ TEST_P(LockstepEquality, TrajectoriesAgreeWithInProcess) {
 
   const auto ref_dir = swarm.dir() / "in_process";
   const nlohmann::json ref = run_in_process_reference(c.scenario, sets, ref_dir);
-  EXPECT_TRUE(trajectories_agree(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv", 1e-9));
+  EXPECT_TRUE(csv_files_agree(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv", 1e-9));
+  if (c.byte_identical) {
+    EXPECT_TRUE(files_identical(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv"));
+  }
   const nlohmann::json dist = swarm.summary();
   ASSERT_FALSE(dist.is_null());
   EXPECT_EQ(dist["distributed"]["assignment_mismatch_ticks"], 0);
   EXPECT_EQ(dist["distributed"]["losses"].size(), 0u);
   EXPECT_EQ(dist["status"], ref["status"]);
   EXPECT_EQ(dist["collision"], ref["collision"]);
-  EXPECT_NEAR(dist["min_pair_distance"]["value"].get<double>(),
-              ref["min_pair_distance"]["value"].get<double>(), 1e-9);
+  EXPECT_TRUE(numbers_agree(dist["min_pair_distance"]["value"].get<double>(),
+                            ref["min_pair_distance"]["value"].get<double>(), 1e-9,
+                            "min_pair_distance.value"));
   for (std::size_t i = 0; i < s.uavs.size(); ++i) {
     EXPECT_EQ(dist["uavs"][i]["final_assignment"], ref["uavs"][i]["final_assignment"]);
   }
@@ -51,7 +57,7 @@ TEST_P(LockstepEquality, TrajectoriesAgreeWithInProcess) {
 INSTANTIATE_TEST_SUITE_P(
     ShippedScenarios, LockstepEquality,
     ::testing::Values(EqualityCase{"paper_fig2", {}, 0}, EqualityCase{"paper_fig3", {}, 1},
-                      EqualityCase{"paper_fig4", {}, 2}, EqualityCase{"paper_fig5", {}, 3},
+                      EqualityCase{"paper_fig4", {}, 2}, EqualityCase{"paper_fig5", {}, 3, true},
                       EqualityCase{"moving_targets", {"t_end=40"}, 4},
                       EqualityCase{"swarm_24x4", {"t_end=5"}, 5}),
     [](const auto& info) { return info.param.scenario; });

@@ -124,36 +124,6 @@ nlohmann::json run_in_process_reference(const std::string& scenario,
   return recorder.finish({{"mode", "in-process"}});
 }
 
-
-::testing::AssertionResult trajectories_agree(const std::filesystem::path& a,
-                                              const std::filesystem::path& b, double tol) {
-  CsvTable ta, tb;
-  try {
-    ta = read_csv(a);
-    tb = read_csv(b);
-  } catch (const std::exception& e) {
-    return ::testing::AssertionFailure() << e.what();
-  }
-  if (ta.header != tb.header) return ::testing::AssertionFailure() << "headers differ";
-  if (ta.rows.size() != tb.rows.size()) {
-    return ::testing::AssertionFailure() << "row counts differ: " << ta.rows.size() << " vs "
-                                         << tb.rows.size();
-  }
-  double worst = 0.0;
-  for (std::size_t i = 0; i < ta.rows.size(); ++i) {
-    for (std::size_t j = 0; j < ta.header.size(); ++j) {
-      const double x = ta.number(i, j), y = tb.number(i, j);
-      const double d = std::abs(x - y);
-      worst = std::max(worst, d);
-      if (!(d <= tol * std::max(1.0, std::abs(x)))) {  // NaN fails too
-        return ::testing::AssertionFailure() << "row " << i + 1 << " column " << ta.header[j]
-                                             << ": " << x << " vs " << y;
-      }
-    }
-  }
-  return ::testing::AssertionSuccess() << "max difference " << worst;
-}
-
 std::map<std::string, long> agent_rejections(const std::filesystem::path& log) {
   std::map<std::string, long> out;
   const std::string text = read_file(log);

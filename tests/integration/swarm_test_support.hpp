@@ -14,6 +14,7 @@
 
 #include "common/scenario.hpp"
 #include "tests/integration/child_process.hpp"
+#include "tests/support/compare.hpp"  // csv_files_agree, files_identical: the one comparison
 
 namespace swarm::testing {
 
@@ -77,10 +78,6 @@ class LocalSwarm {
 nlohmann::json run_in_process_reference(const std::string& scenario,
                                         const std::vector<std::string>& sets,
                                         const std::filesystem::path& out);
-
-/// Compares two trajectory.csv files cell by cell; numbers within `tol` (abs and rel).
-::testing::AssertionResult trajectories_agree(const std::filesystem::path& a,
-                                              const std::filesystem::path& b, double tol);
 
 /// Parses an agent's final "rejected N (...)" line into {reason: count}.
 std::map<std::string, long> agent_rejections(const std::filesystem::path& log);

@@ -7,6 +7,7 @@
 // the same domain does not mix with a running swarm.
 #include <cmath>
 #include <condition_variable>
+#include <iostream>
 #include <limits>
 #include <mutex>
 #include <thread>
@@ -180,8 +181,8 @@ TEST(WireInput, BadSamplesAreRejectedForTheirReasonAndNeverApplied) {
   control_writer->write(&c);  // well-formed, not from UAV 1's agent
   c.uav_id(2);
   c.tick(k - 100);
-  control_writer->write(&c);  // stale and not from UAV 2's agent: not the owner (an owner's
-                              // stale control is a late one, distributed.late_controls)
+  control_writer->write(&c);  // stale and not from UAV 2's agent: content first, so it is
+                              // a late one (distributed.late_controls), as an owner's would be
 
   ASSERT_EQ(swarm.wait_all(300s), 0) << read_file(swarm.dir() / "logs" / "sim.log");
   for (int id : {1, 2, 3}) {
@@ -202,12 +203,17 @@ TEST(WireInput, BadSamplesAreRejectedForTheirReasonAndNeverApplied) {
   EXPECT_EQ(rc["unknown_id"].get<int>(), 1) << rc.dump();
   EXPECT_EQ(rc["malformed"].get<int>(), 1) << rc.dump();
   EXPECT_EQ(rc["future"].get<int>(), 1) << rc.dump();
-  EXPECT_EQ(rc["not_owner"].get<int>(), 2) << rc.dump();
-  EXPECT_EQ(s["distributed"]["late_controls"].get<int>(), 0) << s["distributed"].dump();
+  // The stale one is late whoever sent it (sim/control_check.hpp). The current one from the
+  // intruder is not_owner if it arrives while its tick is open, late if the sim has moved on
+  // (a race with the agents' answers); nothing else was late (no round was repeated).
+  const int late = s["distributed"]["late_controls"].get<int>();
+  EXPECT_GE(late, 1) << "the stale control from a non-owner was not counted late: " << s["distributed"].dump();
+  EXPECT_EQ(rc["not_owner"].get<int>() + late, 2) << s["distributed"].dump();
+  std::cout << "[ measured ] not_owner " << rc["not_owner"] << ", late_controls " << late << "\n";
   // None of it was applied: the run is the in-process run.
   const auto ref_dir = swarm.dir() / "in_process";
   run_in_process_reference("paper_fig5", sets, ref_dir);
-  EXPECT_TRUE(trajectories_agree(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv", 1e-9));
+  EXPECT_TRUE(csv_files_agree(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv", 1e-9));
 }
 
 // A second sim started on the domain of a running swarm gets none of its agents (their
@@ -240,7 +246,7 @@ TEST(WireInput, ASecondSimOnTheDomainDoesNotMixWithARunningSwarm) {
   for (int id : {1, 2, 3}) EXPECT_EQ(agent_rejections(swarm.agent_log(id)).at("total"), 0);
   const auto ref_dir = swarm.dir() / "in_process";
   run_in_process_reference("paper_fig5", sets, ref_dir);
-  EXPECT_TRUE(trajectories_agree(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv", 1e-9));
+  EXPECT_TRUE(csv_files_agree(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv", 1e-9));
 }
 
 }  // namespace

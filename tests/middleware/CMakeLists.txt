@@ -2,9 +2,9 @@
 # the topic table and the QoS built from it (unit: no participant is created), and real
 # loopback pub/sub (integration, serial: it binds the ports of domains 227, 228, 229).
 swarm_add_test(transport_options_test SOURCES transport_options_test.cpp
-  DEPS swarm_transport_cli LABELS unit)
+  DEPS swarm_transport_cli swarm_test_support_lib LABELS unit)
 swarm_add_test(participant_test SOURCES participant_test.cpp
-  DEPS swarm_participant swarm_topics LABELS unit)
+  DEPS swarm_participant swarm_topics swarm_test_support_lib LABELS unit)
 swarm_add_test(topic_table_test SOURCES topic_table_test.cpp
   DEPS swarm_topic_table LABELS unit)
 target_compile_definitions(topic_table_test PRIVATE
@@ -12,6 +12,6 @@ target_compile_definitions(topic_table_test PRIVATE
 swarm_add_test(topics_qos_test SOURCES topics_qos_test.cpp
   DEPS swarm_topics LABELS unit)
 swarm_add_test(participant_pubsub_test SOURCES participant_pubsub_test.cpp
-  DEPS swarm_participant swarm_topics swarm_idl LABELS integration SERIAL)
+  DEPS swarm_participant swarm_topics swarm_idl swarm_test_support_lib LABELS integration SERIAL)
 # msgs <-> model round trips.
 swarm_add_test(conversions_test SOURCES conversions_test.cpp DEPS swarm_conversions LABELS unit)

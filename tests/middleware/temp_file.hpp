@@ -1,28 +1,25 @@
 #pragma once
 // Test helpers of tests/middleware: a temporary file and a Fast DDS XML profiles document.
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "tests/support/test_dir.hpp"
+
 namespace swarm::middleware::test_support {
 
-/// A file in the test's temporary directory, removed at scope exit.
+/// A file `name` in the running test's own folder (swarm::testing::TestDir <build>/test-tmp/
+/// <Suite>.<Test>/<name>, one sub-folder per file), removed with its folder at scope exit.
 class TempFile {
  public:
   TempFile(const std::string& name, const std::string& text)
-      : path_(std::filesystem::temp_directory_path() /
-              ("swarm_participant_test_" + std::to_string(getpid()) + "_" + name)) {
+      : dir_(name + ".d"), path_(dir_ / name) {
     std::ofstream(path_) << text;
-  }
-  ~TempFile() {
-    std::error_code ec;
-    std::filesystem::remove(path_, ec);
   }
   std::string path() const { return path_.string(); }
 
  private:
+  swarm::testing::TestDir dir_;
   std::filesystem::path path_;
 };
 

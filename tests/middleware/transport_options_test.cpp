@@ -2,7 +2,6 @@
 // transport options (CLI11), their validation, to_args() reproducing them, and the port plan.
 // Pure: no DDS participant is created.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -13,6 +12,7 @@
 
 #include "middleware/transport_cli.hpp"
 #include "middleware/transport_options.hpp"
+#include "tests/support/test_dir.hpp"
 
 namespace swarm::middleware {
 namespace {
@@ -27,21 +27,15 @@ TransportOptions parse(std::vector<std::string> args) {
   return o;
 }
 
-/// An existing (empty) file for --dds-profile, removed at scope exit.
+/// An existing (almost empty) file for --dds-profile in the test's own folder
+/// (swarm::testing::TestDir), removed with it at scope exit.
 class ProfileFile {
  public:
-  ProfileFile()
-      : path_(std::filesystem::temp_directory_path() /
-              ("swarm_transport_test_" + std::to_string(::getpid()) + ".xml")) {
-    std::ofstream(path_) << "<dds/>\n";
-  }
-  ~ProfileFile() {
-    std::error_code ec;
-    std::filesystem::remove(path_, ec);
-  }
+  ProfileFile() : dir_("profile"), path_(dir_ / "profile.xml") { std::ofstream(path_) << "<dds/>\n"; }
   std::string path() const { return path_.string(); }
 
  private:
+  swarm::testing::TestDir dir_;
   std::filesystem::path path_;
 };
 
@@ -204,8 +198,8 @@ TEST(TransportOptions, DescribeNamesDomainAndMode) {
 }
 
 TEST(TransportPorts, DomainsInsideTheEphemeralRangeAreWarnedAbout) {
-  const std::string range = (std::filesystem::temp_directory_path() /
-                             ("port_range_" + std::to_string(::getpid()))).string();
+  const swarm::testing::TestDir dir;
+  const std::string range = (dir / "ip_local_port_range").string();
   std::ofstream(range) << "32768\t60999\n";
   TransportOptions o;
   o.domain_id = 0;

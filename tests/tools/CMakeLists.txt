@@ -45,7 +45,8 @@ add_dependencies(compose_test swarm)
 
 # swarm::process (tools/process): spawn, exit statuses and signals, log capture, the passed
 # descriptor, terminate-then-kill. Starts only /bin/sh, /bin/true, /bin/false, /bin/sleep.
-swarm_add_test(process_test SOURCES process_test.cpp DEPS swarm_process LABELS "unit;tools")
+swarm_add_test(process_test SOURCES process_test.cpp DEPS swarm_process swarm_test_support_lib
+  LABELS "unit;tools")
 
 # swarm-sim's JSON-lines progress (sim/progress.hpp), written to a pipe and parsed back.
 swarm_add_test(progress_test SOURCES progress_test.cpp DEPS swarm_sim_progress LABELS "unit;tools")

@@ -11,10 +11,13 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "tests/support/test_dir.hpp"
 
 namespace {
 
@@ -35,18 +38,17 @@ std::string slurp(const fs::path& p) {
 class ProcessTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("swarm_process_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    test_dir_.emplace();
+    dir_ = test_dir_->path();
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override { test_dir_.reset(); }
   SpawnOptions sh(const std::string& script) {
     SpawnOptions o;
     o.argv = {"/bin/sh", "-c", script};
     o.log = dir_ / "log.txt";
     return o;
   }
+  std::optional<swarm::testing::TestDir> test_dir_;  ///< the test's own folder (build tree)
   fs::path dir_;
   swarm::process::DefaultSigchld sigchld_;
 };
