@@ -64,8 +64,8 @@ if [[ -e "$work/out_bad" ]]; then echo "FAIL run_bad_scenario left $work/out_bad
 check bad_every 2 "every" -- "$swarm" run paper_fig5 --every 0 --out "$work/out_every" --in-process
 check unknown_option 2 "frobnicate" -- "$swarm" run --frobnicate
 check no_subcommand 2 "subcommand" -- "$swarm"
-# CLI11 reports the missing subcommand, not the unknown word (it does not say "frobnicate").
-check unknown_subcommand 2 "A subcommand is required" -- "$swarm" frobnicate
+# An unknown first word is named, with the subcommands there are.
+check unknown_subcommand 2 "unknown subcommand 'frobnicate' \(one of: run, validate, " -- "$swarm" frobnicate
 check every_negative 2 "--every" -- "$swarm" run paper_fig5 --every -1 --out "$work/out_every_neg" --in-process
 check max_rate_negative 2 "--max-rate" -- "$swarm" run paper_fig5 --max-rate -1 --out "$work/out_rate_neg"
 check plot_missing_dir 2 "no_such_run" -- "$swarm" plot "$work/no_such_run"
@@ -77,6 +77,15 @@ for f in trajectory.csv summary.json; do
   [[ -s "$work/out_ok/$f" ]] || { echo "FAIL run_short: no $f"; fails=$((fails + 1)); }
 done
 check progress_shown 0 "ticks/s" -- "$swarm" run paper_fig5 --set t_end=1 --out "$work/out_p" --in-process
+# The summary prints times for people: 7.64 s, not the double's 7.640000000000001.
+check summary_times 0 "converged at 7\.64 s" -- "$swarm" run paper_fig5 --out "$work/out_fig5" --in-process
+summary=$("$swarm" run paper_fig5 --out "$work/out_fig5" --in-process 2>/dev/null)
+if grep -qE '[0-9]\.[0-9]{7,}' <<<"$summary"; then
+  echo "FAIL summary_precision: a number with more than 6 decimals"; grep -E '[0-9]\.[0-9]{7,}' <<<"$summary"
+  fails=$((fails + 1))
+else
+  echo "ok   summary_precision"
+fi
 
 echo "$fails failed"
 [[ $fails -eq 0 ]] || exit 1

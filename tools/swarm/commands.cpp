@@ -3,9 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <string>
 
 #include "common/scenario.hpp"
 #include "sim/in_process_run.hpp"
@@ -28,25 +30,34 @@ std::filesystem::path plot_script() {
   return {};
 }
 
+// A number for people: 6 significant digits (a time 7.640000000000001 s prints as 7.64).
+std::string human(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
 }  // namespace
 
 void print_summary(const nlohmann::json& s, const std::filesystem::path& out) {
   std::cout << "scenario " << s.at("scenario").get<std::string>() << ": "
-            << s.at("status").get<std::string>() << ", t = " << s.at("t_end").get<double>() << " s, "
+            << s.at("status").get<std::string>() << ", t = " << human(s.at("t_end").get<double>()) << " s, "
             << s.at("ticks").get<long long>() << " ticks\n";
   for (const auto& u : s.at("uavs")) {
     const int assigned = u.at("final_assignment").get<int>();
     const auto& converged = u.at("convergence_time");
     std::cout << "  uav " << u.at("id") << ": " << u.at("status").get<std::string>() << ", assigned "
               << (assigned < 0 ? std::string("centroid") : "target " + std::to_string(assigned))
-              << ", final xy error " << u.at("final_error_xy").get<double>() << " m, converged at "
-              << (converged.is_null() ? std::string("never") : converged.dump() + " s") << "\n";
+              << ", final xy error " << human(u.at("final_error_xy").get<double>())
+              << " m, converged at "
+              << (converged.is_null() ? std::string("never") : human(converged.get<double>()) + " s")
+              << "\n";
   }
   if (const auto& m = s.at("min_pair_distance"); !m.is_null()) {
-    std::cout << "  min pair distance " << m.at("value").get<double>() << " m at t = " << m.at("t")
-              << " s (uavs " << m.at("pair").at(0) << ", " << m.at("pair").at(1) << ")\n";
+    std::cout << "  min pair distance " << human(m.at("value").get<double>()) << " m at t = "
+              << human(m.at("t").get<double>()) << " s (uavs " << m.at("pair").at(0) << ", " << m.at("pair").at(1) << ")\n";
   }
-  std::cout << "  collision (< " << s.at("collision_radius") << " m): "
+  std::cout << "  collision (< " << human(s.at("collision_radius").get<double>()) << " m): "
             << (s.at("collision").get<bool>() ? "YES " + s.at("collision_pairs").dump() : "no") << "\n";
   std::cout << "outputs in " << out.string() << "\n";
 }

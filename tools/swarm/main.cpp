@@ -94,6 +94,21 @@ int main(int argc, char** argv) {
   auto* plot_cmd = app.add_subcommand("plot", "Draw the PNG plots of a finished run");
   plot_cmd->add_option("out_dir", plot_dir, "Output folder of a run")->required()->check(CLI::ExistingDirectory);
 
+  // An unknown first word: CLI11 would only say "A subcommand is required", not naming it.
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      known = known || sub->check_name(word);
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "swarm: unknown subcommand '" << word << "' (one of: " << names
+                << ")\nRun with --help for more information.\n";
+      return swarm::kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
