@@ -33,6 +33,7 @@ def rows(path):
 
 
 def close(a, b):
+    """The suite's one tolerance rule (tests/support/compare.hpp); a NaN never agrees."""
     return abs(a - b) <= TOL * max(1.0, abs(a), abs(b))
 
 
@@ -55,10 +56,10 @@ def equal(ref_dir, run_dir):
         check(a["assignment_switches"] == b["assignment_switches"],
               f"uav {uid} assignment_switches {a['assignment_switches']} == {b['assignment_switches']}")
         check(a["status"] == b["status"], f"uav {uid} status {a['status']!r} == {b['status']!r}")
-        check(abs(a["final_error_xy"] - b["final_error_xy"]) <= TOL,
+        check(close(a["final_error_xy"], b["final_error_xy"]),
               f"uav {uid} final_error_xy {a['final_error_xy']} within {TOL} of {b['final_error_xy']}")
     m_run, m_ref = run["min_pair_distance"], ref["min_pair_distance"]
-    check(abs(m_run["value"] - m_ref["value"]) <= TOL,
+    check(close(m_run["value"], m_ref["value"]),
           f"min_pair_distance {m_run['value']!r} within {TOL} of {m_ref['value']!r}")
     check(m_run["pair"] == m_ref["pair"] and m_run["t"] == m_ref["t"],
           f"min_pair_distance pair/t {m_run['pair']}@{m_run['t']} == {m_ref['pair']}@{m_ref['t']}")
