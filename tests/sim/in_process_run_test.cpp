@@ -4,7 +4,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -286,10 +285,7 @@ targets:
   ASSERT_GT(faulted_at, 0u);
   EXPECT_LT(faulted_at, ticks.size() - 1);
   // The trajectory file holds only finite numbers.
-  const std::string csv = [&] {
-    std::ifstream in(dir / "trajectory.csv");
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  }();
+  const std::string csv = testing::read_text(dir / "trajectory.csv");
   EXPECT_EQ(csv.find("nan"), std::string::npos);
   EXPECT_EQ(csv.find("inf"), std::string::npos);
 }
