@@ -1,8 +1,9 @@
 # The plant and the in-process simulator: built from the same common/ and allocator/ code that
 # the distributed processes use.
-swarm_add_library(swarm_plant SOURCES plant.cpp DEPS swarm_vehicle_step swarm_scenario)
-swarm_add_library(swarm_swarm_guidance SOURCES swarm_guidance.cpp
-  DEPS swarm_plant swarm_guidance swarm_neighbour_grid swarm_run_metrics)
+swarm_add_library(swarm_failsafe SOURCES failsafe.cpp DEPS swarm_scenario)
+swarm_add_library(swarm_plant SOURCES plant.cpp DEPS swarm_vehicle_step swarm_scenario swarm_failsafe)
+swarm_add_library(swarm_swarm_guidance SOURCES swarm_guidance.cpp linked_tables.cpp
+  DEPS swarm_plant swarm_guidance swarm_neighbour_grid swarm_run_metrics swarm_links)
 swarm_add_library(swarm_run_outputs SOURCES run_outputs.cpp DEPS swarm_run_metrics)
 # Which agent flies which UAV (ready / lost / rejoin / lease flaps), without DDS.
 swarm_add_library(swarm_seats SOURCES seats.cpp)
@@ -22,7 +23,7 @@ if(SWARM_BUILD_DDS)
     DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs swarm_seats swarm_control_check
       swarm_distributed_summary
       swarm_dds_node swarm_liveliness_keeper swarm_assignment_digest swarm_conversions
-      swarm_scenario_yaml spdlog::spdlog)
+      swarm_scenario_yaml swarm_output_folder spdlog::spdlog)
   target_link_libraries(swarm_sim_app PUBLIC swarm_sim_progress)  # --progress-fd
   add_executable(swarm-sim swarm_sim_main.cpp)
   target_link_libraries(swarm-sim PRIVATE swarm_sim_app swarm_transport_cli spdlog::spdlog)

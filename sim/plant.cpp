@@ -8,6 +8,8 @@ namespace swarm {
 
 Plant::Plant(const Scenario& scenario)
     : params_{scenario.params.m, scenario.params.J},
+      failsafe_(FailsafeParams::from_scenario(scenario.params)),
+      failsafe_ticks_(failsafe_.timeout_ticks(scenario.params.dt)),
       dt_(scenario.params.dt),
       rz_min_(scenario.params.rz_min) {
   vehicles_.reserve(scenario.uavs.size());
@@ -27,11 +29,31 @@ void Plant::step(std::span<const InputVector> controls) {
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
     PlantVehicle& v = vehicles_[i];
     if (v.status != VehicleStatus::kActive) continue;
-    const VehicleStepResult next = step_vehicle(v.x, controls[i], dt_, params_, rz_min_);
-    v.x = next.x;
-    v.status = next.status;
+    v.watch.resolve(controls[i], v.x, v.altitude_cmd, failsafe_, params_, failsafe_ticks_);
+    advance(v, controls[i]);
   }
   ++tick_;
+}
+
+void Plant::step(std::span<const std::optional<InputVector>> controls) {
+  if (controls.size() != vehicles_.size()) {
+    throw std::invalid_argument("Plant::step: one control slot per vehicle expected");
+  }
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    PlantVehicle& v = vehicles_[i];
+    if (v.status != VehicleStatus::kActive) continue;
+    const InputVector u =
+        v.watch.resolve(controls[i], v.x, v.altitude_cmd, failsafe_, params_, failsafe_ticks_);
+    advance(v, u);
+  }
+  ++tick_;
+}
+
+void Plant::advance(PlantVehicle& v, const InputVector& u) {
+  v.applied_u = u;
+  const VehicleStepResult next = step_vehicle(v.x, u, dt_, params_, rz_min_);
+  v.x = next.x;
+  v.status = next.status;
 }
 
 }  // namespace swarm

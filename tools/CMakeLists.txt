@@ -6,13 +6,13 @@ add_subdirectory(process)
 # (tests/tools/compose_test.cpp); it is part of the command, not of the installed package.
 add_library(swarm_compose STATIC swarm/compose.cpp)
 target_include_directories(swarm_compose PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_compose PUBLIC swarm_scenario swarm_transport_options)
+target_link_libraries(swarm_compose PUBLIC swarm_scenario swarm_output_folder swarm_transport_options)
 swarm_warnings(swarm_compose)
 
 add_executable(swarm swarm/main.cpp swarm/commands.cpp swarm/launcher.cpp swarm/log.cpp)
 target_include_directories(swarm PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm PRIVATE swarm_compose swarm_in_process_run swarm_scenario swarm_process
-  swarm_sim_progress swarm_transport_cli swarm_topic_table CLI11::CLI11 spdlog::spdlog)
+  swarm_sim_progress swarm_transport_cli swarm_topic_table swarm_replay CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(swarm PRIVATE
   SWARM_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plot_run.py"
   SWARM_PLOT_SCRIPT_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/dds_swarm/plot_run.py")

@@ -50,3 +50,12 @@ swarm_add_test(process_test SOURCES process_test.cpp DEPS swarm_process swarm_te
 
 # swarm-sim's JSON-lines progress (sim/progress.hpp), written to a pipe and parsed back.
 swarm_add_test(progress_test SOURCES progress_test.cpp DEPS swarm_sim_progress LABELS "unit;tools")
+
+# Hostile scenario names (shell metacharacters, "..", absolute paths) and folder names with
+# quotes: refused without --out (exit 2 naming the key), nothing runs, nothing is written
+# elsewhere; `swarm run --plot` / `swarm plot` spawn the plot script without a shell.
+# In-process runs only (no DDS).
+add_test(NAME hostile_names
+  COMMAND ${SWARM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/hostile_names_test.sh $<TARGET_FILE:swarm>
+          ${CMAKE_CURRENT_BINARY_DIR}/hostile_names ${SWARM_PLOT_PYTHON})
+set_tests_properties(hostile_names PROPERTIES LABELS tools TIMEOUT 300)

@@ -23,10 +23,11 @@ using swarm::kExitOk;
 
 struct RunOptions {
   std::string scenario;             ///< path or builtin name; empty = default scenario
-  std::string out_dir;              ///< empty = out/<scenario name>
+  std::string out_dir;              ///< empty = out/<scenario name>, for a safe name only (exit 2 otherwise)
   std::vector<std::string> sets;    ///< --set key=value
   std::int64_t every = 1;           ///< trajectory every K-th tick
   bool plot = false;
+  bool replay = true;               ///< write OUT/replay.html after the run (--no-replay: false)
   bool quiet = false;
   bool in_process = false;          ///< true: run_in_process; false: the launcher (launcher.hpp)
   // Distributed run only (rejected with --in-process):
@@ -42,11 +43,19 @@ int run_command(const RunOptions& options, const std::atomic<bool>& stop);
 int validate_command(const std::string& scenario, const std::vector<std::string>& sets);
 int list_command();
 
-/// Prints the end-of-run summary of a summary.json (README "Outputs") to stdout. Throws
+/// Prints the end-of-run summary of a summary.json (docs/outputs.md) to stdout. Throws
 /// nlohmann::json::exception if a key it shows is missing or has the wrong type.
 void print_summary(const nlohmann::json& summary, const std::filesystem::path& out);
 
-/// Draws the PNG plots of a finished run with tools/plot_run.py (python3-matplotlib).
+/// Draws the PNG plots of a finished run with tools/plot_run.py (python3-matplotlib), started
+/// from an argument vector (fork/exec, no shell; any folder name). Exit 0, or 1 if the script
+/// is missing, cannot start or fails (its messages go to stderr).
 int plot_command(const std::string& out_dir);
+
+/// Writes OUT/replay.html of a finished run (docs/viewer.md). `scenario` (file or builtin
+/// name, with `sets`) is the scenario the run flew; empty = the builtin named in summary.json.
+/// Exit 2 (a message naming the file and line) on a missing, truncated or mismatched run folder.
+int view_command(const std::string& out_dir, const std::string& scenario,
+                 const std::vector<std::string>& sets, bool quiet = false);
 
 }  // namespace swarm::cli
