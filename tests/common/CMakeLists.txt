@@ -8,4 +8,5 @@ swarm_add_test(target_motion_test SOURCES target_motion_test.cpp DEPS swarm_targ
 # summary.json's metrics against hand-worked ticks, the closest pair against brute force.
 swarm_add_test(run_metrics_test SOURCES run_metrics_test.cpp DEPS swarm_run_metrics LABELS unit)
 include(scenario_tests.cmake)
-swarm_add_test(output_folder_test SOURCES output_folder_test.cpp DEPS swarm_output_folder LABELS unit)
+swarm_add_test(output_folder_test SOURCES output_folder_test.cpp DEPS swarm_output_folder swarm_test_support_lib
+  LABELS unit)

@@ -3,13 +3,14 @@
 // ScenarioError naming the file and the key `name` that tells to pass --out. A symbolic
 // link out/<name> leading out of out/ is refused too.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "common/output_folder.hpp"
 #include "common/scenario.hpp"
+#include "tests/support/test_dir.hpp"
 
 namespace swarm {
 namespace {
@@ -63,16 +64,17 @@ class InTempDir : public ::testing::Test {
  protected:
   void SetUp() override {
     old_ = fs::current_path();
-    dir_ = fs::temp_directory_path() / ("output_folder_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    test_dir_.emplace();  // the test's own folder under the build tree
+    dir_ = test_dir_->path();
     fs::create_directories(dir_ / "work" / "out");
     fs::create_directories(dir_ / "elsewhere");
     fs::current_path(dir_ / "work");
   }
   void TearDown() override {
     fs::current_path(old_);
-    fs::remove_all(dir_);
+    test_dir_.reset();
   }
+  std::optional<swarm::testing::TestDir> test_dir_;
   fs::path old_, dir_;
 };
 
