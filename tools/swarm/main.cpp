@@ -104,6 +104,21 @@ int main(int argc, char** argv) {
                        "The scenario file the run flew (default: the builtin named in summary.json)");
   view_cmd->add_option("--set", view_sets, "The run's --set overrides")->take_all();
 
+  // An unknown first word: CLI11 would only say "A subcommand is required", not naming it.
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      known = known || sub->check_name(word);
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "swarm: unknown subcommand '" << word << "' (one of: " << names
+                << ")\nRun with --help for more information.\n";
+      return swarm::kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
