@@ -15,6 +15,7 @@ endif()
 option(SWARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SWARM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SWARM_BUILD_DDS "Build the Fast DDS processes (swarm-sim, swarm-agent)" ON)
+option(SWARM_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only: preset fuzz)" OFF)
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -56,6 +57,12 @@ if(SWARM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+# libFuzzer targets and their CTest smoke runs (label fuzz): docs/fuzzing.md.
+if(SWARM_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
 
 # Libraries, headers, IDL and the CMake package (find_package(dds_swarm)): see the file.
