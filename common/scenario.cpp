@@ -6,6 +6,7 @@
 
 #include <numbers>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Eigenvalues>
@@ -19,6 +20,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <span>
 #include <string_view>
 #include <system_error>
@@ -150,6 +152,55 @@ constexpr std::string_view kCircleKeys[] = {"type", "radius", "omega", "phase_de
 // ---------------------------------------------------------------------------------------
 // The parse context: where things are, and how to complain about them
 // ---------------------------------------------------------------------------------------
+
+// Where documents start: the mark of each document's first node (of its start, when empty).
+class DocumentMarks : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    starts.push_back(mark);
+    first_node_seen_ = false;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(m);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& m) {
+    if (!first_node_seen_ && !starts.empty()) starts.back() = m;
+    first_node_seen_ = true;
+  }
+  bool first_node_seen_ = false;
+};
+
+// The line (1-based) where a second YAML document of `text` starts, 0 if there is none.
+// Not YAML::LoadAll: on some malformed text (e.g. "{}, a") yaml-cpp 0.7 returns an empty
+// document again and again without consuming input, and LoadAll never returns (its memory
+// grows without bound). A scenario holds one document, so at most two are looked at.
+int second_document_line(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentMarks marks;
+  while (marks.starts.size() < 2 && parser.HandleNextDocument(marks)) {
+  }
+  if (marks.starts.size() < 2) return 0;
+  const YAML::Mark& m = marks.starts[1];
+  return m.is_null() ? 1 : m.line + 1;
+}
 
 int mark_line(const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
@@ -815,23 +866,24 @@ ParamOverride parse_override(const std::string& assignment) {
 
 Scenario parse_scenario(const std::string& text, const std::string& source,
                         const std::vector<ParamOverride>& overrides) {
-  std::vector<YAML::Node> docs;
+  YAML::Node root;
+  int second_line = 0;
   try {
-    docs = YAML::LoadAll(text);
+    root = YAML::Load(text);
+    second_line = second_document_line(text);
   } catch (const YAML::Exception& e) {
     throw ScenarioError(source, e.mark.is_null() ? 0 : e.mark.line + 1, "",
                         "YAML syntax error: " + e.msg);
   }
-  if (docs.empty() || docs.front().IsNull()) {
+  if (!root || root.IsNull()) {
     throw ScenarioError(source, 1, "",
                         "empty scenario: expected a mapping with name, description, params, "
                         "uavs and targets");
   }
-  if (docs.size() > 1) {
-    throw ScenarioError(source, mark_line(docs[1]), "",
+  if (second_line != 0) {
+    throw ScenarioError(source, second_line, "",
                         "more than one YAML document; a scenario file holds exactly one");
   }
-  YAML::Node root = docs.front();
   if (!root.IsMap()) {
     throw ScenarioError(source, mark_line(root), "",
                         "expected a mapping with name, description, params, uavs and targets; got " +

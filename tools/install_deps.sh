@@ -4,6 +4,8 @@
 #   tools/install_deps.sh --docker   also docker.io, docker-compose, mmdebstrap and uidmap
 #   tools/install_deps.sh --build    only what building swarm, swarm-sim and swarm-agent
 #                                    needs (the image's builder stage, docker/Dockerfile)
+#   tools/install_deps.sh --fuzz     also clang and its sanitizer / libFuzzer runtime (the
+#                                    fuzz preset, docs/fuzzing.md)
 # Runs apt-get as root (through sudo when not root). Does nothing when all are present.
 set -euo pipefail
 
@@ -17,11 +19,13 @@ test_packages=(
   python3 python3-matplotlib
   iproute2 tcpdump util-linux procps
 )
+fuzz_packages=(clang-14 libclang-rt-14-dev)
 case "${1:-}" in
   "") packages=("${build_packages[@]}" "${test_packages[@]}") ;;
   --docker) packages=("${build_packages[@]}" "${test_packages[@]}" docker.io docker-compose mmdebstrap uidmap) ;;
   --build) packages=("${build_packages[@]}") ;;
-  *) echo "usage: tools/install_deps.sh [--docker | --build]" >&2; exit 2 ;;
+  --fuzz) packages=("${build_packages[@]}" "${test_packages[@]}" "${fuzz_packages[@]}") ;;
+  *) echo "usage: tools/install_deps.sh [--docker | --build | --fuzz]" >&2; exit 2 ;;
 esac
 
 missing=()

@@ -6,18 +6,24 @@
 #   tools/test.sh --docker   also install docker.io, docker-compose and mmdebstrap, and start
 #                            a Docker daemon for the docker tests when none answers (root
 #                            only; its log is build/dockerd.log; it is stopped again at the end)
+#   tools/test.sh --fuzz     also install clang, build the libFuzzer targets (preset fuzz,
+#                            build-fuzz/) and run each for 20 s from its corpus (label fuzz,
+#                            docs/fuzzing.md)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 asan=0
 docker=0
+fuzz=0
 for a in "$@"; do
   case "$a" in
     --asan) asan=1 ;;
     --docker) docker=1 ;;
-    *) echo "usage: tools/test.sh [--asan] [--docker]" >&2; exit 2 ;;
+    --fuzz) fuzz=1 ;;
+    *) echo "usage: tools/test.sh [--asan] [--docker] [--fuzz]" >&2; exit 2 ;;
   esac
 done
 if [[ $docker -eq 1 ]]; then tools/install_deps.sh --docker; else tools/install_deps.sh; fi
+if [[ $fuzz -eq 1 ]]; then tools/install_deps.sh --fuzz; fi
 jobs=$(nproc)
 
 cmake --preset default >/dev/null
@@ -87,4 +93,13 @@ if [[ $asan -eq 1 ]]; then
   # under ASan timing (SEGV in WLP::sub_liveliness_changed on its receive thread,
   # docs/faults.md "Known limits"); with acknowledgements once per heartbeat period it passed 7 of 7.
   ctest --preset asan -j "$jobs" -L 'unit|scenario|tools|integration|network'
+fi
+
+if [[ $fuzz -eq 1 ]]; then
+  # The clang tree builds only the fuzz drivers and the libraries they link (target fuzzers).
+  fuzz_start=$SECONDS
+  cmake --preset fuzz >/dev/null
+  cmake --build --preset fuzz -j "$jobs"
+  ctest --preset fuzz -j "$jobs"
+  echo "test.sh: fuzz build and smoke runs took $((SECONDS - fuzz_start)) s"
 fi

@@ -833,6 +833,9 @@ TEST(ScenarioErrors, NotAScenarioDocument) {
   EXPECT_TRUE(fails_with("- a\n- b\n", 1, "", "expected a mapping"));
   EXPECT_TRUE(fails_with(std::string(kBase) + "---\nname: second\n", 30, "",
                          "more than one YAML document"));
+  // yaml-cpp 0.7's LoadAll never returned on this (found by fuzz/fuzz_scenario).
+  EXPECT_TRUE(fails_with("{}, a", 1, "", "more than one YAML document"));
+  EXPECT_TRUE(fails_with("{name: x}, [1]]", 1, "", "YAML syntax error: illegal flow end"));
 }
 
 TEST(ScenarioErrors, NonFiniteNumbers) {
