@@ -44,7 +44,8 @@ endfunction()
 
 swarm_add_fuzzer(fuzz_scenario SOURCES fuzz_scenario.cpp
   DEPS swarm_scenario swarm_scenario_yaml DICT scenario.dict)
-swarm_add_fuzzer(fuzz_wire SOURCES fuzz_wire.cpp wire_types.cpp DEPS swarm_idl)
+swarm_add_fuzzer(fuzz_wire SOURCES fuzz_wire.cpp wire_types.cpp
+  DEPS swarm_idl swarm_conversions swarm_inbox swarm_scenario)
 
 # The generator of the wire seed corpus (fuzz/corpus/fuzz_wire/*.cdr): a plain program.
 #   cmake --build build-fuzz --target fuzz_wire_corpus

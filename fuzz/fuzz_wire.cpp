@@ -6,23 +6,87 @@
 // Contract checked: deserialize() returns true or false and throws nothing (a DataReader
 // calls it when a sample is taken, in the process's listener); a sample it accepts
 // serialises back to bytes that deserialise to a sample that serialises identically; getKey
-// works on it; the validation then refuses or accepts it without crashing.
+// works on it; the validation then refuses or accepts it without crashing (what it runs:
+// validate() below; docs/fuzzing.md lists what is not reachable as a pure function yet).
 
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include <fastcdr/exceptions/BadParamException.h>
 
+#include "agent/inbox.hpp"
+#include "common/scenario.hpp"
 #include "fuzz/wire_types.hpp"
+#include "middleware/conversions.hpp"
 
 namespace {
 
 using namespace swarm::msgs;
 using swarm::fuzz::HeaderMode;
 using swarm::fuzz::WireType;
+namespace mw = swarm::middleware;
+
+// The agent's pure checks (agent/inbox.hpp), as SwarmAgent configures them for a run of
+// four UAVs (ids 1..4) and four targets, seen by the agent of UAV 1: lockstep and realtime.
+mw::Inbox make_inbox(bool lockstep) {
+  return mw::Inbox(mw::Inbox::Config{1, {1, 2, 3, 4}, 4, lockstep});
+}
+const mw::SenderKey kOwner{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+const mw::SenderKey kStranger{};
+
+// What SwarmAgent (agent/swarm_agent.cpp) and SwarmSimApp (sim/swarm_sim_app.cpp) do with a
+// taken sample, as far as it is in pure units: the conversion of middleware/conversions.hpp,
+// then the Inbox (rows, poses, ticks, READY owners) and the ScenarioInfo parse.
+void validate(const ScenarioInfo& s) {
+  try {
+    (void)mw::from_scenario_info(s);
+  } catch (const swarm::ScenarioError&) {
+  } catch (const std::invalid_argument&) {
+  }  // the documented refusals of an unusable ScenarioInfo
+}
+void validate(const RunStatus& s) { (void)mw::from_msg(s.phase()); }
+void validate(const TickInfo& s) {
+  const mw::TickAnnouncement t = mw::from_msg(s);
+  for (bool lockstep : {true, false}) {
+    mw::Inbox inbox = make_inbox(lockstep);
+    if (!t.finished) inbox.announce(t.tick);
+  }
+}
+void validate(const UavState& s) { (void)mw::from_msg(s); }
+template <class Sample>
+void offer(const Sample& sample) {
+  for (bool lockstep : {true, false}) {
+    mw::Inbox inbox = make_inbox(lockstep);
+    inbox.announce(sample.tick);
+    for (const auto& from : {kStranger, kOwner}) {
+      if constexpr (std::is_same_v<Sample, mw::RowSample>) {
+        (void)inbox.offer_row(sample, from);
+      } else {
+        (void)inbox.offer_pose(sample, from);
+      }
+    }
+    (void)inbox.owner_ready(2, kOwner);
+    inbox.begin_tick(sample.tick);
+    (void)inbox.row(sample.tick, 2);
+    (void)inbox.pose(sample.tick, 2);
+  }
+}
+void validate(const TargetDistances& s) { offer(mw::from_msg(s)); }
+void validate(const Pose& s) { offer(mw::from_msg(s)); }
+void validate(const Control& s) { (void)mw::from_msg(s); }
+void validate(const AgentStatus& s) {
+  if (s.state() != AGENT_READY) return;
+  for (bool lockstep : {true, false}) {
+    mw::Inbox inbox = make_inbox(lockstep);
+    (void)inbox.offer_row(mw::RowSample{0, {s.uav_id(), true, Eigen::Vector3d::Zero(), {1.0, 2.0, 3.0, 4.0}}}, kOwner);
+    (void)inbox.owner_ready(s.uav_id(), kOwner);
+  }
+}
 
 // KNOWN BUG (docs/fuzzing.md, "Findings"): the generated deserialize() catches only
 // NotEnoughMemoryException; fastcdr's BadParamException (an encapsulation kind other than
@@ -67,6 +131,7 @@ void check(const std::vector<std::uint8_t>& payload) {
   PubSub type;
   eprosima::fastrtps::rtps::InstanceHandle_t handle;
   (void)type.getKey(&sample, &handle, false);
+  validate(sample);
 }
 
 }  // namespace
