@@ -12,6 +12,12 @@ swarm_add_library(swarm_guidance SOURCES guidance.cpp
   DEPS swarm_controller swarm_repulsion swarm_target_motion swarm_assignment swarm_scenario)
 swarm_add_library(swarm_next_row SOURCES next_row.cpp
   DEPS swarm_vehicle_step swarm_guidance swarm_footprint_output swarm_target_motion)
+# Emulated links and the age rule (MODEL.md §9, §10), and what the summary reports of them.
+swarm_add_library(swarm_links SOURCES links.cpp DEPS Eigen3::Eigen)
+swarm_add_library(swarm_link_metrics SOURCES link_metrics.cpp
+  DEPS swarm_links swarm_assignment nlohmann_json::nlohmann_json)
 swarm_add_library(swarm_run_metrics SOURCES run_metrics.cpp
-  DEPS swarm_guidance nlohmann_json::nlohmann_json)
+  DEPS swarm_guidance swarm_link_metrics nlohmann_json::nlohmann_json)
 include(scenario.cmake)
+# The default output folder out/<scenario name> and the safe-name rule (no I/O).
+swarm_add_library(swarm_output_folder SOURCES output_folder.cpp DEPS swarm_scenario)

@@ -4,7 +4,9 @@
 #   tools/install_deps.sh --docker   also docker.io, docker-compose, mmdebstrap and uidmap
 #   tools/install_deps.sh --build    only what building swarm, swarm-sim and swarm-agent
 #                                    needs (the image's builder stage, docker/Dockerfile)
-#   tools/install_deps.sh --fuzz     also clang and its sanitizer / libFuzzer runtime (the
+#   tools/install_deps.sh --viewer   only what the replay page's browser test needs
+#                                    (tests/viewer: headless chromium driven by selenium)
+#   tools/install_deps.sh --fuzz     only clang and its sanitizer / libFuzzer runtime (the
 #                                    fuzz preset, docs/fuzzing.md)
 # Runs apt-get as root (through sudo when not root). Does nothing when all are present.
 set -euo pipefail
@@ -19,13 +21,15 @@ test_packages=(
   python3 python3-matplotlib
   iproute2 tcpdump util-linux procps
 )
+viewer_packages=(chromium chromium-driver python3-selenium)
 fuzz_packages=(clang-14 libclang-rt-14-dev)
 case "${1:-}" in
   "") packages=("${build_packages[@]}" "${test_packages[@]}") ;;
   --docker) packages=("${build_packages[@]}" "${test_packages[@]}" docker.io docker-compose mmdebstrap uidmap) ;;
   --build) packages=("${build_packages[@]}") ;;
-  --fuzz) packages=("${build_packages[@]}" "${test_packages[@]}" "${fuzz_packages[@]}") ;;
-  *) echo "usage: tools/install_deps.sh [--docker | --build | --fuzz]" >&2; exit 2 ;;
+  --viewer) packages=("${viewer_packages[@]}") ;;
+  --fuzz) packages=("${fuzz_packages[@]}") ;;
+  *) echo "usage: tools/install_deps.sh [--docker | --build | --viewer | --fuzz]" >&2; exit 2 ;;
 esac
 
 missing=()
