@@ -6,6 +6,8 @@
 #                                    needs (the image's builder stage, docker/Dockerfile)
 #   tools/install_deps.sh --viewer   only what the replay page's browser test needs
 #                                    (tests/viewer: headless chromium driven by selenium)
+#   tools/install_deps.sh --fuzz     only clang and its sanitizer / libFuzzer runtime (the
+#                                    fuzz preset, docs/fuzzing.md)
 # Runs apt-get as root (through sudo when not root). Does nothing when all are present.
 set -euo pipefail
 
@@ -20,12 +22,14 @@ test_packages=(
   iproute2 tcpdump util-linux procps
 )
 viewer_packages=(chromium chromium-driver python3-selenium)
+fuzz_packages=(clang-14 libclang-rt-14-dev)
 case "${1:-}" in
   "") packages=("${build_packages[@]}" "${test_packages[@]}") ;;
   --docker) packages=("${build_packages[@]}" "${test_packages[@]}" docker.io docker-compose mmdebstrap uidmap) ;;
   --build) packages=("${build_packages[@]}") ;;
   --viewer) packages=("${viewer_packages[@]}") ;;
-  *) echo "usage: tools/install_deps.sh [--docker | --build | --viewer]" >&2; exit 2 ;;
+  --fuzz) packages=("${fuzz_packages[@]}") ;;
+  *) echo "usage: tools/install_deps.sh [--docker | --build | --viewer | --fuzz]" >&2; exit 2 ;;
 esac
 
 missing=()
