@@ -17,12 +17,12 @@
 #include <type_traits>
 #include <vector>
 
-#include <fastcdr/exceptions/BadParamException.h>
 
 #include "agent/inbox.hpp"
 #include "common/scenario.hpp"
 #include "fuzz/wire_types.hpp"
 #include "middleware/conversions.hpp"
+#include "middleware/guarded_type.hpp"
 
 namespace {
 
@@ -88,28 +88,12 @@ void validate(const AgentStatus& s) {
   }
 }
 
-// KNOWN BUG (docs/fuzzing.md, "Findings"): the generated deserialize() catches only
-// NotEnoughMemoryException; fastcdr's BadParamException (an encapsulation kind other than
-// CDR/PL_CDR, a boolean byte other than 0 or 1) escapes it, and Fast DDS 2.9.1 does not catch
-// it in take_next_sample either, so one such sample ends the process. Until the processes
-// register types whose deserialize() catches it, it counts as a refusal here;
-// SWARM_FUZZ_STRICT=1 makes it a crash again (reproducers: fuzz/findings/).
-bool strict() {
-  static const bool on = [] {
-    const char* v = std::getenv("SWARM_FUZZ_STRICT");
-    return v != nullptr && v[0] == '1';
-  }();
-  return on;
-}
-
+// Through the type the processes register (middleware/guarded_type.hpp): a malformed
+// sample must come back as a refusal (false), never as an exception (docs/fuzzing.md,
+// finding 2; reproducers in fuzz/findings/).
 template <class PubSub, class T>
 bool deserialize(const std::vector<std::uint8_t>& payload, T& sample) {
-  if (strict()) return swarm::fuzz::deserialize<PubSub>(payload, sample);
-  try {
-    return swarm::fuzz::deserialize<PubSub>(payload, sample);
-  } catch (const eprosima::fastcdr::exception::BadParamException&) {
-    return false;
-  }
+  return swarm::fuzz::deserialize<mw::GuardedPubSubType<PubSub>>(payload, sample);
 }
 
 template <class PubSub, class T>
