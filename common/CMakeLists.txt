@@ -20,4 +20,4 @@ swarm_add_library(swarm_run_metrics SOURCES run_metrics.cpp
   DEPS swarm_guidance swarm_link_metrics nlohmann_json::nlohmann_json)
 include(scenario.cmake)
 # The default output folder out/<scenario name> and the safe-name rule (no I/O).
-swarm_add_library(swarm_output_folder SOURCES output_folder.cpp DEPS swarm_scenario)
+swarm_add_library(swarm_output_folder SOURCES output_folder.cpp DEPS swarm_scenario swarm_scenario_yaml)

@@ -5,6 +5,8 @@
 #include <string>
 #include <system_error>
 
+#include "common/scenario_yaml.hpp"
+
 namespace swarm {
 namespace {
 
@@ -13,24 +15,8 @@ bool allowed(char c) {
          c == '_' || c == '-';
 }
 
-/// `s` in double quotes, with quotes, backslashes and control bytes escaped (safe to print).
-std::string shown(std::string_view s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (u < 0x20 || u == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", u);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
+/// `s` in double quotes, escaped (safe to print).
+std::string shown(std::string_view s) { return yaml_quoted(s); }
 
 }  // namespace
 

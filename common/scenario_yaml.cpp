@@ -9,24 +9,6 @@
 namespace swarm {
 namespace {
 
-// YAML double-quoted scalar: escape backslash, quote and control characters.
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (const char ch : text) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      out += buf;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
-}
 
 const char* motion_name(TargetMotionSpec::Type t) {
   switch (t) {
@@ -67,8 +49,8 @@ void write_params(std::ostringstream& y, const ScenarioParams& p) {
 
 std::string scenario_to_yaml(const Scenario& s) {
   std::ostringstream y;
-  y << "name: " << quoted(s.name) << "\n";
-  y << "description: " << quoted(s.description) << "\n";
+  y << "name: " << yaml_quoted(s.name) << "\n";
+  y << "description: " << yaml_quoted(s.description) << "\n";
   y << "params:\n";
   write_params(y, s.params);
   y << "uavs:\n";
@@ -96,6 +78,24 @@ std::string scenario_to_yaml(const Scenario& s) {
     y << ", seed: " << l.seed << "}\n";
   }
   return y.str();
+}
+
+std::string yaml_quoted(std::string_view text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
 }
 
 }  // namespace swarm

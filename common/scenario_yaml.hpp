@@ -4,6 +4,7 @@
 // agent flies exactly the parameters the sim integrates, overrides included.
 
 #include <string>
+#include <string_view>
 
 #include "common/scenario.hpp"
 
@@ -11,5 +12,9 @@ namespace swarm {
 
 /// YAML text of `scenario`; parse_scenario(to_yaml(s), ...) == s, field for field.
 std::string scenario_to_yaml(const Scenario& scenario);
+
+/// `text` as a YAML double-quoted scalar (also JSON string syntax): quote and backslash
+/// escaped, control bytes (and DEL) as \xNN. Safe to print and to write into YAML.
+std::string yaml_quoted(std::string_view text);
 
 }  // namespace swarm

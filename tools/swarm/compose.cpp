@@ -14,6 +14,7 @@
 #include <system_error>
 
 #include "common/output_folder.hpp"
+#include "common/scenario_yaml.hpp"
 #include "middleware/transport_options.hpp"
 #include "tools/swarm/commands.hpp"
 
@@ -109,23 +110,9 @@ bool valid_user(const std::string& s) {
 /// A YAML double-quoted scalar (JSON string syntax is valid YAML) with every '$' doubled:
 /// Compose substitutes ${VAR} / $VAR in values and reads "$$" as one literal '$'.
 std::string q(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '$') {
-      out += "$$";
-    } else if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (u < 0x20 || u == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", u);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
+  std::string doubled;
+  for (const char c : s) doubled += c == '$' ? std::string("$$") : std::string(1, c);
+  return yaml_quoted(doubled);
 }
 
 /// The DDS options of the process at `self`: its own interface, every other container as a
