@@ -28,7 +28,10 @@ TEST(CustomAgent, FliesBesideStockAgents) {
   // Nearest-target: UAV 3 flies to a target where the greedy allocation sends it to the
   // centroid, and its digest is that of its own allocation.
   const auto mismatch = s["distributed"]["assignment_mismatch_ticks"].get<std::int64_t>();
-  EXPECT_GT(mismatch, 0) << "the sim did not notice the custom agent's assignment";
+  // The assignments differ from t ~ 3.9 s on: short (ASan) runs end before that. (An ASan run
+  // to t = 8 s met a new-delete-type-mismatch inside Fast DDS 2.9.1's ~RTPSReader at the
+  // sim's exit — docs/faults.md, known limits.)
+  if (!short_runs()) EXPECT_GT(mismatch, 0) << "the sim did not notice the custom agent's assignment";
   EXPECT_LE(mismatch, s["ticks"].get<std::int64_t>());
   std::cout << "[ measured ] assignment mismatch at " << mismatch << " of " << s["ticks"]
             << " ticks\n";
