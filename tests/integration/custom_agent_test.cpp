@@ -9,7 +9,8 @@ namespace swarm::testing {
 namespace {
 
 TEST(CustomAgent, FliesBesideStockAgents) {
-  const std::vector<std::string> sets{short_runs() ? "t_end=3" : "t_end=20"};
+  // Short runs (ASan) still need the part where the assignments differ: from t ~ 3.9 s on.
+  const std::vector<std::string> sets{short_runs() ? "t_end=8" : "t_end=20"};
   LocalSwarm swarm("custom_agent", test_domain(17));
   swarm.start_sim("paper_fig5", sets, {"--quiet"});
   swarm.start_agent(1);
@@ -28,10 +29,7 @@ TEST(CustomAgent, FliesBesideStockAgents) {
   // Nearest-target: UAV 3 flies to a target where the greedy allocation sends it to the
   // centroid, and its digest is that of its own allocation.
   const auto mismatch = s["distributed"]["assignment_mismatch_ticks"].get<std::int64_t>();
-  // The assignments differ from t ~ 3.9 s on: short (ASan) runs end before that. (An ASan run
-  // to t = 8 s met a new-delete-type-mismatch inside Fast DDS 2.9.1's ~RTPSReader at the
-  // sim's exit — docs/faults.md, known limits.)
-  if (!short_runs()) EXPECT_GT(mismatch, 0) << "the sim did not notice the custom agent's assignment";
+  EXPECT_GT(mismatch, 0) << "the sim did not notice the custom agent's assignment";
   EXPECT_LE(mismatch, s["ticks"].get<std::int64_t>());
   std::cout << "[ measured ] assignment mismatch at " << mismatch << " of " << s["ticks"]
             << " ticks\n";
