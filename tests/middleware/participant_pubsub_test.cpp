@@ -133,29 +133,7 @@ TEST(ParticipantPubSub, TwoParticipantsThroughTheDiscoveryServer) {
 }
 
 TEST(ParticipantXml, LoopbackProfileCreatesAParticipant) {
-  const test_support::TempFile f("loopback_create.xml", test_support::xml_profiles(R"(
-    <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>swarm_test_lo_udp</transport_id>
-        <type>UDPv4</type>
-        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
-        <maxInitialPeersRange>16</maxInitialPeersRange>
-      </transport_descriptor>
-    </transport_descriptors>
-    <participant profile_name="swarm_test_loopback_create">
-      <rtps>
-        <useBuiltinTransports>false</useBuiltinTransports>
-        <userTransports><transport_id>swarm_test_lo_udp</transport_id></userTransports>
-        <builtin>
-          <metatrafficUnicastLocatorList>
-            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-          </metatrafficUnicastLocatorList>
-          <initialPeersList>
-            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-          </initialPeersList>
-        </builtin>
-      </rtps>
-    </participant>)"));
+  const test_support::TempFile f("loopback_create.xml", test_support::loopback_profile("swarm_test_loopback_create"));
   TransportOptions o;
   o.mode = TransportMode::kXmlProfile;
   o.profile_file = f.path();

@@ -25,6 +25,7 @@ using eprosima::fastrtps::rtps::IPLocator;
 using eprosima::fastrtps::rtps::Locator_t;
 using test_support::TempFile;
 using test_support::xml_profiles;
+using test_support::loopback_profile;
 
 const frtps::UDPv4TransportDescriptor* only_udpv4(const fdds::DomainParticipantQos& qos) {
   const auto& t = qos.transport().user_transports;
@@ -301,29 +302,7 @@ TEST(ParticipantXml, ProfileWithBuiltinTransportsIsRefused) {
 }
 
 TEST(ParticipantXml, LoopbackProfileIsAcceptedAndApplied) {
-  const TempFile f("loopback.xml", xml_profiles(R"(
-    <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>swarm_test_lo_udp</transport_id>
-        <type>UDPv4</type>
-        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
-        <maxInitialPeersRange>16</maxInitialPeersRange>
-      </transport_descriptor>
-    </transport_descriptors>
-    <participant profile_name="swarm_test_loopback">
-      <rtps>
-        <useBuiltinTransports>false</useBuiltinTransports>
-        <userTransports><transport_id>swarm_test_lo_udp</transport_id></userTransports>
-        <builtin>
-          <metatrafficUnicastLocatorList>
-            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-          </metatrafficUnicastLocatorList>
-          <initialPeersList>
-            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-          </initialPeersList>
-        </builtin>
-      </rtps>
-    </participant>)"));
+  const TempFile f("loopback.xml", loopback_profile("swarm_test_loopback"));
   TransportOptions o;
   o.mode = TransportMode::kXmlProfile;
   o.profile_file = f.path();

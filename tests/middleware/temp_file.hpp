@@ -33,4 +33,32 @@ inline std::string xml_profiles(const std::string& body) {
 )";
 }
 
+/// A loopback-only participant profile named `profile_name` (UDPv4 on 127.0.0.1, builtin
+/// transports off, metatraffic and initial peers on 127.0.0.1), as a whole XML file.
+inline std::string loopback_profile(const std::string& profile_name) {
+  return xml_profiles(R"(
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>swarm_test_lo_udp</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+        <maxInitialPeersRange>16</maxInitialPeersRange>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name=")" + profile_name + R"(">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>swarm_test_lo_udp</transport_id></userTransports>
+        <builtin>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>)");
+}
+
 }  // namespace swarm::middleware::test_support
