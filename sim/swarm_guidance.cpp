@@ -45,6 +45,17 @@ const Assignment& SwarmGuidance::assign_active(const Plant& plant, TickRecord& r
   return assignment_;
 }
 
+// Guidance of vehicle i (plant order) toward `target` among neighbours_: its record and control.
+void SwarmGuidance::steer(const PlantVehicle& v, std::size_t i, int target, const TargetField& field,
+                          TickRecord& record, std::vector<InputVector>& controls) const {
+  const GuidanceResult g = compute_guidance(v.id, v.altitude_cmd, v.x, target, field, neighbours_, config_);
+  UavTickRecord& r = record.uavs[i];
+  r.ref = g.ref.R;
+  r.target_index = g.target_index;
+  r.u = g.control.u;
+  controls[i] = g.control.u;
+}
+
 void SwarmGuidance::decide(const Plant& plant, TickRecord& record,
                            std::vector<InputVector>& controls) {
   const auto vehicles = plant.vehicles();
@@ -69,13 +80,7 @@ void SwarmGuidance::decide(const Plant& plant, TickRecord& record,
     // The assignment is sorted by uav id, as bodies_ is: entry b belongs to this vehicle.
     const int target = assignment.entries.at(b).uav_id == v.id ? assignment.entries[b].target_index
                                                                : assignment.target_of(v.id);
-    const GuidanceResult g =
-        compute_guidance(v.id, v.altitude_cmd, v.x, target, field, neighbours_, config_);
-    UavTickRecord& r = record.uavs[i];
-    r.ref = g.ref.R;
-    r.target_index = g.target_index;
-    r.u = g.control.u;
-    controls[i] = g.control.u;
+    steer(v, i, target, field, record, controls);
   }
 }
 
@@ -130,13 +135,7 @@ void SwarmGuidance::decide_linked(const Plant& plant, TickRecord& record,
     for (const auto& e : links_->poses(i).entries()) {
       if (usable(record.k, e.sent_tick, age_limit)) neighbours_.push_back(e.sample);
     }
-    const GuidanceResult g =
-        compute_guidance(v.id, v.altitude_cmd, v.x, target, field, neighbours_, config_);
-    UavTickRecord& r = record.uavs[i];
-    r.ref = g.ref.R;
-    r.target_index = g.target_index;
-    r.u = g.control.u;
-    controls[i] = g.control.u;
+    steer(v, i, target, field, record, controls);
     tick->decisions.push_back(std::move(d));
   }
   record.links = std::move(tick);

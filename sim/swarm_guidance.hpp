@@ -39,6 +39,8 @@ class SwarmGuidance {
   const TargetField& field() const { return field_; }
 
  private:
+  void steer(const PlantVehicle& v, std::size_t i, int target, const TargetField& field,
+             TickRecord& record, std::vector<InputVector>& controls) const;
   void decide_linked(const Plant& plant, TickRecord& record, std::vector<InputVector>& controls,
                      const TargetField& field, const Assignment& reference);
 
