@@ -78,7 +78,7 @@ Decision Inbox::check_row(const RowSample& s, const SenderKey& from) {
   auto no = [&](Reason why) { return refuse(topic, r.uav_id, s.tick, why); };
   if (config_.known_ids.count(r.uav_id) == 0) return no(Reason::kUnknownId);
   if (r.distances.size() != config_.num_targets) return no(Reason::kWrongDistanceCount);
-  bool finite = all_finite({r.gamma.x(), r.gamma.y(), r.gamma.z()});
+  bool finite = all_finite({r.gamma.x(), r.gamma.y(), r.gamma.z(), s.body.x(), s.body.y(), s.body.z()});
   bool negative = false;
   for (double d : r.distances) {
     finite = finite && std::isfinite(d);

@@ -39,6 +39,7 @@ using SenderKey = std::array<std::uint8_t, 12>;
 struct RowSample {
   std::int64_t tick = 0;
   DistanceRow row;  ///< row.uav_id: the sender's UAV
+  Eigen::Vector3d body = Eigen::Vector3d::Zero();  ///< [m] sender's body position at `tick`
 };
 
 /// A Pose sample in model terms (theta, v, vz cross the wire and are checked, not used).

@@ -555,7 +555,8 @@ SwarmAgent::Impl::Next SwarmAgent::Impl::exchange_rows(std::unique_lock<std::mut
                                                        const TickAnnouncement& tick) {
   if (!work.row_sent) {
     work.own_row = core->own_row(work.own_state->t, work.own_state->x);
-    msgs::TargetDistances td = to_msg(run_id, RowSample{work.k, *work.own_row});
+    msgs::TargetDistances td =
+        to_msg(run_id, RowSample{work.k, *work.own_row, body_position(work.own_state->x)});
     lock.unlock();
     distances_writer->write(&td);
     lock.lock();

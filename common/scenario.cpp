@@ -4,6 +4,8 @@
 
 #include "common/scenario.hpp"
 
+#include "common/limits.hpp"
+
 #include <numbers>
 
 #include <yaml-cpp/eventhandler.h>
@@ -969,10 +971,29 @@ std::optional<std::string> builtin_scenario_text(const std::string& name) {
 }
 
 void require_distributed_support(const Scenario& scenario) {
+  require_wire_limits(scenario);
   if (!scenario.links) return;
   throw ScenarioError(scenario.source, 0, "links",
                       "emulated links are applied by the in-process run only (swarm run --in-process); "
                       "a swarm of processes would fly with ideal links");
+}
+
+void require_wire_limits(const Scenario& scenario) {
+  if (scenario.uavs.size() > static_cast<std::size_t>(limits::kMaxUavs)) {
+    throw ScenarioError(scenario.source, 0, "uavs",
+                        std::to_string(scenario.uavs.size()) + " UAVs: a distributed run carries at most " +
+                            std::to_string(limits::kMaxUavs) + " (use swarm run --in-process)");
+  }
+  if (scenario.targets.size() > static_cast<std::size_t>(limits::kMaxTargets)) {
+    throw ScenarioError(scenario.source, 0, "targets",
+                        std::to_string(scenario.targets.size()) + " targets: a distributed run carries at most " +
+                            std::to_string(limits::kMaxTargets) + " (use swarm run --in-process)");
+  }
+  if (scenario.name.size() > limits::kMaxName) {
+    throw ScenarioError(scenario.source, 0, "name",
+                        "a name of " + std::to_string(scenario.name.size()) +
+                            " characters: a distributed run carries at most " + std::to_string(limits::kMaxName));
+  }
 }
 
 Scenario load_scenario(const std::string& path_or_name,

@@ -56,7 +56,8 @@ void scenario_infos() {
     ScenarioInfo s;
     s.run_id(0x1234'5678'9abc'def0ULL);
     s.name(name);
-    s.scenario_yaml(swarm::scenario_to_yaml(swarm::load_scenario(name)));
+    const std::string text = swarm::scenario_to_yaml(swarm::load_scenario(name));
+    s.scenario_yaml(std::vector<std::uint8_t>(text.begin(), text.end()));
     s.mode("lockstep");
     s.num_uavs(4);
     s.liveliness_lease_s(2.0);
@@ -65,7 +66,8 @@ void scenario_infos() {
   ScenarioInfo bad;
   bad.run_id(1);
   bad.name("x");
-  bad.scenario_yaml("name: [unclosed");
+  const std::string unclosed = "name: [unclosed";
+  bad.scenario_yaml(std::vector<std::uint8_t>(unclosed.begin(), unclosed.end()));
   bad.mode("realtime");
   bad.num_uavs(-1);
   bad.liveliness_lease_s(kNaN);

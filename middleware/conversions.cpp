@@ -3,10 +3,21 @@
 #include <algorithm>
 #include <iterator>
 #include <stdexcept>
+#include <type_traits>
 
+#include "common/limits.hpp"
 #include "common/scenario_yaml.hpp"
 
 namespace swarm::middleware {
+
+// The IDL's bounds and common/limits.hpp are the same numbers.
+static_assert(msgs::MAX_UAVS == limits::kMaxUavs);
+static_assert(msgs::MAX_TARGETS == limits::kMaxTargets);
+static_assert(static_cast<std::size_t>(msgs::MAX_SCENARIO_TEXT) == limits::kMaxScenarioText);
+static_assert(static_cast<std::size_t>(msgs::MAX_NAME) == limits::kMaxName);
+static_assert(static_cast<std::size_t>(msgs::MAX_MODE) == limits::kMaxMode);
+static_assert(std::remove_cvref_t<decltype(msgs::ScenarioInfo{}.name())>::max_size == limits::kMaxName);
+static_assert(std::remove_cvref_t<decltype(msgs::ScenarioInfo{}.mode())>::max_size == limits::kMaxMode);
 
 msgs::VehicleStatus to_msg(VehicleStatus s) {
   switch (s) {
@@ -65,6 +76,9 @@ msgs::TargetDistances to_msg(std::uint64_t run_id, const RowSample& s) {
   m.gamma_y(s.row.gamma.y());
   m.gamma_z(s.row.gamma.z());
   m.distances(s.row.distances);
+  m.rx(s.body.x());
+  m.ry(s.body.y());
+  m.rz(s.body.z());
   return m;
 }
 
@@ -73,6 +87,7 @@ RowSample from_msg(const msgs::TargetDistances& m) {
   s.tick = m.tick();
   s.row = DistanceRow{m.uav_id(), m.inside_area(), {m.gamma_x(), m.gamma_y(), m.gamma_z()},
                       m.distances()};
+  s.body = {m.rx(), m.ry(), m.rz()};
   return s;
 }
 
@@ -170,7 +185,15 @@ msgs::ScenarioInfo to_scenario_info(std::uint64_t run_id, const Scenario& scenar
   msgs::ScenarioInfo info;
   info.run_id(run_id);
   info.name(scenario.name);
-  info.scenario_yaml(scenario_to_yaml(scenario));
+  require_wire_limits(scenario);
+  std::string text = scenario_to_yaml(scenario);
+  if (text.size() > limits::kMaxScenarioText) {
+    throw ScenarioError(scenario.source, 0, "",
+                        "the scenario text is " + std::to_string(text.size()) +
+                            " bytes: a distributed run carries at most " +
+                            std::to_string(limits::kMaxScenarioText) + " (use swarm run --in-process)");
+  }
+  info.scenario_yaml(std::vector<std::uint8_t>(text.begin(), text.end()));
   info.mode(std::string(to_string(mode)));
   info.num_uavs(static_cast<std::int32_t>(scenario.uavs.size()));
   info.liveliness_lease_s(liveliness_lease_s);
@@ -180,8 +203,10 @@ msgs::ScenarioInfo to_scenario_info(std::uint64_t run_id, const Scenario& scenar
 RunDescription from_scenario_info(const msgs::ScenarioInfo& info) {
   RunDescription run;
   run.run_id = info.run_id();
-  run.scenario = parse_scenario(info.scenario_yaml(), "ScenarioInfo(" + info.name() + ")");
-  run.mode = parse_run_mode(info.mode());
+  const std::vector<std::uint8_t>& bytes = info.scenario_yaml();
+  run.scenario = parse_scenario(std::string(bytes.begin(), bytes.end()),
+                                "ScenarioInfo(" + info.name().to_string() + ")");
+  run.mode = parse_run_mode(info.mode().to_string());
   run.liveliness_lease_s = info.liveliness_lease_s();
   if (!(run.liveliness_lease_s > 0.0) || !(run.liveliness_lease_s <= 3600.0)) {
     throw std::invalid_argument("liveliness lease " + std::to_string(run.liveliness_lease_s) +

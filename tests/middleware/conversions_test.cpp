@@ -1,6 +1,8 @@
 // msgs <-> model conversions: every field survives a round trip.
 #include "middleware/conversions.hpp"
 
+#include "common/limits.hpp"
+
 #include <gtest/gtest.h>
 
 namespace swarm::middleware {
@@ -36,6 +38,7 @@ TEST(Conversions, RowRoundTrips) {
   RowSample s;
   s.tick = 5;
   s.row = DistanceRow{3, true, {1.0, 2.0, 3.0}, {4.5, 6.25}};
+  s.body = {7.0, -8.5, 9.25};
   const msgs::TargetDistances m = to_msg(11, s);
   EXPECT_EQ(m.run_id(), 11u);
   const RowSample back = from_msg(m);
@@ -44,6 +47,7 @@ TEST(Conversions, RowRoundTrips) {
   EXPECT_TRUE(back.row.inside_area);
   EXPECT_EQ(back.row.gamma, s.row.gamma);
   EXPECT_EQ(back.row.distances, s.row.distances);
+  EXPECT_EQ(back.body, s.body);
 }
 
 TEST(Conversions, PoseRoundTrips) {
@@ -102,6 +106,35 @@ TEST(Conversions, ScenarioInfoRoundTripsAndRejectsABadLease) {
   bad = info;
   bad.mode("sometimes");
   EXPECT_THROW(from_scenario_info(bad), std::invalid_argument);
+}
+
+// common/limits.hpp: what the wire cannot carry is refused before anything is sent, naming
+// the key; the in-process path is not bounded by it.
+TEST(Conversions, ScenarioInfoRefusesWhatTheWireCannotCarry) {
+  const Scenario base = load_scenario("paper_fig5");
+  auto refused_key = [](const Scenario& s) -> std::string {
+    try {
+      (void)to_scenario_info(1, s, RunMode::kLockstep, 1.0);
+    } catch (const ScenarioError& e) {
+      return e.key();
+    }
+    return "(accepted)";
+  };
+  Scenario s = base;
+  s.name = std::string(limits::kMaxName, 'n');
+  EXPECT_EQ(refused_key(s), "(accepted)");
+  EXPECT_EQ(from_scenario_info(to_scenario_info(1, s, RunMode::kLockstep, 1.0)).scenario.name, s.name);
+  s.name.push_back('n');
+  EXPECT_EQ(refused_key(s), "name");
+  s = base;
+  s.targets.resize(limits::kMaxTargets + 1, base.targets.front());
+  EXPECT_EQ(refused_key(s), "targets");
+  s = base;
+  s.uavs.resize(limits::kMaxUavs + 1, base.uavs.front());
+  EXPECT_EQ(refused_key(s), "uavs");
+  s = base;
+  s.description = std::string(limits::kMaxScenarioText, 'd');
+  EXPECT_EQ(refused_key(s), "");
 }
 
 }  // namespace

@@ -60,7 +60,7 @@ void expect_pub_sub(const TransportOptions& pub_o, const TransportOptions& sub_o
   swarm::msgs::ScenarioInfo info;
   info.run_id(0x1234567890abcdefULL);
   info.name("pubsub");
-  info.scenario_yaml(std::string(100000, 'y'));
+  info.scenario_yaml(std::vector<std::uint8_t>(100000, 'y'));
   info.mode("lockstep");
   info.num_uavs(20);
   ASSERT_EQ(info_writer->write(&info), true);
