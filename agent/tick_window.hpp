@@ -31,7 +31,7 @@ struct TickWindow {
 
   static constexpr std::int64_t kEarlyWindowTicks = 64;
 
-  /// Never throws.
+  /// Never throws; no overflow for any tick (arithmetic saturates at INT64_MAX).
   TickVerdict classify(std::int64_t tick) const;
   /// The newest tick whose samples are kOk now (kept kEarly samples up to it are due).
   std::int64_t newest_usable() const;

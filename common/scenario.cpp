@@ -581,11 +581,27 @@ void check_rule(const Context& ctx, const ParsedParams& pp, const ParamDescripto
                              std::string(d.why) + ", got " + shortest_number(v));
 }
 
+/// The run-size limits of common/limits.hpp: dt >= kMinDt, round(t_end / dt) + 1 <= kMaxTicks.
+void check_run_limits(const Context& ctx, const ParsedParams& pp) {
+  const ScenarioParams& p = pp.params;
+  if (p.dt < limits::kMinDt) {
+    ctx.fail(pp.at("dt"), "must be at least " + shortest_number(limits::kMinDt) +
+                              " s (the smallest time step), got " + shortest_number(p.dt));
+  }
+  const double ticks = std::round(p.t_end / p.dt) + 1.0;
+  if (!(ticks <= static_cast<double>(limits::kMaxTicks))) {
+    ctx.fail(pp.at("t_end"), "t_end / dt = " + shortest_number(p.t_end / p.dt) +
+                                 " steps is too many: a run has at most " +
+                                 std::to_string(limits::kMaxTicks) + " ticks");
+  }
+}
+
 /// Every row's own rule in table order, then the checks that involve two parameters.
 void validate_params(const Context& ctx, const ParsedParams& pp) {
   const ScenarioParams& p = pp.params;
   const auto got = [](double v) { return ", got " + shortest_number(v); };
   for (const ParamDescriptor& d : scenario_param_table()) check_rule(ctx, pp, d);
+  check_run_limits(ctx, pp);
 
   if (!(p.altitude > p.rz_min)) {
     const Field f = blame(ctx, pp, "altitude", "rz_min");
@@ -996,12 +1012,39 @@ void require_wire_limits(const Scenario& scenario) {
   }
 }
 
+namespace {
+
+/// A scenario file is at most limits::kMaxFileBytes (checked before it is read).
+void require_file_size(const std::string& file, std::uintmax_t bytes) {
+  if (bytes == static_cast<std::uintmax_t>(-1) || bytes <= limits::kMaxFileBytes) return;
+  throw ScenarioError(file, 0, "", "the file has " + std::to_string(bytes) +
+                                       " bytes: a scenario file has at most " +
+                                       std::to_string(limits::kMaxFileBytes));
+}
+
+}  // namespace
+
+std::string limits_reference_markdown() {
+  using namespace limits;
+  const auto n = [](auto v) { return std::to_string(v); };
+  std::string md = "| Limit | Value | Applies to | Checked as |\n|---|---|---|---|\n";
+  md += "| UAVs | " + n(kMaxUavs) + " | distributed runs | `uavs` |\n";
+  md += "| targets | " + n(kMaxTargets) + " | distributed runs | `targets` |\n";
+  md += "| scenario name | " + n(kMaxName) + " characters | distributed runs | `name` |\n";
+  md += "| scenario text | " + n(kMaxScenarioText) + " bytes | distributed runs (ScenarioInfo) | the file |\n";
+  md += "| ticks | " + n(kMaxTicks) + " (round(t_end / dt) + 1) | every run | `params.t_end` |\n";
+  md += "| smallest dt | " + shortest_number(kMinDt) + " s | every run | `params.dt` |\n";
+  md += "| scenario file | " + n(kMaxFileBytes) + " bytes | every run | the file |\n";
+  return md;
+}
+
 Scenario load_scenario(const std::string& path_or_name,
                        const std::vector<ParamOverride>& overrides) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path path(path_or_name);
   if (!path_or_name.empty() && fs::is_regular_file(path, ec)) {
+    require_file_size(path_or_name, fs::file_size(path, ec));
     std::ifstream in(path, std::ios::binary);
     if (!in.is_open()) throw ScenarioError(path_or_name, 0, "", "cannot open the file");
     const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};

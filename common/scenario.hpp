@@ -152,6 +152,10 @@ void require_distributed_support(const Scenario& scenario);
 /// (middleware::to_scenario_info).
 void require_wire_limits(const Scenario& scenario);
 
+/// docs/scenarios.md's "Limits" table, rendered from common/limits.hpp (a markdown table:
+/// header, rule, one row per limit). Never throws (except std::bad_alloc).
+std::string limits_reference_markdown();
+
 /// Names of the scenarios shipped in scenarios/ and embedded at build time.
 std::vector<std::string> builtin_scenario_names();
 /// YAML text of a builtin scenario, or std::nullopt.

@@ -5,8 +5,24 @@
 
 namespace swarm {
 
+void LatencyLog::push(double ms) {
+  ++count_;
+  if (count_ == 1 || ms > max_) max_ = ms;
+  if (samples_.size() < kCapacity) {
+    samples_.push_back(ms);
+    return;
+  }
+  rng_ += 0x9e3779b97f4a7c15ULL;  // splitmix64
+  std::uint64_t z = rng_;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  const std::uint64_t slot = z % count_;  // keep this sample with probability kCapacity / count
+  if (slot < kCapacity) samples_[static_cast<std::size_t>(slot)] = ms;
+}
+
 nlohmann::json distributed_summary(const DistributedRunStats& s) {
-  std::vector<double> lat = s.tick_latency_ms;
+  std::vector<double> lat = s.tick_latency_ms.samples();
   std::sort(lat.begin(), lat.end());
   auto pct = [&](double p) {
     return lat.empty() ? 0.0 : lat[static_cast<std::size_t>(p * static_cast<double>(lat.size() - 1))];
@@ -30,7 +46,7 @@ nlohmann::json distributed_summary(const DistributedRunStats& s) {
       {"join_s", s.join_s},
       {"wall_s", s.wall_s},
       {"ticks_per_s", static_cast<double>(s.ticks) / s.wall_s},
-      {"tick_latency_ms", {{"p50", pct(0.5)}, {"p99", pct(0.99)}, {"max", lat.empty() ? 0.0 : lat.back()}}},
+      {"tick_latency_ms", {{"p50", pct(0.5)}, {"p99", pct(0.99)}, {"max", s.tick_latency_ms.max()}}},
       {"losses", losses},
       {"rounds_repeated", s.rounds_repeated},
       {"assignment_mismatch_ticks", s.assignment_mismatch_ticks},

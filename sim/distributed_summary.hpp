@@ -3,11 +3,31 @@
 // sim measured and counted while running the tick protocol. Pure; never throws (except
 // std::bad_alloc).
 
+#include <cstddef>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <vector>
 
 namespace swarm {
+
+/// The per-tick latency log, bounded: every sample while there are at most kCapacity, then a
+/// uniform reservoir of kCapacity of them (Algorithm R, fixed seed: reproducible); the max
+/// and the count stay exact. Never throws (except std::bad_alloc, up to kCapacity doubles).
+class LatencyLog {
+ public:
+  static constexpr std::size_t kCapacity = std::size_t{1} << 17;  ///< 1 MiB of samples
+  /// A tick's latency [ms].
+  void push(double ms);
+  const std::vector<double>& samples() const { return samples_; }  ///< any order
+  std::uint64_t count() const { return count_; }
+  double max() const { return max_; }  ///< 0 when empty
+
+ private:
+  std::vector<double> samples_;
+  std::uint64_t count_ = 0;
+  double max_ = 0.0;
+  std::uint64_t rng_ = 0x9e3779b97f4a7c15ULL;  // splitmix64 state
+};
 
 /// A vehicle the sim froze because its agent was lost.
 struct AgentLoss {
@@ -26,7 +46,7 @@ struct DistributedRunStats {
   double join_s = 0.0;               ///< [s] until every agent was READY
   double wall_s = 0.0;               ///< [s] tick 0 to the last tick
   std::int64_t ticks = 0;            ///< ticks run (num_steps + 1)
-  std::vector<double> tick_latency_ms;  ///< [ms] per tick, any order
+  LatencyLog tick_latency_ms;        ///< [ms] per tick (bounded: LatencyLog)
   std::vector<AgentLoss> losses;
   std::uint64_t rounds_repeated = 0;
   std::uint64_t assignment_mismatch_ticks = 0;
@@ -38,7 +58,8 @@ struct DistributedRunStats {
   } rejected_controls;
 };
 
-/// summary.json's "distributed" object: the fields above, tick latency as p50 / p99 / max,
+/// summary.json's "distributed" object: the fields above, tick latency as p50 / p99 (of the
+/// log's samples) / max (exact),
 /// missed controls as a total, by UAV (non-zero only) and as a fraction of ticks x agents.
 nlohmann::json distributed_summary(const DistributedRunStats& stats);
 

@@ -526,7 +526,6 @@ ExitCode SwarmSimApp::Impl::run_ticks() {
   held.assign(scenario.uavs.size(), InputVector::Zero());
   held_target.assign(scenario.uavs.size(), kCentroid);
   missed.assign(scenario.uavs.size(), 0);
-  stats.tick_latency_ms.reserve(static_cast<std::size_t>(std::min<std::int64_t>(steps + 1, 1 << 22)));
   run_start = last_progress = Clock::now();
   try {
     for (std::int64_t k = 0; k <= steps; ++k) {
@@ -543,7 +542,7 @@ ExitCode SwarmSimApp::Impl::run_ticks() {
       const std::map<int, ControlSample> got = collect_controls(k, roster);
       if (stop.load()) continue;  // handled at the top of the loop
       const std::vector<InputVector> inputs = record_tick(got);
-      stats.tick_latency_ms.push_back(seconds_since(tick_start) * 1e3);
+      stats.tick_latency_ms.push(seconds_since(tick_start) * 1e3);
       if (k < steps) plant->step(inputs);
       report_progress(k);
     }

@@ -1,6 +1,8 @@
 // TickWindow: which ticks a row or pose is accepted, kept for later or refused for.
 #include "agent/tick_window.hpp"
 
+#include <limits>
+
 #include <gtest/gtest.h>
 
 namespace swarm::middleware {
@@ -64,6 +66,25 @@ TEST(TickWindow, BeforeItsFirstRosterAJoinerKeepsRowsFarAhead) {
   EXPECT_EQ(w.classify(2149), TickVerdict::kStale);  // older than its tick: never needed
   w.in_swarm = true;
   EXPECT_EQ(w.classify(2220), TickVerdict::kFuture);
+}
+
+// A stranger's TickInfo or row with tick INT64_MAX: classified, no signed overflow (the
+// saturating window is checked under UBSan: -fsanitize=signed-integer-overflow).
+TEST(TickWindow, HugeTicksDoNotOverflow) {
+  constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+  TickWindow w;
+  w.current_tick = 10;
+  w.announced_tick = kMax;
+  w.in_swarm = true;
+  EXPECT_EQ(w.newest_usable(), kMax);
+  EXPECT_EQ(w.classify(kMax), TickVerdict::kOk);
+  w.announced_tick = kMax - 1;
+  EXPECT_EQ(w.classify(kMax), TickVerdict::kOk);
+  w.announced_tick = 10;
+  EXPECT_EQ(w.classify(kMax), TickVerdict::kFuture);
+  w.current_tick = kMax;
+  EXPECT_EQ(w.classify(kMax), TickVerdict::kOk);
+  EXPECT_EQ(w.classify(5), TickVerdict::kStale);
 }
 
 }  // namespace

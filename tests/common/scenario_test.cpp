@@ -2,6 +2,8 @@
 
 #include "common/scenario.hpp"
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "common/limits.hpp"
 #include "common/scenario_params.hpp"
 #include "tests/common/scenario_compare.hpp"
 #include "tests/support/test_dir.hpp"
@@ -1264,3 +1267,51 @@ TEST(ScenarioHelpers, ToStringAndGainMatrix) {
 
 }  // namespace
 }  // namespace swarm
+
+// ---------------------------------------------------------------------------------------
+// Run-size limits (common/limits.hpp)
+// ---------------------------------------------------------------------------------------
+
+TEST(ScenarioLimits, SmallestDtNamesDt) {
+  EXPECT_TRUE(fails_with(base_with(15, "  dt: 0.00005"), 15, "params.dt",
+                         "must be at least 0.0001 s"));
+  EXPECT_NO_THROW(parse_scenario(base_with(15, "  dt: 0.0001"), kFile));
+}
+
+TEST(ScenarioLimits, TicksPerRunNamesTEnd) {
+  // dt 0.01: t_end 99999.99 is 9999999 steps + tick 0 = kMaxTicks; one step more is refused.
+  EXPECT_NO_THROW(parse_scenario(base_with(16, "  t_end: 99999.99"), kFile));
+  EXPECT_TRUE(fails_with(base_with(16, "  t_end: 100000"), 16, "params.t_end",
+                         "a run has at most 10000000 ticks"));
+  EXPECT_TRUE(fails_with(base_with(16, "  t_end: 1e300"), 16, "params.t_end", "too many"));
+}
+
+TEST(ScenarioLimits, FileSizeIsCheckedBeforeReading) {
+  const fs::path dir = fs::temp_directory_path() / ("swarm_limits_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path big = dir / "big.yaml";
+  {
+    std::ofstream out(big, std::ios::binary);
+    out << kBase;
+  }
+  fs::resize_file(big, limits::kMaxFileBytes + 1);  // sparse: no 64 MiB written
+  try {
+    load_scenario(big.string());
+    ADD_FAILURE() << "a file over kMaxFileBytes was loaded";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("a scenario file has at most 67108864"), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioLimits, DocsHoldTheRenderedTable) {
+  const std::string doc = read_file(SWARM_DOCS_SCENARIOS_MD);
+  const std::string begin = "<!-- limits:begin -->\n", end = "<!-- limits:end -->";
+  const std::size_t b = doc.find(begin);
+  const std::size_t e = doc.find(end);
+  ASSERT_NE(b, std::string::npos) << SWARM_DOCS_SCENARIOS_MD << " lacks " << begin;
+  ASSERT_NE(e, std::string::npos) << SWARM_DOCS_SCENARIOS_MD << " lacks " << end;
+  EXPECT_EQ(doc.substr(b + begin.size(), e - b - begin.size()), limits_reference_markdown())
+      << "docs/scenarios.md is out of date: put the text above between the limits markers";
+}

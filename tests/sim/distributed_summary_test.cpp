@@ -1,6 +1,8 @@
 // distributed_summary: summary.json's "distributed" section from the sim's counters.
 #include "sim/distributed_summary.hpp"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 namespace swarm {
@@ -13,7 +15,7 @@ TEST(DistributedSummary, LatencyPercentilesMissedControlsAndCounters) {
   s.agents = 2;
   s.ticks = 10;
   s.wall_s = 2.0;
-  for (int i = 10; i >= 1; --i) s.tick_latency_ms.push_back(i);  // any order
+  for (int i = 10; i >= 1; --i) s.tick_latency_ms.push(i);  // any order
   s.losses.push_back({1, 4, 0.04, 0.8});
   s.missed_controls = {{1, 3}, {2, 0}};
   s.rejected_controls.future = 5;
@@ -42,6 +44,20 @@ TEST(DistributedSummary, NoTicksNoLatency) {
   EXPECT_TRUE(j["losses"].is_array());
   EXPECT_TRUE(j["missed_controls_by_uav"].is_object());
   EXPECT_EQ(j["missed_fraction"], 0.0);
+}
+
+TEST(LatencyLog, BoundedReservoirExactMaxAndCount) {
+  LatencyLog log;
+  const std::uint64_t n = 3 * LatencyLog::kCapacity;
+  for (std::uint64_t i = 0; i < n; ++i) log.push(static_cast<double>(i % 1000));
+  log.push(5000.0);
+  EXPECT_EQ(log.samples().size(), LatencyLog::kCapacity);  // bounded
+  EXPECT_EQ(log.count(), n + 1);
+  EXPECT_EQ(log.max(), 5000.0);
+  // A uniform sample of 0..999: its median is near 500.
+  std::vector<double> v = log.samples();
+  std::sort(v.begin(), v.end());
+  EXPECT_NEAR(v[v.size() / 2], 500.0, 20.0);
 }
 
 }  // namespace
