@@ -16,8 +16,10 @@ swarm_add_library(swarm_next_row SOURCES next_row.cpp
 swarm_add_library(swarm_links SOURCES links.cpp DEPS Eigen3::Eigen)
 swarm_add_library(swarm_link_metrics SOURCES link_metrics.cpp
   DEPS swarm_links swarm_assignment nlohmann_json::nlohmann_json)
+# Contiguous-chunk thread pool for per-vehicle work (deterministic for any thread count).
+swarm_add_library(swarm_worker_pool SOURCES worker_pool.cpp DEPS Threads::Threads)
 swarm_add_library(swarm_run_metrics SOURCES run_metrics.cpp
-  DEPS swarm_guidance swarm_link_metrics nlohmann_json::nlohmann_json)
+  DEPS swarm_guidance swarm_link_metrics swarm_neighbour_grid swarm_worker_pool nlohmann_json::nlohmann_json)
 include(scenario.cmake)
 # The default output folder out/<scenario name> and the safe-name rule (no I/O).
 swarm_add_library(swarm_output_folder SOURCES output_folder.cpp DEPS swarm_scenario swarm_scenario_yaml)

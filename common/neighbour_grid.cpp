@@ -58,6 +58,12 @@ void NeighbourGrid::rebuild(std::span<const Eigen::Vector3d> positions) {
 }
 
 void NeighbourGrid::query(const Eigen::Vector3d& p, double radius, std::vector<int>& out) const {
+  query_unsorted(p, radius, out);
+  std::sort(out.begin(), out.end());
+}
+
+void NeighbourGrid::query_unsorted(const Eigen::Vector3d& p, double radius,
+                                   std::vector<int>& out) const {
   out.clear();
   if (nx_ == 0 || !std::isfinite(p.x()) || !std::isfinite(p.y())) return;
   const auto clamp_x = [&](double v) {
@@ -78,7 +84,6 @@ void NeighbourGrid::query(const Eigen::Vector3d& p, double radius, std::vector<i
       out.insert(out.end(), sorted_.begin() + cell_start_[c], sorted_.begin() + cell_start_[c + 1]);
     }
   }
-  std::sort(out.begin(), out.end());
 }
 
 }  // namespace swarm

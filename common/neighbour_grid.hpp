@@ -25,6 +25,9 @@ class NeighbourGrid {
   /// radius must be <= the cell size used for the build.
   void query(const Eigen::Vector3d& p, double radius, std::vector<int>& out) const;
 
+  /// As query(), but the indices come cell by cell (ascending within a cell), not sorted.
+  void query_unsorted(const Eigen::Vector3d& p, double radius, std::vector<int>& out) const;
+
   double cell_size() const { return cell_; }
 
  private:

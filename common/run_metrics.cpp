@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "common/neighbour_grid.hpp"
+
 namespace swarm {
 
 std::optional<ClosestPair> closest_pair(std::span<const NeighbourBody> bodies,
@@ -35,6 +37,78 @@ std::optional<ClosestPair> closest_pair(std::span<const NeighbourBody> bodies,
   return best;
 }
 
+namespace {
+
+bool all_finite(std::span<const NeighbourBody> bodies) {
+  for (const NeighbourBody& b : bodies) {
+    if (!b.p.allFinite()) return false;
+  }
+  return true;
+}
+
+// The grid's reach when no earlier distance is known: twice the mean spacing of the
+// bodies' (x, y) bounding box.
+double spacing_guess(std::span<const NeighbourBody> bodies) {
+  double xmin = bodies[0].p.x(), xmax = xmin, ymin = bodies[0].p.y(), ymax = ymin;
+  for (const NeighbourBody& b : bodies) {
+    xmin = std::min(xmin, b.p.x());
+    xmax = std::max(xmax, b.p.x());
+    ymin = std::min(ymin, b.p.y());
+    ymax = std::max(ymax, b.p.y());
+  }
+  const double area = std::max(xmax - xmin, 1.0) * std::max(ymax - ymin, 1.0);
+  return 2.0 * std::sqrt(area / static_cast<double>(bodies.size()));
+}
+
+}  // namespace
+
+std::optional<ClosestPair> ClosestPairFinder::grid_pass(
+    std::span<const NeighbourBody> bodies, double reach, double collect_radius,
+    std::vector<std::pair<int, int>>* close_pairs) {
+  const std::size_t close_before = close_pairs != nullptr ? close_pairs->size() : 0;
+  NeighbourGrid grid(reach);
+  grid.rebuild(positions_);
+  ClosestPair best{std::numeric_limits<double>::infinity(), 0, 0};
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    grid.query_unsorted(bodies[i].p, reach, candidates_);
+    const NeighbourBody& a = bodies[i];
+    for (int c : candidates_) {
+      if (static_cast<std::size_t>(c) <= i) continue;  // each unordered pair once
+      const NeighbourBody& b = bodies[static_cast<std::size_t>(c)];
+      const double d = (a.p - b.p).norm();
+      const int lo = std::min(a.id, b.id), hi = std::max(a.id, b.id);
+      if (close_pairs != nullptr && d < collect_radius) close_pairs->emplace_back(lo, hi);
+      if (d < best.distance ||
+          (d == best.distance && std::pair(lo, hi) < std::pair(best.id_a, best.id_b))) {
+        best = ClosestPair{d, lo, hi};
+      }
+    }
+  }
+  // Every pair at distance <= best < reach had |dx|, |dy| < reach: it was a candidate.
+  if (best.distance < reach) return best;
+  if (close_pairs != nullptr) close_pairs->resize(close_before);
+  return std::nullopt;
+}
+
+std::optional<ClosestPair> ClosestPairFinder::find(std::span<const NeighbourBody> bodies,
+                                                   double collect_radius,
+                                                   std::vector<std::pair<int, int>>* close_pairs) {
+  if (bodies.size() < 2) return std::nullopt;
+  double reach = std::max(reach_ > 0.0 ? reach_ : spacing_guess(bodies), collect_radius);
+  std::optional<ClosestPair> best;
+  if (all_finite(bodies)) {
+    positions_.clear();
+    for (const NeighbourBody& b : bodies) positions_.push_back(b.p);
+    for (int attempt = 0; attempt < 3 && !best && reach > 0.0 && std::isfinite(reach); ++attempt) {
+      best = grid_pass(bodies, reach, collect_radius, close_pairs);
+      reach *= 4.0;
+    }
+  }
+  if (!best) best = closest_pair(bodies, collect_radius, close_pairs);
+  reach_ = best ? 2.0 * best->distance : 0.0;
+  return best;
+}
+
 RunMetrics::RunMetrics(const Scenario& scenario)
     : scenario_(scenario), config_(GuidanceConfig::from_scenario(scenario)) {
   for (const UavSpec& u : scenario.uavs) {
@@ -49,44 +123,69 @@ RunMetrics::RunMetrics(const Scenario& scenario)
   }
 }
 
-void RunMetrics::observe(const TickRecord& record, bool sample_costs) {
+// One UAV's record into its PerUav; status / failsafe changes go to `events`.
+void RunMetrics::observe_uav(const UavTickRecord& r, PerUav& m, double t, bool final_tick,
+                             Chunk& out) const {
   const ScenarioParams& params = scenario_.params;
-  const bool final_tick = record.k >= params.num_steps();
-  std::vector<NeighbourBody> active;
-  active.reserve(record.uavs.size());
-  for (std::size_t i = 0; i < record.uavs.size() && i < uavs_.size(); ++i) {
-    const UavTickRecord& r = record.uavs[i];
-    PerUav& m = uavs_[i];
-    if (r.status != m.last_status) {
-      events_.push_back({record.t, r.id,
-                         r.status == VehicleStatus::kActive ? "rejoined" : to_string(r.status)});
-      m.last_status = r.status;
-      status_event_ = true;
-    }
-    if (r.failsafe != m.last_failsafe) {
-      events_.push_back({record.t, r.id, r.failsafe ? "failsafe_entered" : "failsafe_left"});
-      m.last_failsafe = r.failsafe;
-    }
-    if (r.status == VehicleStatus::kActive) {
-      if (m.seen && r.target_index != m.last_target) ++m.switches;
-      m.last_target = r.target_index;
-      m.seen = true;
-      const double err = (r.gamma.head<2>() - r.ref.head<2>()).norm();
-      if (err < params.converge_tol) {
-        if (!m.below_tol_since) m.below_tol_since = record.t;
-      } else {
-        m.below_tol_since.reset();
-      }
-      if (!final_tick) m.max_abs_u = std::max(m.max_abs_u, r.u.cwiseAbs().maxCoeff());
-      active.push_back(NeighbourBody{r.id, body_position(r.x), r.gamma});
+  if (r.status != m.last_status) {
+    out.events.push_back(
+        {t, r.id, r.status == VehicleStatus::kActive ? "rejoined" : to_string(r.status)});
+    m.last_status = r.status;
+    out.status_event = true;
+  }
+  if (r.failsafe != m.last_failsafe) {
+    out.events.push_back({t, r.id, r.failsafe ? "failsafe_entered" : "failsafe_left"});
+    m.last_failsafe = r.failsafe;
+  }
+  if (r.status == VehicleStatus::kActive) {
+    if (m.seen && r.target_index != m.last_target) ++m.switches;
+    m.last_target = r.target_index;
+    m.seen = true;
+    const double err = (r.gamma.head<2>() - r.ref.head<2>()).norm();
+    if (err < params.converge_tol) {
+      if (!m.below_tol_since) m.below_tol_since = t;
     } else {
       m.below_tol_since.reset();
     }
-    m.last = r;
+    if (!final_tick) m.max_abs_u = std::max(m.max_abs_u, r.u.cwiseAbs().maxCoeff());
+    out.active.push_back(NeighbourBody{r.id, body_position(r.x), r.gamma});
+  } else {
+    m.below_tol_since.reset();
+  }
+  m.last = r;
+}
+
+void RunMetrics::observe(const TickRecord& record, bool sample_costs, WorkerPool* pool) {
+  const ScenarioParams& params = scenario_.params;
+  const bool final_tick = record.k >= params.num_steps();
+  const std::size_t n = std::min(record.uavs.size(), uavs_.size());
+  chunks_.resize(static_cast<std::size_t>(pool != nullptr ? pool->size() : 1));
+  last_.k = record.k;
+  last_.t = record.t;
+  last_.uavs.resize(record.uavs.size());
+  for_chunks(pool, record.uavs.size(), [&](std::size_t begin, std::size_t end, int chunk) {
+    Chunk& out = chunks_[static_cast<std::size_t>(chunk)];
+    out.events.clear();
+    out.active.clear();
+    out.status_event = false;
+    for (std::size_t i = begin; i < end; ++i) {
+      if (i < n) observe_uav(record.uavs[i], uavs_[i], record.t, final_tick, out);
+      last_.uavs[i] = record.uavs[i];
+    }
+  });
+  // Chunks are contiguous and in order: concatenated, they are the sequential order.
+  active_.clear();
+  for (Chunk& c : chunks_) {
+    events_.insert(events_.end(), c.events.begin(), c.events.end());
+    status_event_ = status_event_ || c.status_event;
+    active_.insert(active_.end(), c.active.begin(), c.active.end());
+    c.events.clear();
+    c.active.clear();
+    c.status_event = false;
   }
 
   std::vector<std::pair<int, int>> close;
-  if (const auto pair = closest_pair(active, params.collision_radius, &close)) {
+  if (const auto pair = closest_.find(active_, params.collision_radius, &close)) {
     if (!min_pair_ || pair->distance < min_pair_->distance) {
       min_pair_ = pair;
       min_pair_t_ = record.t;
@@ -100,23 +199,42 @@ void RunMetrics::observe(const TickRecord& record, bool sample_costs) {
       collision_pairs_.insert(it, pr);
     }
   }
-
-  if (sample_costs && !active.empty()) {
-    const TargetField field = evaluate_targets(scenario_, record.t);
-    std::vector<DistanceReport> table;
-    table.reserve(active.size());
-    for (const NeighbourBody& b : active) table.push_back(make_distance_report(b.id, b.gamma, field));
-    last_cost_greedy_ = assignment_cost(table, assign_greedy(table, config_.num_targets));
-    last_cost_optimal_ = assignment_cost(table, assign_optimal(table, config_.num_targets));
-    cost_greedy_sum_ += last_cost_greedy_;
-    cost_optimal_sum_ += last_cost_optimal_;
-    ++cost_samples_;
-    have_cost_ = true;
-  }
+  if (sample_costs && !active_.empty()) sample_assignment_costs(record.t, pool);
   if (links_ && record.links) links_->observe(*record.links);
-  last_ = record;
-  last_.links.reset();
   ++ticks_;
+}
+
+// The greedy and the optimal assignment cost of this tick's table (active_): the two
+// assignments run side by side when a pool has two threads.
+void RunMetrics::sample_assignment_costs(double t, WorkerPool* pool) {
+  const TargetField field = evaluate_targets(scenario_, t);
+  table_.resize(active_.size());
+  for_chunks(pool, active_.size(), [&](std::size_t begin, std::size_t end, int) {
+    for (std::size_t b = begin; b < end; ++b) {
+      const NeighbourBody& body = active_[b];
+      DistanceReport& row = table_[b];  // make_distance_report(), without reallocating
+      row.uav_id = body.id;
+      row.inside_area = field.area.contains(body.gamma.x(), body.gamma.y());
+      row.distances.resize(field.targets.size());
+      for (std::size_t j = 0; j < field.targets.size(); ++j) {
+        row.distances[j] = footprint_distance(body.gamma, field.targets[j]);
+      }
+    }
+  });
+  double cost[2] = {0.0, 0.0};
+  for_chunks(pool, 2, [&](std::size_t begin, std::size_t end, int) {
+    for (std::size_t which = begin; which < end; ++which) {
+      const Assignment a = which == 0 ? assign_greedy(table_, config_.num_targets)
+                                      : assign_optimal(table_, config_.num_targets);
+      cost[which] = assignment_cost(table_, a);
+    }
+  }, 0);
+  last_cost_greedy_ = cost[0];
+  last_cost_optimal_ = cost[1];
+  cost_greedy_sum_ += last_cost_greedy_;
+  cost_optimal_sum_ += last_cost_optimal_;
+  ++cost_samples_;
+  have_cost_ = true;
 }
 
 bool RunMetrics::any_vehicle_fault() const { return status_event_; }

@@ -13,6 +13,7 @@
 #include "common/link_metrics.hpp"
 #include "common/scenario.hpp"
 #include "common/vehicle_state.hpp"
+#include "common/worker_pool.hpp"
 
 namespace swarm {
 
@@ -50,13 +51,34 @@ std::optional<ClosestPair> closest_pair(std::span<const NeighbourBody> bodies,
                                         double collect_radius,
                                         std::vector<std::pair<int, int>>* close_pairs);
 
+/// closest_pair() on a uniform grid, for one swarm tick after tick: the same pair, distance
+/// and close pairs (as a set; their order may differ), O(N) when the bodies are spread
+/// roughly evenly. The grid reaches max(2 x the last result's distance, collect_radius) (a
+/// guess from the bounding box at first); if nothing closer than that reach turns up it
+/// widens the reach (x4, twice), then falls back to closest_pair() — always exact.
+class ClosestPairFinder {
+ public:
+  std::optional<ClosestPair> find(std::span<const NeighbourBody> bodies, double collect_radius,
+                                  std::vector<std::pair<int, int>>* close_pairs);
+
+ private:
+  std::optional<ClosestPair> grid_pass(std::span<const NeighbourBody> bodies, double reach,
+                                       double collect_radius,
+                                       std::vector<std::pair<int, int>>* close_pairs);
+  double reach_ = 0.0;  // [m] 0: unknown
+  std::vector<Eigen::Vector3d> positions_;
+  std::vector<int> candidates_;
+};
+
 class RunMetrics {
  public:
   explicit RunMetrics(const Scenario& scenario);
 
   /// Feed every tick in order, k = 0, 1, ...; `sample_costs` also evaluates the greedy and
   /// the optimal assignment cost on this tick's table (costly for large swarms).
-  void observe(const TickRecord& record, bool sample_costs);
+  /// With a `pool`, the per-UAV work is split across its threads; the metrics are identical
+  /// for every pool size (combined in UAV order).
+  void observe(const TickRecord& record, bool sample_costs, WorkerPool* pool = nullptr);
 
   /// The summary.json document. `status` is the run's outcome word.
   nlohmann::json summary() const;
@@ -81,6 +103,13 @@ class RunMetrics {
     int uav_id;
     std::string what;
   };
+  struct Chunk {  // one pool chunk's share of a tick, in UAV order
+    std::vector<Event> events;
+    std::vector<NeighbourBody> active;
+    bool status_event = false;
+  };
+  void observe_uav(const UavTickRecord& r, PerUav& m, double t, bool final_tick, Chunk& out) const;
+  void sample_assignment_costs(double t, WorkerPool* pool);
   const Scenario& scenario_;
   GuidanceConfig config_;
   std::vector<PerUav> uavs_;
@@ -97,6 +126,10 @@ class RunMetrics {
   std::int64_t cost_samples_ = 0;
   double last_cost_greedy_ = 0.0, last_cost_optimal_ = 0.0;
   bool have_cost_ = false;
+  std::vector<Chunk> chunks_;
+  std::vector<NeighbourBody> active_;  // this tick's active bodies, id order
+  std::vector<DistanceReport> table_;  // this tick's distance table (cost samples)
+  ClosestPairFinder closest_;
 };
 
 }  // namespace swarm

@@ -1,10 +1,10 @@
 # The plant and the in-process simulator: built from the same common/ and allocator/ code that
 # the distributed processes use.
 swarm_add_library(swarm_failsafe SOURCES failsafe.cpp DEPS swarm_scenario)
-swarm_add_library(swarm_plant SOURCES plant.cpp DEPS swarm_vehicle_step swarm_scenario swarm_failsafe)
+swarm_add_library(swarm_plant SOURCES plant.cpp DEPS swarm_vehicle_step swarm_scenario swarm_failsafe swarm_worker_pool)
 swarm_add_library(swarm_swarm_guidance SOURCES swarm_guidance.cpp linked_tables.cpp
-  DEPS swarm_plant swarm_guidance swarm_neighbour_grid swarm_run_metrics swarm_links)
-swarm_add_library(swarm_run_outputs SOURCES run_outputs.cpp DEPS swarm_run_metrics)
+  DEPS swarm_plant swarm_guidance swarm_neighbour_grid swarm_run_metrics swarm_links swarm_worker_pool)
+swarm_add_library(swarm_run_outputs SOURCES run_outputs.cpp DEPS swarm_run_metrics swarm_worker_pool)
 # Which agent flies which UAV (ready / lost / rejoin / lease flaps), without DDS.
 swarm_add_library(swarm_seats SOURCES seats.cpp)
 # The verdict on one received Control (content first, then the sender), without DDS.
@@ -13,7 +13,7 @@ swarm_add_library(swarm_control_check SOURCES control_check.cpp)
 swarm_add_library(swarm_distributed_summary SOURCES distributed_summary.cpp
   DEPS nlohmann_json::nlohmann_json)
 swarm_add_library(swarm_in_process_run SOURCES in_process_run.cpp
-  DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs)
+  DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs swarm_worker_pool)
 # swarm-sim --progress-fd: JSON-lines progress for the launcher (no DDS).
 swarm_add_library(swarm_sim_progress SOURCES progress.cpp PRIVATE_DEPS nlohmann_json::nlohmann_json)
 

@@ -22,16 +22,18 @@ Plant::Plant(const Scenario& scenario)
   }
 }
 
-void Plant::step(std::span<const InputVector> controls) {
+void Plant::step(std::span<const InputVector> controls, WorkerPool* pool) {
   if (controls.size() != vehicles_.size()) {
     throw std::invalid_argument("Plant::step: one control per vehicle expected");
   }
-  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
-    PlantVehicle& v = vehicles_[i];
-    if (v.status != VehicleStatus::kActive) continue;
-    v.watch.resolve(controls[i], v.x, v.altitude_cmd, failsafe_, params_, failsafe_ticks_);
-    advance(v, controls[i]);
-  }
+  for_chunks(pool, vehicles_.size(), [&](std::size_t begin, std::size_t end, int) {
+    for (std::size_t i = begin; i < end; ++i) {
+      PlantVehicle& v = vehicles_[i];
+      if (v.status != VehicleStatus::kActive) continue;
+      v.watch.resolve(controls[i], v.x, v.altitude_cmd, failsafe_, params_, failsafe_ticks_);
+      advance(v, controls[i]);
+    }
+  });
   ++tick_;
 }
 

@@ -9,6 +9,7 @@
 
 #include "common/scenario.hpp"
 #include "common/vehicle_state.hpp"
+#include "common/worker_pool.hpp"
 #include "sim/failsafe.hpp"
 
 namespace swarm {
@@ -39,8 +40,10 @@ class Plant {
 
   /// Advances every kActive vehicle by dt with controls[i] held (index-aligned with
   /// vehicles()), then applies the fault policy, then tick += 1. Throws
-  /// std::invalid_argument if controls.size() != vehicles().size().
-  void step(std::span<const InputVector> controls);
+  /// std::invalid_argument if controls.size() != vehicles().size(). With a `pool` the
+  /// vehicles are split across its threads (each vehicle's step is independent: identical
+  /// results for every pool size).
+  void step(std::span<const InputVector> controls, WorkerPool* pool = nullptr);
 
   /// As step(controls), but controls[i] empty means no control reached vehicle i for this
   /// tick: the plant then applies the failsafe of MODEL.md §8 (sim/failsafe.hpp) with the

@@ -49,29 +49,55 @@ RunRecorder::~RunRecorder() {
 
 bool RunRecorder::should_write(std::int64_t k) const { return k % every_ == 0 || k == last_k_; }
 
-void RunRecorder::record(const TickRecord& tick) {
+namespace {
+
+void append_double(std::string& out, double v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, res.ptr);
+}
+
+void append_int(std::string& out, int v) {
+  char buf[16];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);  // std::to_string's text
+  out.append(buf, res.ptr);
+}
+
+}  // namespace
+
+void RunRecorder::append_line(std::string& out, std::string_view t, const UavTickRecord& r) const {
+  out += t;
+  out += ',';
+  append_int(out, r.id);
+  for (int i = 0; i < 7; ++i) {
+    out += ',';
+    append_double(out, r.x[i]);
+  }
+  for (double v : {r.gamma.x(), r.gamma.y(), r.ref.x(), r.ref.y(), r.ref.z()}) {
+    out += ',';
+    append_double(out, v);
+  }
+  out += ',';
+  append_int(out, r.target_index == kCentroid
+                      ? -1
+                      : scenario_.targets.at(static_cast<std::size_t>(r.target_index)).id);
+  out += '\n';
+}
+
+void RunRecorder::record(const TickRecord& tick, WorkerPool* pool) {
   const bool write = should_write(tick.k);
-  metrics_.observe(tick, write);
+  metrics_.observe(tick, write, pool);
   if (!write) return;
-  for (const UavTickRecord& r : tick.uavs) {
-    line_.clear();
-    line_ += format_double(tick.t);
-    line_ += ',';
-    line_ += std::to_string(r.id);
-    for (int i = 0; i < 7; ++i) {
-      line_ += ',';
-      line_ += format_double(r.x[i]);
-    }
-    for (double v : {r.gamma.x(), r.gamma.y(), r.ref.x(), r.ref.y(), r.ref.z()}) {
-      line_ += ',';
-      line_ += format_double(v);
-    }
-    line_ += ',';
-    line_ += std::to_string(r.target_index == kCentroid
-                                ? -1
-                                : scenario_.targets.at(static_cast<std::size_t>(r.target_index)).id);
-    line_ += '\n';
-    csv_ << line_;
+  const std::string t = format_double(tick.t);
+  chunks_.resize(static_cast<std::size_t>(pool != nullptr ? pool->size() : 1));
+  for_chunks(pool, tick.uavs.size(), [&](std::size_t begin, std::size_t end, int chunk) {
+    std::string& out = chunks_[static_cast<std::size_t>(chunk)];
+    out.clear();
+    for (std::size_t i = begin; i < end; ++i) append_line(out, t, tick.uavs[i]);
+  });
+  for (std::string& out : chunks_) {  // chunk order = UAV order
+    csv_.write(out.data(), static_cast<std::streamsize>(out.size()));
+    out.clear();
   }
 }
 

@@ -12,6 +12,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "common/run_metrics.hpp"
 #include "common/scenario.hpp"
@@ -29,8 +31,9 @@ class RunRecorder {
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;
 
-  /// Feed every tick in order (k = 0 .. num_steps).
-  void record(const TickRecord& tick);
+  /// Feed every tick in order (k = 0 .. num_steps). With a `pool` the metrics and the CSV
+  /// text are computed across its threads; the files are identical for every pool size.
+  void record(const TickRecord& tick, WorkerPool* pool = nullptr);
 
   /// Writes summary.json (metrics summary merged with `extra`), then renames both files into
   /// place. Returns the summary. Throws std::runtime_error on an I/O failure.
@@ -41,6 +44,7 @@ class RunRecorder {
 
  private:
   bool should_write(std::int64_t k) const;
+  void append_line(std::string& out, std::string_view t, const UavTickRecord& r) const;
   const Scenario& scenario_;
   std::filesystem::path out_dir_;
   std::int64_t every_;
@@ -48,7 +52,7 @@ class RunRecorder {
   RunMetrics metrics_;
   std::filesystem::path csv_tmp_, csv_final_, summary_tmp_, summary_final_;
   std::ofstream csv_;
-  std::string line_;
+  std::vector<std::string> chunks_;  // CSV text of one tick, one per pool chunk
   bool finished_ = false;
 };
 

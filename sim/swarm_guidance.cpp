@@ -19,36 +19,53 @@ const Assignment& SwarmGuidance::assign_active(const Plant& plant, TickRecord& r
   record.uavs.resize(vehicles.size());
 
   field_ = evaluate_targets(scenario_, record.t);
+  for_chunks(pool_, vehicles.size(), [&](std::size_t begin, std::size_t end, int) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const PlantVehicle& v = vehicles[i];
+      UavTickRecord& r = record.uavs[i];
+      r.id = v.id;
+      r.status = v.status;
+      r.x = v.x;
+      r.gamma = footprint_output(v.x, config_.sensor);
+      r.u.setZero();
+      r.failsafe = v.watch.failsafe;
+      // Frozen vehicles keep the reference they last had in the record.
+    }
+  });
   bodies_.clear();
   body_vehicle_.clear();
   positions_.clear();
-  table_.clear();
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
-    const PlantVehicle& v = vehicles[i];
-    UavTickRecord& r = record.uavs[i];
-    r.id = v.id;
-    r.status = v.status;
-    r.x = v.x;
-    r.gamma = footprint_output(v.x, config_.sensor);
-    r.u.setZero();
-    r.failsafe = v.watch.failsafe;
-    if (v.status != VehicleStatus::kActive) {
-      // Frozen vehicles keep the reference they last had in the record.
-      continue;
-    }
-    bodies_.push_back(NeighbourBody{v.id, body_position(v.x), r.gamma});
+    if (vehicles[i].status != VehicleStatus::kActive) continue;
+    const UavTickRecord& r = record.uavs[i];
+    bodies_.push_back(NeighbourBody{r.id, body_position(r.x), r.gamma});
     body_vehicle_.push_back(i);
     positions_.push_back(bodies_.back().p);
-    table_.push_back(make_distance_report(v.id, r.gamma, field_));
   }
+  table_.resize(bodies_.size());
+  for_chunks(pool_, bodies_.size(), [&](std::size_t begin, std::size_t end, int) {
+    for (std::size_t b = begin; b < end; ++b) fill_distance_report(bodies_[b], table_[b]);
+  });
   assignment_ = assign(config_.assignment, table_, config_.num_targets);
   return assignment_;
 }
 
-// Guidance of vehicle i (plant order) toward `target` among neighbours_: its record and control.
+// make_distance_report(body.id, body.gamma, field_), written into `row` (no allocation once
+// the row has its size): the same operations in the same order.
+void SwarmGuidance::fill_distance_report(const NeighbourBody& body, DistanceReport& row) const {
+  row.uav_id = body.id;
+  row.inside_area = field_.area.contains(body.gamma.x(), body.gamma.y());
+  row.distances.resize(field_.targets.size());
+  for (std::size_t j = 0; j < field_.targets.size(); ++j) {
+    row.distances[j] = footprint_distance(body.gamma, field_.targets[j]);
+  }
+}
+
+// Guidance of vehicle i (plant order) toward `target` among `neighbours`: its record and control.
 void SwarmGuidance::steer(const PlantVehicle& v, std::size_t i, int target, const TargetField& field,
-                          TickRecord& record, std::vector<InputVector>& controls) const {
-  const GuidanceResult g = compute_guidance(v.id, v.altitude_cmd, v.x, target, field, neighbours_, config_);
+                          std::span<const NeighbourBody> neighbours, TickRecord& record,
+                          std::vector<InputVector>& controls) const {
+  const GuidanceResult g = compute_guidance(v.id, v.altitude_cmd, v.x, target, field, neighbours, config_);
   UavTickRecord& r = record.uavs[i];
   r.ref = g.ref.R;
   r.target_index = g.target_index;
@@ -68,20 +85,35 @@ void SwarmGuidance::decide(const Plant& plant, TickRecord& record,
   }
   const bool culling = cutoff_ > 0.0;
   if (culling) grid_.rebuild(positions_);
-
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const std::size_t i = body_vehicle_[b];
-    const PlantVehicle& v = vehicles[i];
-    neighbours_.clear();
-    if (culling) {
-      grid_.query(bodies_[b].p, cutoff_, candidates_);
-      for (int c : candidates_) neighbours_.push_back(bodies_[static_cast<std::size_t>(c)]);
+  scratch_.resize(static_cast<std::size_t>(pool_ != nullptr ? pool_->size() : 1));
+  for_chunks(pool_, bodies_.size(), [&](std::size_t begin, std::size_t end, int chunk) {
+    Scratch& s = scratch_[static_cast<std::size_t>(chunk)];
+    for (std::size_t b = begin; b < end; ++b) {
+      const std::size_t i = body_vehicle_[b];
+      const PlantVehicle& v = vehicles[i];
+      if (culling) gather_neighbours(b, s);
+      // The assignment is sorted by uav id, as bodies_ is: entry b belongs to this vehicle.
+      const int target = assignment.entries.at(b).uav_id == v.id ? assignment.entries[b].target_index
+                                                                 : assignment.target_of(v.id);
+      steer(v, i, target, field, culling ? s.neighbours : std::span<const NeighbourBody>{}, record,
+            controls);
     }
-    // The assignment is sorted by uav id, as bodies_ is: entry b belongs to this vehicle.
-    const int target = assignment.entries.at(b).uav_id == v.id ? assignment.entries[b].target_index
-                                                               : assignment.target_of(v.id);
-    steer(v, i, target, field, record, controls);
+  });
+}
+
+// The grid's candidates of body b that may be within the cut-off, in id order. The test keeps
+// a superset of repulsion_force's own (d2 < cutoff^2, checked again there), so the force sums
+// the same neighbours in the same order as with every grid candidate.
+void SwarmGuidance::gather_neighbours(std::size_t b, Scratch& s) const {
+  grid_.query_unsorted(bodies_[b].p, cutoff_, s.candidates);
+  const double keep2 = cutoff_ * cutoff_ * (1.0 + 1e-9);
+  s.kept.clear();
+  for (int c : s.candidates) {
+    if ((bodies_[b].p - bodies_[static_cast<std::size_t>(c)].p).squaredNorm() <= keep2) s.kept.push_back(c);
   }
+  std::sort(s.kept.begin(), s.kept.end());
+  s.neighbours.clear();
+  for (int c : s.kept) s.neighbours.push_back(bodies_[static_cast<std::size_t>(c)]);
 }
 
 void SwarmGuidance::decide_linked(const Plant& plant, TickRecord& record,
@@ -135,7 +167,7 @@ void SwarmGuidance::decide_linked(const Plant& plant, TickRecord& record,
     for (const auto& e : links_->poses(i).entries()) {
       if (usable(record.k, e.sent_tick, age_limit)) neighbours_.push_back(e.sample);
     }
-    steer(v, i, target, field, record, controls);
+    steer(v, i, target, field, neighbours_, record, controls);
     tick->decisions.push_back(std::move(d));
   }
   record.links = std::move(tick);

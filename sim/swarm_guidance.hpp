@@ -5,11 +5,13 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "common/guidance.hpp"
 #include "common/neighbour_grid.hpp"
 #include "common/run_metrics.hpp"
+#include "common/worker_pool.hpp"
 #include "sim/linked_tables.hpp"
 #include "sim/plant.hpp"
 
@@ -34,13 +36,26 @@ class SwarmGuidance {
   /// checks the agents' assignments against it.
   const Assignment& assign_active(const Plant& plant, TickRecord& record);
 
+  /// Splits the per-vehicle work of decide() / assign_active() over `pool` (null: this
+  /// thread only). The results are identical for every pool size (MODEL.md's operations per
+  /// vehicle, in the same order; the assignment runs once, on this thread). The pool must
+  /// outlive its use here.
+  void set_pool(WorkerPool* pool) { pool_ = pool; }
+
   const GuidanceConfig& config() const { return config_; }
   /// The targets at the time of the last assign_active() / decide().
   const TargetField& field() const { return field_; }
 
  private:
+  struct Scratch {  // one per pool chunk
+    std::vector<int> candidates, kept;
+    std::vector<NeighbourBody> neighbours;
+  };
   void steer(const PlantVehicle& v, std::size_t i, int target, const TargetField& field,
-             TickRecord& record, std::vector<InputVector>& controls) const;
+             std::span<const NeighbourBody> neighbours, TickRecord& record,
+             std::vector<InputVector>& controls) const;
+  void fill_distance_report(const NeighbourBody& body, DistanceReport& row) const;
+  void gather_neighbours(std::size_t b, Scratch& s) const;
   void decide_linked(const Plant& plant, TickRecord& record, std::vector<InputVector>& controls,
                      const TargetField& field, const Assignment& reference);
 
@@ -52,8 +67,9 @@ class SwarmGuidance {
   std::vector<std::size_t> body_vehicle_;      // body -> plant index
   std::vector<Eigen::Vector3d> positions_;
   std::vector<DistanceReport> table_;
-  std::vector<int> candidates_;
-  std::vector<NeighbourBody> neighbours_;
+  std::vector<NeighbourBody> neighbours_;       // decide_linked's
+  std::vector<Scratch> scratch_;
+  WorkerPool* pool_ = nullptr;
   TargetField field_;
   Assignment assignment_;
   std::optional<LinkedTables> links_;

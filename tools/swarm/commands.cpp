@@ -188,7 +188,8 @@ int run_here(const RunOptions& options, const Scenario& scenario, const std::fil
       log().info("[swarm] t = {:.2f} / {:.2f} s, tick {} / {}, {:.0f} ticks/s", p.t, scenario.params.t_end,
                  p.k, p.total, wall > 0 ? static_cast<double>(p.k) / wall : 0.0);
     };
-    run_in_process(scenario, recorder, &stop, progress);
+    const int threads = options.threads > 0 ? options.threads : WorkerPool::hardware_threads();
+    run_in_process(scenario, recorder, &stop, progress, {}, threads);
     const nlohmann::json summary = recorder.finish({{"mode", "in-process"}});
     if (!options.quiet) print_summary(summary, out);
   } catch (const std::exception& e) {

@@ -30,6 +30,7 @@ struct RunOptions {
   bool replay = true;               ///< write OUT/replay.html after the run (--no-replay: false)
   bool quiet = false;
   bool in_process = false;          ///< true: run_in_process; false: the launcher (launcher.hpp)
+  int threads = 0;                  ///< --in-process threads; 0 = the hardware's thread count
   // Distributed run only (rejected with --in-process):
   std::string mode = "lockstep";    ///< lockstep | realtime
   middleware::TransportOptions transport;  ///< --domain, --dds-*: forwarded to every process

@@ -38,6 +38,11 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress or summary output");
   auto* in_process = run_cmd->add_flag(
       "--in-process", run.in_process, "Compute the whole swarm in this process (default: one swarm-sim + one swarm-agent per UAV)");
+  run_cmd->add_option("--threads", run.threads,
+                      "--in-process: split each tick across N threads (default: the hardware's "
+                      "thread count; every N gives byte-identical outputs)")
+      ->check(CLI::PositiveNumber)
+      ->needs(in_process);
   run_cmd->add_option("--mode", run.mode, "Distributed timing: lockstep (default) or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   // The transport options of swarm-sim / swarm-agent, forwarded to every process.
