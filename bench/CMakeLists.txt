@@ -1,7 +1,7 @@
 # Benchmarks (BENCHMARKS.md lists each figure with the command that reproduces it).
 find_package(benchmark REQUIRED)
 add_executable(in_process_bench in_process_bench.cpp)
-target_link_libraries(in_process_bench PRIVATE swarm_plant swarm_swarm_guidance benchmark::benchmark)
+target_link_libraries(in_process_bench PRIVATE swarm_in_process_run benchmark::benchmark)
 swarm_warnings(in_process_bench)
 
 # bare_pattern: the lockstep message pattern over bare Fast DDS, no computation (the baseline

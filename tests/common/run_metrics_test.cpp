@@ -64,6 +64,29 @@ TEST(ClosestPair, EqualsBruteForceIncludingTiesAndClosePairs) {
   }
 }
 
+// ClosestPairFinder, fed one swarm after another (its reach carries over), against
+// closest_pair(): lattices full of exact ties, random swarms, a swarm that suddenly spreads
+// out (the reach must widen or fall back) and coincident bodies.
+TEST(ClosestPair, GridFinderEqualsTheSweepTickAfterTick) {
+  std::mt19937 rng(23);
+  ClosestPairFinder finder;
+  for (int round = 0; round < 240; ++round) {
+    const int kind = round % 6;
+    auto bodies = random_bodies(rng, 2 + round % 90, kind == 3 ? 5000.0 : 50.0, kind % 2 == 0);
+    if (kind == 4) bodies[1].p = bodies[0].p;
+    const double radius = kind == 2 ? 0.0 : (kind % 2 == 0 ? 1.5 : 8.0);
+    std::vector<std::pair<int, int>> want_close, got_close;
+    const auto want = closest_pair(bodies, radius, &want_close);
+    const auto got = finder.find(bodies, radius, &got_close);
+    ASSERT_EQ(want.has_value(), got.has_value()) << round;
+    EXPECT_EQ(got->distance, want->distance) << round;
+    EXPECT_EQ(std::pair(got->id_a, got->id_b), std::pair(want->id_a, want->id_b)) << round;
+    std::sort(want_close.begin(), want_close.end());
+    std::sort(got_close.begin(), got_close.end());
+    EXPECT_EQ(got_close, want_close) << round;
+  }
+}
+
 TEST(ClosestPair, FewerThanTwoBodiesHaveNoPair) {
   std::vector<NeighbourBody> none, one{{3, {0, 0, 20}, {0, 0, 20}}};
   EXPECT_FALSE(closest_pair(none, 1.0, nullptr));

@@ -135,6 +135,49 @@ TEST(InProcessRun, RepeatedRunsAreByteIdentical) {
   EXPECT_EQ(testing::read_text(thinned / "trajectory.csv"), expected);
 }
 
+// A crowded swarm whose ticks exercise every per-vehicle path split across threads: 3-D
+// neighbours, close pairs (collisions), altitude-floor faults, UAVs inside and outside D.
+std::string crowded_swarm(int n) {
+  std::string text =
+      "name: crowded\ndescription: test\n"
+      "params: {repulsion: gaussian3d, psi_mode: antisymmetric, t_end: 1, D: {l: 60, w: 60}}\n"
+      "targets:\n  - {id: 4, x: 30, y: 10}\n  - {id: 9, x: -20, y: 25}\n  - {id: 2, x: 5, y: -30}\n"
+      "uavs:\n";
+  for (int i = 0; i < n; ++i) {
+    const double x = 3.0 * (i % 20) + (i % 3 == 0 ? 1.3 : 0.0), y = 3.0 * (i / 20);
+    text += "  - {id: " + std::to_string(1000 - 3 * i) + ", x: " + std::to_string(x) +
+            ", y: " + std::to_string(y) + ", z: " + std::to_string(18 + i % 5) +
+            ", theta_deg: " + std::to_string(i * 37 % 360) + ", v: 8" +
+            (i % 41 == 0 ? ", vz: -100}" : "}") + "\n";
+  }
+  return text;
+}
+
+TEST(InProcessRun, EveryThreadCountGivesByteIdenticalOutputs) {
+  const Scenario s = parse_scenario(crowded_swarm(300), "crowded.yaml");
+  const TestDir one("1"), two("2"), three("3");
+  for (const auto& [dir, threads] : {std::pair{&one, 1}, std::pair{&two, 2}, std::pair{&three, 3}}) {
+    RunRecorder recorder(s, dir->path(), 1);
+    run_in_process(s, recorder, nullptr, {}, {}, threads);
+    const nlohmann::json summary = recorder.finish();
+    // The paths split across threads are taken: faults, collisions, cost samples.
+    EXPECT_EQ(summary["status"], "completed_with_faults") << threads;
+    EXPECT_TRUE(summary["collision"].get<bool>()) << threads;
+    EXPECT_FALSE(summary["assignment_cost"].is_null()) << threads;
+  }
+  for (const auto* other : {&two, &three}) {
+    EXPECT_TRUE(testing::files_identical(one / "trajectory.csv", *other / "trajectory.csv"));
+    EXPECT_TRUE(testing::files_identical(one / "summary.json", *other / "summary.json"));
+  }
+}
+
+TEST(InProcessRun, ThreadsBelowOneThrow) {
+  const Scenario s = parse_scenario(kTwoUavs, "two_uavs.yaml");
+  const TestDir dir;
+  RunRecorder recorder(s, dir.path(), 1);
+  EXPECT_THROW(run_in_process(s, recorder, nullptr, {}, {}, 0), std::invalid_argument);
+}
+
 // docs/outputs.md: outputs of an earlier run in the same folder are removed when a run
 // starts, so a run that then fails leaves nothing from the earlier one behind.
 TEST(RunRecorder, RemovesAnEarlierRunsOutputsWhenItStarts) {
