@@ -4,7 +4,8 @@
 //   BM_InProcessTick/N          one tick = guidance + RK4 step, from the first tick every time.
 //   BM_InProcessRun/N/T/EVERY   a whole `swarm run --in-process --threads T --every EVERY` of
 //                               the lattice (t_end = kRunTEnd): guidance, RK4, run metrics and
-//                               trajectory.csv + summary.json, as run_here() does it.
+//                               trajectory.csv, as run_here() does it (the ticks are timed,
+//                               as `swarm run` reports ticks/s; summary.json is not).
 // `in_process_bench --emit-scenario N` prints the BM_InProcessRun scenario as YAML, so the same
 // run can be timed through `swarm run`.
 #include <benchmark/benchmark.h>
@@ -77,7 +78,10 @@ void BM_InProcessRun(benchmark::State& state) {
   for (auto _ : state) {
     swarm::RunRecorder recorder(scenario, out, every);
     swarm::run_in_process(scenario, recorder, nullptr, {}, {}, threads);
+    // The ticks are timed, as `swarm run`'s "ticks/s" times them; summary.json is not.
+    state.PauseTiming();
     benchmark::DoNotOptimize(recorder.finish({{"mode", "in-process"}}));
+    state.ResumeTiming();
   }
   std::filesystem::remove_all(out);
   state.counters["uav_ticks_per_s"] = benchmark::Counter(

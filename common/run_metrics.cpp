@@ -46,6 +46,10 @@ bool all_finite(std::span<const NeighbourBody> bodies) {
   return true;
 }
 
+// The next tick's grid reach over this tick's closest distance: the closest pair moves little
+// in one tick; when it moved apart by more, the reach widens (find()).
+constexpr double kReachMargin = 1.25;
+
 // The grid's reach when no earlier distance is known: twice the mean spacing of the
 // bodies' (x, y) bounding box.
 double spacing_guess(std::span<const NeighbourBody> bodies) {
@@ -105,7 +109,7 @@ std::optional<ClosestPair> ClosestPairFinder::find(std::span<const NeighbourBody
     }
   }
   if (!best) best = closest_pair(bodies, collect_radius, close_pairs);
-  reach_ = best ? 2.0 * best->distance : 0.0;
+  reach_ = best ? kReachMargin * best->distance : 0.0;
   return best;
 }
 

@@ -53,7 +53,7 @@ std::optional<ClosestPair> closest_pair(std::span<const NeighbourBody> bodies,
 
 /// closest_pair() on a uniform grid, for one swarm tick after tick: the same pair, distance
 /// and close pairs (as a set; their order may differ), O(N) when the bodies are spread
-/// roughly evenly. The grid reaches max(2 x the last result's distance, collect_radius) (a
+/// roughly evenly. The grid reaches max(1.25 x the last result's distance, collect_radius) (a
 /// guess from the bounding box at first); if nothing closer than that reach turns up it
 /// widens the reach (x4, twice), then falls back to closest_pair() — always exact.
 class ClosestPairFinder {
