@@ -68,35 +68,53 @@ double spacing_guess(std::span<const NeighbourBody> bodies) {
 
 std::optional<ClosestPair> ClosestPairFinder::grid_pass(
     std::span<const NeighbourBody> bodies, double reach, double collect_radius,
-    std::vector<std::pair<int, int>>* close_pairs) {
-  const std::size_t close_before = close_pairs != nullptr ? close_pairs->size() : 0;
+    std::vector<std::pair<int, int>>* close_pairs, WorkerPool* pool) {
   NeighbourGrid grid(reach);
   grid.rebuild(positions_);
-  ClosestPair best{std::numeric_limits<double>::infinity(), 0, 0};
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    grid.query_unsorted(bodies[i].p, reach, candidates_);
-    const NeighbourBody& a = bodies[i];
-    for (int c : candidates_) {
-      if (static_cast<std::size_t>(c) <= i) continue;  // each unordered pair once
-      const NeighbourBody& b = bodies[static_cast<std::size_t>(c)];
-      const double d = (a.p - b.p).norm();
-      const int lo = std::min(a.id, b.id), hi = std::max(a.id, b.id);
-      if (close_pairs != nullptr && d < collect_radius) close_pairs->emplace_back(lo, hi);
-      if (d < best.distance ||
-          (d == best.distance && std::pair(lo, hi) < std::pair(best.id_a, best.id_b))) {
-        best = ClosestPair{d, lo, hi};
+  chunks_.resize(static_cast<std::size_t>(pool != nullptr ? pool->size() : 1));
+  for (Chunk& c : chunks_) {  // a chunk may get no indices
+    c.best = ClosestPair{std::numeric_limits<double>::infinity(), 0, 0};
+    c.close.clear();
+  }
+  for_chunks(pool, bodies.size(), [&](std::size_t begin, std::size_t end, int chunk) {
+    Chunk& out = chunks_[static_cast<std::size_t>(chunk)];
+    for (std::size_t i = begin; i < end; ++i) {
+      grid.query_unsorted(bodies[i].p, reach, out.candidates);
+      const NeighbourBody& a = bodies[i];
+      for (int c : out.candidates) {
+        if (static_cast<std::size_t>(c) <= i) continue;  // each unordered pair once
+        const NeighbourBody& b = bodies[static_cast<std::size_t>(c)];
+        const double d = (a.p - b.p).norm();
+        const int lo = std::min(a.id, b.id), hi = std::max(a.id, b.id);
+        if (d < collect_radius) out.close.emplace_back(lo, hi);
+        if (d < out.best.distance || (d == out.best.distance &&
+                                      std::pair(lo, hi) < std::pair(out.best.id_a, out.best.id_b))) {
+          out.best = ClosestPair{d, lo, hi};
+        }
       }
+    }
+  });
+  // (distance, id_a, id_b) is a total order: the chunks' minimum is the sequential one.
+  ClosestPair best{std::numeric_limits<double>::infinity(), 0, 0};
+  for (const Chunk& c : chunks_) {
+    if (c.best.distance < best.distance ||
+        (c.best.distance == best.distance &&
+         std::pair(c.best.id_a, c.best.id_b) < std::pair(best.id_a, best.id_b))) {
+      best = c.best;
     }
   }
   // Every pair at distance <= best < reach had |dx|, |dy| < reach: it was a candidate.
-  if (best.distance < reach) return best;
-  if (close_pairs != nullptr) close_pairs->resize(close_before);
-  return std::nullopt;
+  if (!(best.distance < reach)) return std::nullopt;
+  if (close_pairs != nullptr) {
+    for (const Chunk& c : chunks_) close_pairs->insert(close_pairs->end(), c.close.begin(), c.close.end());
+  }
+  return best;
 }
 
 std::optional<ClosestPair> ClosestPairFinder::find(std::span<const NeighbourBody> bodies,
                                                    double collect_radius,
-                                                   std::vector<std::pair<int, int>>* close_pairs) {
+                                                   std::vector<std::pair<int, int>>* close_pairs,
+                                                   WorkerPool* pool) {
   if (bodies.size() < 2) return std::nullopt;
   double reach = std::max(reach_ > 0.0 ? reach_ : spacing_guess(bodies), collect_radius);
   std::optional<ClosestPair> best;
@@ -104,7 +122,7 @@ std::optional<ClosestPair> ClosestPairFinder::find(std::span<const NeighbourBody
     positions_.clear();
     for (const NeighbourBody& b : bodies) positions_.push_back(b.p);
     for (int attempt = 0; attempt < 3 && !best && reach > 0.0 && std::isfinite(reach); ++attempt) {
-      best = grid_pass(bodies, reach, collect_radius, close_pairs);
+      best = grid_pass(bodies, reach, collect_radius, close_pairs, pool);
       reach *= 4.0;
     }
   }
@@ -189,7 +207,7 @@ void RunMetrics::observe(const TickRecord& record, bool sample_costs, WorkerPool
   }
 
   std::vector<std::pair<int, int>> close;
-  if (const auto pair = closest_.find(active_, params.collision_radius, &close)) {
+  if (const auto pair = closest_.find(active_, params.collision_radius, &close, pool)) {
     if (!min_pair_ || pair->distance < min_pair_->distance) {
       min_pair_ = pair;
       min_pair_t_ = record.t;

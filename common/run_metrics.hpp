@@ -58,16 +58,24 @@ std::optional<ClosestPair> closest_pair(std::span<const NeighbourBody> bodies,
 /// widens the reach (x4, twice), then falls back to closest_pair() — always exact.
 class ClosestPairFinder {
  public:
+  /// With a `pool` the grid queries are split across its threads (same result).
   std::optional<ClosestPair> find(std::span<const NeighbourBody> bodies, double collect_radius,
-                                  std::vector<std::pair<int, int>>* close_pairs);
+                                  std::vector<std::pair<int, int>>* close_pairs,
+                                  WorkerPool* pool = nullptr);
 
  private:
+  struct Chunk {  // one pool chunk's candidates and findings
+    std::vector<int> candidates;
+    std::vector<std::pair<int, int>> close;
+    ClosestPair best;
+  };
   std::optional<ClosestPair> grid_pass(std::span<const NeighbourBody> bodies, double reach,
                                        double collect_radius,
-                                       std::vector<std::pair<int, int>>* close_pairs);
+                                       std::vector<std::pair<int, int>>* close_pairs,
+                                       WorkerPool* pool);
   double reach_ = 0.0;  // [m] 0: unknown
   std::vector<Eigen::Vector3d> positions_;
-  std::vector<int> candidates_;
+  std::vector<Chunk> chunks_;
 };
 
 class RunMetrics {

@@ -66,13 +66,14 @@ TEST(ClosestPair, EqualsBruteForceIncludingTiesAndClosePairs) {
 
 // ClosestPairFinder, fed one swarm after another (its reach carries over), against
 // closest_pair(): lattices full of exact ties, random swarms, a swarm that suddenly spreads
-// out (the reach must widen or fall back) and coincident bodies.
+// out (the reach must widen or fall back) and coincident bodies; with and without threads.
 TEST(ClosestPair, GridFinderEqualsTheSweepTickAfterTick) {
   std::mt19937 rng(23);
-  ClosestPairFinder finder;
+  ClosestPairFinder finder, threaded;
+  WorkerPool pool(3);
   for (int round = 0; round < 240; ++round) {
     const int kind = round % 6;
-    auto bodies = random_bodies(rng, 2 + round % 90, kind == 3 ? 5000.0 : 50.0, kind % 2 == 0);
+    auto bodies = random_bodies(rng, 2 + round % 150, kind == 3 ? 5000.0 : 50.0, kind % 2 == 0);
     if (kind == 4) bodies[1].p = bodies[0].p;
     const double radius = kind == 2 ? 0.0 : (kind % 2 == 0 ? 1.5 : 8.0);
     std::vector<std::pair<int, int>> want_close, got_close;
@@ -84,6 +85,13 @@ TEST(ClosestPair, GridFinderEqualsTheSweepTickAfterTick) {
     std::sort(want_close.begin(), want_close.end());
     std::sort(got_close.begin(), got_close.end());
     EXPECT_EQ(got_close, want_close) << round;
+    std::vector<std::pair<int, int>> threaded_close;
+    const auto by_threads = threaded.find(bodies, radius, &threaded_close, &pool);
+    ASSERT_TRUE(by_threads) << round;
+    EXPECT_EQ(by_threads->distance, want->distance) << round;
+    EXPECT_EQ(std::pair(by_threads->id_a, by_threads->id_b), std::pair(want->id_a, want->id_b)) << round;
+    std::sort(threaded_close.begin(), threaded_close.end());
+    EXPECT_EQ(threaded_close, want_close) << round;
   }
 }
 
