@@ -15,6 +15,11 @@ GuidanceConfig GuidanceConfig::from_scenario(const Scenario& scenario) {
   c.rz_min = p.rz_min;
   c.assignment = p.assignment;
   c.num_targets = static_cast<int>(scenario.targets.size());
+  c.limits = VehicleLimits::from_params(p);
+  c.governor = governor_radii(c.limits, p.k1, p.k2);
+  c.obstacles = scenario.obstacles;
+  c.obstacle_repulsion = ObstacleRepulsionParams{p.obstacle_kappa, p.obstacle_rs};
+  c.dt = p.dt;
   return c;
 }
 
@@ -48,8 +53,23 @@ GuidanceResult compute_guidance(int uav_id, double altitude_cmd, const StateVect
   out.target_index = target_index;
   out.ref = reference_for(field, target_index, altitude_cmd);
   out.Fr = repulsion_force(as_neighbour(uav_id, x, config.sensor), neighbours, config.repulsion);
-  out.control = compute_control(x, out.ref, out.Fr, config.sensor, config.vehicle, config.gains,
-                                config.rz_min);
+  if (config.obstacles.empty() && !config.limits.active) {
+    out.control = compute_control(x, out.ref, out.Fr, config.sensor, config.vehicle, config.gains,
+                                  config.rz_min);
+    return out;
+  }
+  std::vector<ObstacleState> now, next;
+  if (!config.obstacles.empty()) {
+    now = evaluate_obstacles(config.obstacles, field.t);
+    next = evaluate_obstacles(config.obstacles, field.t + config.dt);
+    out.Fr += obstacle_repulsion(body_position(x), now, config.obstacle_repulsion);
+  }
+  out.control = governed_control(x, out.ref, out.Fr, config.sensor, config.vehicle, config.gains,
+                                 config.rz_min, config.limits, config.governor, config.dt);
+  if (!next.empty() && out.control.status == ControlStatus::kOk) {
+    out.control.u = barrier_filter(x, out.control.u, now, next, config.limits, config.vehicle,
+                                   config.dt, config.rz_min);
+  }
   return out;
 }
 

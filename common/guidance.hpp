@@ -8,6 +8,8 @@
 
 #include "allocator/assignment.hpp"
 #include "common/controller.hpp"
+#include "common/envelope.hpp"
+#include "common/obstacles.hpp"
 #include "common/footprint_output.hpp"
 #include "common/repulsion.hpp"
 #include "common/scenario.hpp"
@@ -25,6 +27,12 @@ struct GuidanceConfig {
   double rz_min = 0.0;  ///< [m]
   AssignmentMethod assignment = AssignmentMethod::kGreedy;
   int num_targets = 0;
+  // MODEL.md §11-§12 (inactive limits and no obstacles: the law of §3 unchanged).
+  VehicleLimits limits;
+  GovernorRadii governor;
+  std::vector<ObstacleSpec> obstacles;
+  ObstacleRepulsionParams obstacle_repulsion;
+  double dt = 0.01;  ///< [s]
 
   /// Throws std::invalid_argument if the scenario's φ is out of range (the loader checks).
   static GuidanceConfig from_scenario(const Scenario& scenario);
@@ -52,6 +60,8 @@ struct GuidanceResult {
 /// `altitude_cmd`, given the tick's assignment of this UAV (`target_index`), the target
 /// field, and its neighbours (sorted by id; any superset of those in range). Never throws
 /// for finite inputs; a vehicle below the floor gets status kBelowAltitudeFloor and u = 0.
+/// With obstacles, Fr includes their repulsion (obstacle_repulsion at field.t) and the control
+/// passes the barrier filter; with limits the law is governed_control (MODEL.md §11-§12).
 GuidanceResult compute_guidance(int uav_id, double altitude_cmd, const StateVector& x,
                                 int target_index, const TargetField& field,
                                 std::span<const NeighbourBody> neighbours,

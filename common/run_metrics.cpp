@@ -36,7 +36,7 @@ std::optional<ClosestPair> closest_pair(std::span<const NeighbourBody> bodies,
 }
 
 RunMetrics::RunMetrics(const Scenario& scenario)
-    : scenario_(scenario), config_(GuidanceConfig::from_scenario(scenario)) {
+    : scenario_(scenario), config_(GuidanceConfig::from_scenario(scenario)), envelope_(scenario) {
   for (const UavSpec& u : scenario.uavs) {
     PerUav p;
     p.id = u.id;
@@ -114,9 +114,23 @@ void RunMetrics::observe(const TickRecord& record, bool sample_costs) {
     have_cost_ = true;
   }
   if (links_ && record.links) links_->observe(*record.links);
+  if (envelope_.active()) observe_envelope(record, final_tick);
   last_ = record;
   last_.links.reset();
   ++ticks_;
+}
+
+void RunMetrics::observe_envelope(const TickRecord& record, bool final_tick) {
+  envelope_samples_.resize(record.uavs.size());
+  for (std::size_t i = 0; i < record.uavs.size(); ++i) {
+    const UavTickRecord& r = record.uavs[i];
+    envelope_samples_[i] = EnvelopeSample{r.id, r.status == VehicleStatus::kActive, r.x, r.u,
+                                          (r.gamma.head<2>() - r.ref.head<2>()).norm(),
+                                          r.target_index};
+  }
+  envelope_events_.clear();
+  envelope_.observe(record.t, final_tick, envelope_samples_, envelope_events_);
+  for (const EnvelopeEvent& e : envelope_events_) events_.push_back({e.t, e.uav_id, e.what});
 }
 
 bool RunMetrics::any_vehicle_fault() const { return status_event_; }
@@ -221,6 +235,7 @@ nlohmann::json RunMetrics::summary() const {
   for (const Event& e : events_) events.push_back({{"t", e.t}, {"uav", e.uav_id}, {"event", e.what}});
   out["events"] = events;
   if (links_) out["links"] = links_->summary();
+  if (envelope_.active()) out["envelope"] = envelope_.summary();
   return out;
 }
 

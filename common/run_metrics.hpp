@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "common/envelope_metrics.hpp"
 #include "common/guidance.hpp"
 #include "common/link_metrics.hpp"
 #include "common/scenario.hpp"
@@ -76,6 +77,7 @@ class RunMetrics {
     VehicleStatus last_status = VehicleStatus::kActive;
     bool last_failsafe = false;
   };
+  void observe_envelope(const TickRecord& record, bool final_tick);
   struct Event {
     double t;
     int uav_id;
@@ -91,6 +93,9 @@ class RunMetrics {
   std::vector<Event> events_;
   bool status_event_ = false;  // some event of events_ is a status change
   std::optional<LinkMetrics> links_;
+  EnvelopeMetrics envelope_;  // limits and obstacles (MODEL.md §11-§12), when given
+  std::vector<EnvelopeSample> envelope_samples_;
+  std::vector<EnvelopeEvent> envelope_events_;
   TickRecord last_;
   std::int64_t ticks_ = 0;
   double cost_greedy_sum_ = 0.0, cost_optimal_sum_ = 0.0;

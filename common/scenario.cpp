@@ -25,7 +25,9 @@
 #include <string_view>
 #include <system_error>
 
+#include "common/obstacle_geometry.hpp"
 #include "common/scenario_params.hpp"
+#include "common/vehicle_limits.hpp"
 #include "scenarios/builtin_scenarios.hpp"
 
 namespace swarm {
@@ -141,7 +143,7 @@ std::string suggestion(std::string_view name, std::span<const std::string_view> 
 
 // The keys under `params:` come from the parameter table (common/scenario_params.hpp).
 constexpr std::string_view kTopKeys[] = {"name", "description", "params", "uavs", "targets",
-                                         "links"};
+                                         "links", "obstacles"};
 constexpr std::string_view kLinkKeys[] = {"loss", "delay_ticks", "range_m", "seed"};
 constexpr std::string_view kUavKeys[] = {"id", "x", "y", "z", "theta_deg",
                                          "v",  "omega", "vz", "altitude_cmd"};
@@ -474,6 +476,9 @@ Eigen::Matrix3d parse_matrix(const Context& ctx, const Field& f) {
   return K;
 }
 
+// Out of line: inlined, GCC 12 misreads the member pointer's target (-Wstringop-overflow).
+[[gnu::noinline]] void set_optional(std::optional<double>& slot, double value) { slot = value; }
+
 void read_param(const Context& ctx, const ParamDescriptor& d, const Field& f,
                 ScenarioParams& p) {
   switch (d.type) {
@@ -485,6 +490,7 @@ void read_param(const Context& ctx, const ParamDescriptor& d, const Field& f,
       break;
     }
     case ParamType::kMatrix3: p.*d.matrix3 = parse_matrix(ctx, f); break;
+    case ParamType::kOptionalNumber: set_optional(p.*d.optional_number, ctx.number(f)); break;
   }
 }
 
@@ -568,13 +574,16 @@ void check_rule(const Context& ctx, const ParsedParams& pp, const ParamDescripto
     if (const auto& K = p.*d.matrix3) check_hurwitz(ctx, pp.at(d.key), *K);
     return;
   }
-  const double v = p.*d.number;
-  const bool ok = d.rule == ParamRule::kPositive      ? v > 0.0
-                  : d.rule == ParamRule::kNonNegative ? v >= 0.0
-                                                      : (v > d.lo && v < d.hi);
+  if (d.type == ParamType::kOptionalNumber && !(p.*d.optional_number)) return;
+  const double v = d.type == ParamType::kOptionalNumber ? *(p.*d.optional_number) : p.*d.number;
+  const bool ok = d.rule == ParamRule::kPositive         ? v > 0.0
+                  : d.rule == ParamRule::kNonNegative    ? v >= 0.0
+                  : d.rule == ParamRule::kLeftOpenRange  ? (v > d.lo && v <= d.hi)
+                                                         : (v > d.lo && v < d.hi);
   if (ok) return;
   const std::string unit = d.unit == "deg" ? "degrees" : std::string(d.unit);
-  ctx.fail(pp.at(d.key), std::string(d.rule == ParamRule::kOpenRange ? "must lie in " : "must be ") +
+  const bool range = d.rule == ParamRule::kOpenRange || d.rule == ParamRule::kLeftOpenRange;
+  ctx.fail(pp.at(d.key), std::string(range ? "must lie in " : "must be ") +
                              param_rule_text(d) + (unit.empty() ? "" : " " + unit) +
                              std::string(d.why) + ", got " + shortest_number(v));
 }
@@ -733,6 +742,158 @@ std::vector<TargetSpec> parse_targets(const Context& ctx, const MapReader& root)
   std::stable_sort(targets.begin(), targets.end(),
                    [](const TargetSpec& a, const TargetSpec& b) { return a.id < b.id; });
   return targets;
+}
+
+// ---------------------------------------------------------------------------------------
+// Vehicle limits and obstacles (MODEL.md §11, §12)
+// ---------------------------------------------------------------------------------------
+
+constexpr std::string_view kObstacleKeys[] = {"id",     "shape",  "x",         "y",     "z",
+                                              "radius", "height", "clearance", "motion"};
+constexpr std::pair<std::string_view, ObstacleSpec::Shape> kShapeNames[] = {
+    {"cylinder", ObstacleSpec::Shape::kCylinder}, {"sphere", ObstacleSpec::Shape::kSphere}};
+
+/// Cross-checks of params.limits: a non-empty speed band; the governor needs K = −k2 I.
+void validate_limits(const Context& ctx, const ParsedParams& pp) {
+  const ScenarioParams& p = pp.params;
+  if (p.limit_v_min && p.limit_v_max && !(*p.limit_v_min <= *p.limit_v_max)) {
+    ctx.fail(blame(ctx, pp, "limits.v_min", "limits.v_max"),
+             "the speed band is empty: v_min = " + shortest_number(*p.limit_v_min) +
+                 " m/s exceeds v_max = " + shortest_number(*p.limit_v_max) + " m/s");
+  }
+  if (p.K && VehicleLimits::from_params(p).active) {
+    ctx.fail(pp.at("K"), "the limited controller's governor (MODEL.md §11.2) is stated for "
+                         "K = −k2 I: leave K out when params.limits is given");
+  }
+}
+
+/// Every UAV starts inside the limits (file order, so the message names the UAV as written).
+void check_starts_in_limits(const Context& ctx, const MapReader& root, const ScenarioParams& p) {
+  const VehicleLimits l = VehicleLimits::from_params(p);
+  if (!l.active) return;
+  const Field list = root.require("uavs");
+  for (std::size_t i = 0; i < list.node.size(); ++i) {
+    const Field uav = element(list, i);
+    const MapReader m(ctx, uav, kUavKeys, "UAV fields");
+    const auto check = [&](std::string_view key, double lo, double hi, const char* what) {
+      const std::optional<Field> f = m.get(key);
+      const double value = f ? ctx.number(*f) : 0.0;
+      if (value >= lo && value <= hi) return;
+      ctx.fail(f ? *f : Field{YAML::Node(), child_path(uav.path, key), uav.line},
+               std::string("initial ") + what + " " + shortest_number(value) +
+                   " lies outside the band [" + shortest_number(lo) + ", " + shortest_number(hi) +
+                   "] of params.limits");
+    };
+    check("v", l.v_min, l.v_max, "speed");
+    check("omega", -l.omega_max, l.omega_max, "yaw rate");
+    check("vz", -l.vz_max, l.vz_max, "climb rate");
+  }
+}
+
+/// What the barrier of MODEL.md §12.3 needs: finite u1_max and u3_max, v_min <= 0.
+void check_barrier_limits(const Context& ctx, const ParsedParams& pp) {
+  const ScenarioParams& p = pp.params;
+  if (!p.limit_u1_max) {
+    ctx.fail(pp.at("limits.u1_max"),
+             "obstacles need a thrust bound: the barrier (MODEL.md §12.3) brakes with u1_max");
+  }
+  if (!p.limit_u3_max) {
+    ctx.fail(pp.at("limits.u3_max"), "obstacles need a vertical acceleration bound: the "
+                                     "barrier (MODEL.md §12.3) brakes with u3_max");
+  }
+  if (p.limit_v_min && *p.limit_v_min > 0.0) {
+    ctx.fail(pp.at("limits.v_min"), "must be <= 0 m/s with obstacles (the barrier brakes to a "
+                                    "stop), got " + shortest_number(*p.limit_v_min));
+  }
+}
+
+/// The obstacle's state at t = 0 (a circle motion starts on its circle).
+ObstacleState obstacle_at_start(const ObstacleSpec& o) {
+  ObstacleState st;
+  st.shape = o.shape;
+  st.radius = o.radius;
+  st.height = o.height;
+  st.clearance = o.clearance;
+  st.centre = {o.x, o.y, o.shape == ObstacleSpec::Shape::kSphere ? o.z : 0.0};
+  if (o.motion.type == TargetMotionSpec::Type::kCircle) {
+    const double a = o.motion.phase_deg * std::numbers::pi / 180.0;
+    st.centre.x() += o.motion.radius * std::cos(a);
+    st.centre.y() += o.motion.radius * std::sin(a);
+  }
+  return st;
+}
+
+/// No UAV starts inside an obstacle's clearance plus its own braking distance (§12.3).
+void check_starts_clear(const Context& ctx, const Field& f, const ObstacleSpec& o,
+                        const std::vector<UavSpec>& uavs, const ScenarioParams& p) {
+  const VehicleLimits l = VehicleLimits::from_params(p);
+  const ObstacleState st = obstacle_at_start(o);
+  for (const UavSpec& u : uavs) {
+    const double h = clearance_margin(st, Eigen::Vector3d(u.x, u.y, u.z));
+    const double stop =
+        braking_distance(u.v, l.u1_max / p.m, p.dt) + braking_distance(u.vz, l.u3_max, p.dt);
+    if (h >= stop) continue;
+    ctx.fail(f, "UAV " + std::to_string(u.id) + " starts at (" + shortest_number(u.x) + ", " +
+                    shortest_number(u.y) + ", " + shortest_number(u.z) + "), " +
+                    shortest_number(h) + " m outside the clearance of obstacle " +
+                    std::to_string(o.id) + ", less than its braking distance " +
+                    shortest_number(stop) + " m (MODEL.md §12.3)");
+  }
+}
+
+ObstacleSpec parse_obstacle(const Context& ctx, const Field& field, const ScenarioParams& p) {
+  const MapReader m(ctx, field, kObstacleKeys, "obstacle fields");
+  ObstacleSpec o;
+  o.id = ctx.integer(m.require("id"));
+  o.shape = ctx.enumeration<ObstacleSpec::Shape>(m.require("shape"), kShapeNames);
+  const bool sphere = o.shape == ObstacleSpec::Shape::kSphere;
+  if (auto f = m.get(sphere ? "height" : "z")) {
+    ctx.fail(*f, sphere ? "a sphere has no height (its size is its radius)"
+                        : "a cylinder stands on the ground: it has a height, not a z");
+  }
+  o.x = ctx.number(m.require("x"));
+  o.y = ctx.number(m.require("y"));
+  const auto positive = [&](std::string_view key, double& into) {
+    const Field f = m.require(key);
+    into = ctx.number(f);
+    if (!(into > 0.0)) ctx.fail(f, "must be > 0 m, got " + shortest_number(into));
+  };
+  if (sphere) o.z = ctx.number(m.require("z"));
+  positive("radius", o.radius);
+  if (!sphere) positive("height", o.height);
+  o.clearance = p.obstacle_clearance;
+  if (auto f = m.get("clearance")) {
+    o.clearance = ctx.number(*f);
+    if (!(o.clearance >= 0.0)) ctx.fail(*f, "must be >= 0 m, got " + shortest_number(o.clearance));
+  }
+  if (auto f = m.get("motion")) o.motion = parse_motion(ctx, *f);
+  return o;
+}
+
+/// The `obstacles:` list (may be empty), sorted by id; every start checked against each.
+std::vector<ObstacleSpec> parse_obstacles(const Context& ctx, const Field& list,
+                                          const ParsedParams& pp, const std::vector<UavSpec>& uavs) {
+  if (list.node.IsNull()) return {};
+  if (!list.node.IsSequence()) {
+    ctx.fail(list, "expected a sequence of obstacles, got " + describe(list.node));
+  }
+  if (list.node.size() > 0) check_barrier_limits(ctx, pp);
+  std::vector<ObstacleSpec> out;
+  std::map<int, Field> ids;
+  for (std::size_t i = 0; i < list.node.size(); ++i) {
+    const Field f = element(list, i);
+    const ObstacleSpec o = parse_obstacle(ctx, f, pp.params);
+    const Field id{f.node["id"], child_path(f.path, "id"), f.line};
+    if (auto [it, fresh] = ids.emplace(o.id, f); !fresh) {
+      ctx.fail(id, "duplicate obstacle id " + std::to_string(o.id) + " (also used by " +
+                       it->second.path + " on line " + std::to_string(it->second.line) + ")");
+    }
+    check_starts_clear(ctx, f, o, uavs, pp.params);
+    out.push_back(o);
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const ObstacleSpec& a, const ObstacleSpec& b) { return a.id < b.id; });
+  return out;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -952,6 +1113,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source,
   s.uavs = parse_uavs(ctx, top, s.params);
   s.targets = parse_targets(ctx, top);
   if (auto f = top.get("links")) s.links = parse_links(ctx, *f, s.params);
+  validate_limits(ctx, pp);
+  check_starts_in_limits(ctx, top, s.params);
+  if (auto f = top.get("obstacles")) s.obstacles = parse_obstacles(ctx, *f, pp, s.uavs);
   return s;
 }
 

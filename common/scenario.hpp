@@ -46,6 +46,20 @@ struct UavSpec {
   double altitude_cmd = 0.0;         ///< [m] commanded altitude (defaults to params.altitude)
 };
 
+/// A static or moving obstacle (MODEL.md §12). A cylinder stands on the ground: its axis is
+/// vertical through (x, y), from z = 0 to z = height. A sphere is centred at (x, y, z).
+/// (x, y) moves with `motion` as a target does (circle: (x, y) is the circle's centre).
+struct ObstacleSpec {
+  enum class Shape { kCylinder, kSphere };
+  int id = 0;
+  Shape shape = Shape::kCylinder;
+  double x = 0.0, y = 0.0, z = 0.0;  ///< [m] at t = 0; z: a sphere's centre altitude
+  double radius = 0.0;               ///< [m] > 0
+  double height = 0.0;               ///< [m] cylinder height, > 0
+  double clearance = 0.0;            ///< [m] >= 0: no body comes closer to the surface
+  TargetMotionSpec motion;
+};
+
 /// The 7-state vector of `u` at t = 0 (heading converted to radians).
 StateVector initial_state(const UavSpec& u);
 
@@ -78,6 +92,21 @@ struct ScenarioParams {
   /// [s] age rule (MODEL.md §9): another UAV's newest row / pose is used while its age is
   /// at most round(row_age_limit / dt) ticks; older, that UAV is out of the table. >= 0.
   double row_age_limit = 0.1;
+  // Vehicle limits (MODEL.md §11; `params.limits.*`): unset = unbounded. Any one set makes
+  // the limited controller and the limited plant step active.
+  std::optional<double> limit_v_min, limit_v_max;  ///< [m/s] planar speed band
+  std::optional<double> limit_omega_max;           ///< [rad/s] |ω| bound
+  std::optional<double> limit_vz_max;              ///< [m/s] |vz| bound
+  std::optional<double> limit_u1_max;              ///< [N] |u1| bound
+  std::optional<double> limit_u2_max;              ///< [N m] |u2| bound
+  std::optional<double> limit_u3_max;              ///< [m/s^2] |u3| bound
+  std::optional<double> limit_governor;            ///< η of the error governor (0.8 unset)
+  // Obstacle avoidance (MODEL.md §12) and the stuck rule (§12.4).
+  double obstacle_kappa = 2.0;      ///< [1/s^2] obstacle repulsion gain
+  double obstacle_rs = 5.0;         ///< [m] obstacle repulsion length scale
+  double obstacle_clearance = 2.0;  ///< [m] clearance of an obstacle that gives none
+  double stuck_time = 10.0;         ///< [s] no progress this long: `stuck`
+  double stuck_progress = 1.0;      ///< [m] progress: the error falls this much below its best
 
   /// K as used by the controller: params.K if given, else -k2 I.
   Eigen::Matrix3d gain_matrix() const;
@@ -94,6 +123,7 @@ struct Scenario {
   std::vector<TargetSpec> targets;  ///< sorted by increasing id
   /// Emulated agent-to-agent links (the `links:` section, MODEL.md §10); absent: ideal links.
   std::optional<LinkParams> links;
+  std::vector<ObstacleSpec> obstacles;  ///< the `obstacles:` section, sorted by id
 };
 
 /// A scenario error names the file, the line (1-based, 0 if unknown) and the key path

@@ -116,6 +116,44 @@ const ParamDescriptor kTable[] = {
      .description = "age rule: another UAV's newest row / pose is used up to round(this / dt) "
                     "ticks old, then it is out of the table (MODEL.md §9)",
      .number = &P::row_age_limit},
+    {.key = "limits.v_min", .type = T::kOptionalNumber, .unit = "m/s",
+     .also = "<= limits.v_max; <= 0 with obstacles",
+     .description = "speed band: lowest planar speed (MODEL.md §11); unset: unbounded",
+     .optional_number = &P::limit_v_min},
+    {.key = "limits.v_max", .type = T::kOptionalNumber, .unit = "m/s", .rule = R::kPositive,
+     .description = "speed band: highest planar speed", .optional_number = &P::limit_v_max},
+    {.key = "limits.omega_max", .type = T::kOptionalNumber, .unit = "rad/s",
+     .rule = R::kPositive, .description = "turn-rate bound |ω|",
+     .optional_number = &P::limit_omega_max},
+    {.key = "limits.vz_max", .type = T::kOptionalNumber, .unit = "m/s", .rule = R::kPositive,
+     .description = "climb-rate bound |vz|", .optional_number = &P::limit_vz_max},
+    {.key = "limits.u1_max", .type = T::kOptionalNumber, .unit = "N", .rule = R::kPositive,
+     .also = "set with obstacles", .description = "thrust bound |u1|",
+     .optional_number = &P::limit_u1_max},
+    {.key = "limits.u2_max", .type = T::kOptionalNumber, .unit = "N m", .rule = R::kPositive,
+     .description = "yaw torque bound |u2|", .optional_number = &P::limit_u2_max},
+    {.key = "limits.u3_max", .type = T::kOptionalNumber, .unit = "m/s^2", .rule = R::kPositive,
+     .also = "set with obstacles", .description = "vertical acceleration bound |u3|",
+     .optional_number = &P::limit_u3_max},
+    {.key = "limits.governor", .type = T::kOptionalNumber, .rule = R::kLeftOpenRange, .lo = 0.0,
+     .hi = 1.0,
+     .description = "η of the error governor: the footprint's terminal speed is η·v_max "
+                    "(η·vz_max climbing); unset: 0.8",
+     .optional_number = &P::limit_governor},
+    {.key = "obstacle.kappa", .unit = "1/s^2", .rule = R::kNonNegative,
+     .description = "obstacle repulsion gain κ_o (MODEL.md §12)", .number = &P::obstacle_kappa},
+    {.key = "obstacle.rs", .unit = "m", .rule = R::kPositive,
+     .description = "obstacle repulsion length scale (cut at 9·rs)", .number = &P::obstacle_rs},
+    {.key = "obstacle.clearance", .unit = "m", .rule = R::kNonNegative,
+     .description = "clearance of an obstacle that states none", .number = &P::obstacle_clearance},
+    {.key = "stuck.time", .unit = "s", .rule = R::kPositive,
+     .description = "a UAV whose error to its reference makes no progress this long is "
+                    "`stuck` (MODEL.md §12.4)",
+     .number = &P::stuck_time},
+    {.key = "stuck.progress", .unit = "m", .rule = R::kPositive,
+     .description = "progress: the footprint error falls this far below its best since the "
+                    "last progress",
+     .number = &P::stuck_progress},
 };
 
 std::string_view type_text(ParamType t) {
@@ -124,6 +162,7 @@ std::string_view type_text(ParamType t) {
     case ParamType::kChoice: return "choice";
     case ParamType::kVector3: return "3 numbers";
     case ParamType::kMatrix3: return "3×3 numbers";
+    case ParamType::kOptionalNumber: return "number";
   }
   return "";
 }
@@ -180,6 +219,10 @@ std::string param_value_yaml(const ParamDescriptor& d, const ScenarioParams& p) 
   };
   switch (d.type) {
     case ParamType::kNumber: return shortest_number(p.*d.number);
+    case ParamType::kOptionalNumber: {
+      const std::optional<double>& v = p.*d.optional_number;
+      return v ? shortest_number(*v) : "";
+    }
     case ParamType::kChoice: return std::string(d.choice->names[d.choice->get(p)]);
     case ParamType::kVector3: {
       const std::array<double, 3>& v = p.*d.vector3;
@@ -206,6 +249,8 @@ std::string param_rule_text(const ParamDescriptor& d) {
     case ParamRule::kNonNegative: return ">= 0";
     case ParamRule::kOpenRange:
       return "(" + shortest_number(d.lo) + ", " + shortest_number(d.hi) + ")";
+    case ParamRule::kLeftOpenRange:
+      return "(" + shortest_number(d.lo) + ", " + shortest_number(d.hi) + "]";
     case ParamRule::kHurwitz: return "Hurwitz";
   }
   if (d.type == ParamType::kChoice) {

@@ -24,6 +24,7 @@ enum class ParamType {
   kChoice,   ///< one of a fixed list of names
   kVector3,  ///< 3 numbers [x, y, z]
   kMatrix3,  ///< 3 rows of 3 numbers; optional (absent = not set)
+  kOptionalNumber,  ///< a finite number; optional (absent = not set)
 };
 
 /// The check of one value on its own.
@@ -32,6 +33,7 @@ enum class ParamRule {
   kPositive,     ///< > 0
   kNonNegative,  ///< >= 0
   kOpenRange,    ///< lo < value < hi
+  kLeftOpenRange,  ///< lo < value <= hi
   kHurwitz,      ///< every eigenvalue with a negative real part
 };
 
@@ -50,7 +52,7 @@ struct ParamDescriptor {
   ParamType type = ParamType::kNumber;
   std::string_view unit = {};  ///< "m", "1/s^2", ...; "" when dimensionless or not a number
   ParamRule rule = ParamRule::kAny;
-  double lo = 0.0, hi = 0.0;  ///< kOpenRange bounds
+  double lo = 0.0, hi = 0.0;  ///< kOpenRange / kLeftOpenRange bounds
   std::string_view why = {};   ///< appended to the rule's error message (", so that ...")
   std::string_view also = {};  ///< cross-checks with other parameters, for the reference
   std::string_view description = {};
@@ -58,6 +60,7 @@ struct ParamDescriptor {
   const ChoiceAccess* choice = nullptr;
   std::array<double, 3> ScenarioParams::* vector3 = nullptr;
   std::optional<Eigen::Matrix3d> ScenarioParams::* matrix3 = nullptr;
+  std::optional<double> ScenarioParams::* optional_number = nullptr;
 };
 
 /// Every parameter, in the order they are parsed, checked, written and documented.
@@ -77,7 +80,7 @@ std::vector<std::string_view> param_override_keys();
 std::string shortest_number(double v);
 
 /// `d`'s value in `p` as YAML flow text ("2", "gaussian3d", "[1, 1, 1]",
-/// "[[-1, 0, 0], ...]"), or "" for an unset kMatrix3.
+/// "[[-1, 0, 0], ...]"), or "" for an unset kMatrix3 or kOptionalNumber.
 std::string param_value_yaml(const ParamDescriptor& d, const ScenarioParams& p);
 
 /// The rule as text for the reference and for error messages: "> 0", ">= 0", "(0, 90)",

@@ -21,6 +21,17 @@ const char* motion_name(TargetMotionSpec::Type t) {
 
 std::string num(double v) { return shortest_number(v); }
 
+void write_motion(std::ostringstream& y, const TargetMotionSpec& m) {
+  y << "{type: " << motion_name(m.type);
+  if (m.type == TargetMotionSpec::Type::kConstantVelocity) {
+    y << ", vx: " << num(m.vx) << ", vy: " << num(m.vy);
+  } else if (m.type == TargetMotionSpec::Type::kCircle) {
+    y << ", radius: " << num(m.radius) << ", omega: " << num(m.omega)
+      << ", phase_deg: " << num(m.phase_deg);
+  }
+  y << "}";
+}
+
 /// The `params:` block from the parameter table: one line per key, a nested group
 /// (D.l, D.w: adjacent rows) as one flow mapping, an unset optional left out.
 void write_params(std::ostringstream& y, const ScenarioParams& p) {
@@ -35,13 +46,14 @@ void write_params(std::ostringstream& y, const ScenarioParams& p) {
       continue;
     }
     const std::string_view parent = key.substr(0, dot + 1);  // "D."
-    y << "  " << key.substr(0, dot) << ": {";
-    for (bool first = true; i < table.size() && table[i].key.starts_with(parent); ++i) {
-      y << (first ? "" : ", ") << table[i].key.substr(parent.size()) << ": "
-        << param_value_yaml(table[i], p);
-      first = false;
+    std::string group;  // unset optional members left out, an all-unset group too
+    for (; i < table.size() && table[i].key.starts_with(parent); ++i) {
+      const std::string value = param_value_yaml(table[i], p);
+      if (value.empty()) continue;
+      group += (group.empty() ? "" : ", ") + std::string(table[i].key.substr(parent.size())) +
+               ": " + value;
     }
-    y << "}\n";
+    if (!group.empty()) y << "  " << key.substr(0, dot) << ": {" << group << "}\n";
   }
 }
 
@@ -62,14 +74,23 @@ std::string scenario_to_yaml(const Scenario& s) {
   y << "targets:\n";
   for (const TargetSpec& t : s.targets) {
     y << "  - {id: " << t.id << ", x: " << num(t.x) << ", y: " << num(t.y) << ", z: " << num(t.z)
-      << ", motion: {type: " << motion_name(t.motion.type);
-    if (t.motion.type == TargetMotionSpec::Type::kConstantVelocity) {
-      y << ", vx: " << num(t.motion.vx) << ", vy: " << num(t.motion.vy);
-    } else if (t.motion.type == TargetMotionSpec::Type::kCircle) {
-      y << ", radius: " << num(t.motion.radius) << ", omega: " << num(t.motion.omega)
-        << ", phase_deg: " << num(t.motion.phase_deg);
+      << ", motion: ";
+    write_motion(y, t.motion);
+    y << "}\n";
+  }
+  if (!s.obstacles.empty()) {
+    y << "obstacles:\n";
+    for (const ObstacleSpec& o : s.obstacles) {
+      const bool sphere = o.shape == ObstacleSpec::Shape::kSphere;
+      y << "  - {id: " << o.id << ", shape: " << (sphere ? "sphere" : "cylinder")
+        << ", x: " << num(o.x) << ", y: " << num(o.y);
+      if (sphere) y << ", z: " << num(o.z);
+      y << ", radius: " << num(o.radius);
+      if (!sphere) y << ", height: " << num(o.height);
+      y << ", clearance: " << num(o.clearance) << ", motion: ";
+      write_motion(y, o.motion);
+      y << "}\n";
     }
-    y << "}}\n";
   }
   if (s.links) {
     const LinkParams& l = *s.links;

@@ -11,7 +11,8 @@ Plant::Plant(const Scenario& scenario)
       failsafe_(FailsafeParams::from_scenario(scenario.params)),
       failsafe_ticks_(failsafe_.timeout_ticks(scenario.params.dt)),
       dt_(scenario.params.dt),
-      rz_min_(scenario.params.rz_min) {
+      rz_min_(scenario.params.rz_min),
+      limits_(VehicleLimits::from_params(scenario.params)) {
   vehicles_.reserve(scenario.uavs.size());
   for (const UavSpec& u : scenario.uavs) {
     PlantVehicle v;
@@ -50,8 +51,8 @@ void Plant::step(std::span<const std::optional<InputVector>> controls) {
 }
 
 void Plant::advance(PlantVehicle& v, const InputVector& u) {
-  v.applied_u = u;
-  const VehicleStepResult next = step_vehicle(v.x, u, dt_, params_, rz_min_);
+  const VehicleStepResult next = step_vehicle(v.x, u, dt_, params_, rz_min_, limits_);
+  v.applied_u = next.u;
   v.x = next.x;
   v.status = next.status;
 }

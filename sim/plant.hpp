@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/scenario.hpp"
+#include "common/vehicle_limits.hpp"
 #include "common/vehicle_state.hpp"
 #include "sim/failsafe.hpp"
 
@@ -20,6 +21,7 @@ struct PlantVehicle {
   VehicleStatus status = VehicleStatus::kActive;
   ControlWatch watch;  ///< ticks without a fresh control, failsafe flag (MODEL.md §8)
   InputVector applied_u = InputVector::Zero();  ///< the control held over the last step
+                                                ///< (clamped into the limits, MODEL.md §11)
 };
 
 /// Fault policy (docs/faults.md): a vehicle whose altitude reaches rz <= rz_min after a step
@@ -57,6 +59,7 @@ class Plant {
   std::int64_t failsafe_ticks_;
   double dt_;
   double rz_min_;
+  VehicleLimits limits_;
   std::int64_t tick_ = 0;
 };
 

@@ -10,3 +10,6 @@ swarm_add_test(run_metrics_test SOURCES run_metrics_test.cpp DEPS swarm_run_metr
 include(scenario_tests.cmake)
 swarm_add_test(output_folder_test SOURCES output_folder_test.cpp DEPS swarm_output_folder swarm_test_support_lib
   LABELS unit)
+# Vehicle limits and obstacles (MODEL.md §11-§12): property tests of the law and the barrier.
+swarm_add_test(envelope_test SOURCES envelope_test.cpp
+  DEPS swarm_envelope swarm_obstacles swarm_target_motion LABELS unit)

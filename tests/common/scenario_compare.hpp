@@ -37,6 +37,17 @@ inline void expect_same_scenario(const Scenario& a, const Scenario& b) {
               std::tie(n.type, n.vx, n.vy, n.radius, n.omega, n.phase_deg))
         << "targets[" << i << "].motion";
   }
+  ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
+  for (std::size_t i = 0; i < a.obstacles.size(); ++i) {
+    const ObstacleSpec &o = a.obstacles[i], &q = b.obstacles[i];
+    const TargetMotionSpec &m = o.motion, &n = q.motion;
+    EXPECT_EQ(std::tie(o.id, o.shape, o.x, o.y, o.z, o.radius, o.height, o.clearance),
+              std::tie(q.id, q.shape, q.x, q.y, q.z, q.radius, q.height, q.clearance))
+        << "obstacles[" << i << "]";
+    EXPECT_EQ(std::tie(m.type, m.vx, m.vy, m.radius, m.omega, m.phase_deg),
+              std::tie(n.type, n.vx, n.vy, n.radius, n.omega, n.phase_deg))
+        << "obstacles[" << i << "].motion";
+  }
   ASSERT_EQ(a.links.has_value(), b.links.has_value()) << "links";
   if (a.links) {
     const LinkParams &l = *a.links, &m = *b.links;
