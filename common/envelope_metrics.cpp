@@ -26,7 +26,6 @@ void EnvelopeMetrics::observe_stuck(double t, const EnvelopeSample& s, Tracker& 
     tr.stuck = false;
     return;
   }
-  tr.best = std::min(tr.best, s.error_xy);
   if (!tr.stuck && t - tr.since >= p.stuck_time) {
     tr.stuck = true;
     ++tr.stuck_count;

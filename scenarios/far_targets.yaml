@@ -4,7 +4,7 @@
 # speed at 0.8 v_max = 20 m/s and every state and input stays inside its bound.
 name: far_targets
 description: >-
-  Six UAVs 1.1 to 2.6 km from four targets, headed every which way (some straight away
+  Six UAVs 1.1 to 2.6 km from six targets, headed every which way (some straight away
   from them), fly inside a speed band [0, 25] m/s, |omega| <= 1 rad/s, |vz| <= 5 m/s and
   bounded u1, u2, u3: they turn, cruise at the governor's 20 m/s and converge, no fault.
 
@@ -24,7 +24,7 @@ params:
   dt: 0.01              # [s]
   t_end: 200.0        # [s]
   altitude: 20.0        # [m]
-  D: {l: 200.0, w: 200.0}  # [m]
+  D: {l: 300.0, w: 300.0}  # [m]
   collision_radius: 2.0 # [m]
   rz_min: 1.0           # [m]
   converge_tol: 1.0     # [m]
@@ -49,7 +49,9 @@ uavs:
   - {id: 6, x: -500.0, y: 2000.0, z: 20.0, theta_deg: -90.0, v: 10.0, omega: 0.0, vz: 0.0, altitude_cmd: 20.0}
 
 targets:
-  - {id: 1, x: 1470.0, y: 970.0, z: 0.0, motion: {type: static}}
-  - {id: 2, x: 1530.0, y: 970.0, z: 0.0, motion: {type: static}}
-  - {id: 3, x: 1470.0, y: 1030.0, z: 0.0, motion: {type: static}}
-  - {id: 4, x: 1530.0, y: 1030.0, z: 0.0, motion: {type: static}}
+  - {id: 1, x: 1440.0, y: 940.0, z: 0.0, motion: {type: static}}
+  - {id: 2, x: 1560.0, y: 940.0, z: 0.0, motion: {type: static}}
+  - {id: 3, x: 1440.0, y: 1060.0, z: 0.0, motion: {type: static}}
+  - {id: 4, x: 1560.0, y: 1060.0, z: 0.0, motion: {type: static}}
+  - {id: 5, x: 1500.0, y: 880.0, z: 0.0, motion: {type: static}}
+  - {id: 6, x: 1500.0, y: 1120.0, z: 0.0, motion: {type: static}}

@@ -1,12 +1,13 @@
 # Beyond the paper (its future work: obstacles): a swarm crosses a field of static obstacles
 # (five cylinders and a sphere) under vehicle limits. Obstacle repulsion in the paper's form
 # (MODEL.md §12.2) steers the UAVs around; the braking barrier (§12.3) guarantees that no
-# body enters an obstacle's 3 m clearance.
+# body enters an obstacle's 3 m clearance. One UAV ends in a local minimum (stuck).
 name: obstacles_static
 description: >-
   Six UAVs start in a column 150 m west of four targets and cross a field of five cylinders
-  and one sphere on the way; every body stays outside every obstacle's 3 m clearance (the
-  barrier's guarantee for static obstacles) and the UAVs reach the targets or the centroid.
+  and one sphere. Every body stays outside every obstacle's 3 m clearance (the barrier's
+  guarantee for static obstacles); five UAVs get through, UAV 2 meets cylinder 1 almost
+  head-on, stops at its clearance and is reported `stuck` (a local minimum, MODEL.md §12.4).
 
 params:
   # Vehicle, sensor, gains, repulsion and time stepping as in the paper scenarios.
@@ -39,7 +40,7 @@ params:
     u2_max: 2.0         # [N m]
     u3_max: 5.0         # [m/s^2]
   # Obstacle repulsion and the stuck rule (MODEL.md §12).
-  obstacle: {kappa: 3.0, rs: 6.0, clearance: 3.0}
+  obstacle: {kappa: 8.0, rs: 10.0, clearance: 3.0}
   stuck: {time: 10.0, progress: 1.0}
 
 uavs:
@@ -58,7 +59,7 @@ targets:
 
 # Cylinders stand on the ground (z from 0 to height); the sphere floats at 20 m.
 obstacles:
-  - {id: 1, shape: cylinder, x: -60.0, y: -20.0, radius: 8.0, height: 40.0}
+  - {id: 1, shape: cylinder, x: -60.0, y: -15.0, radius: 8.0, height: 40.0}
   - {id: 2, shape: cylinder, x: -60.0, y: 25.0, radius: 6.0, height: 40.0}
   - {id: 3, shape: cylinder, x: 0.0, y: 0.0, radius: 10.0, height: 60.0}
   - {id: 4, shape: cylinder, x: 60.0, y: -35.0, radius: 8.0, height: 40.0}

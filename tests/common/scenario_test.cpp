@@ -482,9 +482,10 @@ bool starts_outside_area(const Scenario& s, const UavSpec& u) {
 
 TEST(BuiltinScenarios, NamesAreTheShippedFiles) {
   const std::vector<std::string> names = builtin_scenario_names();
-  const std::set<std::string> expected = {"moving_targets", "paper_fig2", "paper_fig3",
-                                          "paper_fig4",     "paper_fig5", "range_split",
-                                          "swarm_24x4"};
+  const std::set<std::string> expected = {
+      "far_targets", "local_minimum", "moving_targets", "obstacles_moving", "obstacles_static",
+      "paper_fig2",  "paper_fig3",    "paper_fig4",     "paper_fig5",       "range_split",
+      "swarm_24x4"};
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()), expected);
   EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
   EXPECT_NE(std::find(names.begin(), names.end(), kDefaultScenario), names.end());
@@ -1114,9 +1115,10 @@ TEST(ScenarioParamTable, RowsAreConsistent) {
     EXPECT_EQ(d.choice != nullptr, d.type == ParamType::kChoice);
     EXPECT_EQ(d.vector3 != nullptr, d.type == ParamType::kVector3);
     EXPECT_EQ(d.matrix3 != nullptr, d.type == ParamType::kMatrix3);
+    EXPECT_EQ(d.optional_number != nullptr, d.type == ParamType::kOptionalNumber);
     if (d.rule == ParamRule::kPositive || d.rule == ParamRule::kNonNegative ||
-        d.rule == ParamRule::kOpenRange) {
-      EXPECT_EQ(d.type, ParamType::kNumber);
+        d.rule == ParamRule::kOpenRange || d.rule == ParamRule::kLeftOpenRange) {
+      EXPECT_TRUE(d.type == ParamType::kNumber || d.type == ParamType::kOptionalNumber);
     }
     if (d.rule == ParamRule::kHurwitz) {
       EXPECT_EQ(d.type, ParamType::kMatrix3);
@@ -1135,7 +1137,10 @@ TEST(ScenarioParamTable, KeyLists) {
   EXPECT_EQ(param_keys_under(""),
             (Keys{"m", "J", "phi_deg", "k1", "k2", "K", "repulsion", "kappa", "rs", "psi",
                   "psi_mode", "S", "dt", "t_end", "altitude", "D", "collision_radius", "rz_min",
-                  "converge_tol", "assignment", "failsafe", "row_age_limit"}));
+                  "converge_tol", "assignment", "failsafe", "row_age_limit", "limits",
+                  "obstacle", "stuck"}));
+  EXPECT_EQ(param_keys_under("limits"), (Keys{"v_min", "v_max", "omega_max", "vz_max", "u1_max",
+                                              "u2_max", "u3_max", "governor"}));
   EXPECT_EQ(param_keys_under("D"), (Keys{"l", "w"}));
   EXPECT_EQ(param_keys_under("failsafe"), (Keys{"timeout", "k_v", "k_omega", "k_z", "d_z"}));
   EXPECT_EQ(param_keys_under("kappa"), Keys{});
@@ -1202,6 +1207,19 @@ TEST(ScenarioParamTable, EveryParameterCanBeSetByOverride) {
       {"failsafe.k_z", {"4", "4"}},
       {"failsafe.d_z", {"5", "5"}},
       {"row_age_limit", {"0.2", "0.2"}},
+      {"limits.v_min", {"-1", "-1"}},
+      {"limits.v_max", {"30", "30"}},
+      {"limits.omega_max", {"1.5", "1.5"}},
+      {"limits.vz_max", {"4", "4"}},
+      {"limits.u1_max", {"9", "9"}},
+      {"limits.u2_max", {"2.5", "2.5"}},
+      {"limits.u3_max", {"6", "6"}},
+      {"limits.governor", {"1", "1"}},
+      {"obstacle.kappa", {"3", "3"}},
+      {"obstacle.rs", {"7", "7"}},
+      {"obstacle.clearance", {"1", "1"}},
+      {"stuck.time", {"5", "5"}},
+      {"stuck.progress", {"2", "2"}},
   };
   const Scenario base = parse_scenario(kBase, kFile);
   EXPECT_EQ(values.size(), scenario_param_table().size()) << "a row without a test value";

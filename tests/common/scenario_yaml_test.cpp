@@ -28,12 +28,25 @@ TEST(ScenarioYaml, OverridesAndAwkwardValuesRoundTrip) {
   expect_same_scenario(t, parse_scenario(scenario_to_yaml(t), "roundtrip"));
 }
 
+TEST(ScenarioYaml, LimitsAndObstaclesRoundTrip) {
+  for (const char* name : {"far_targets", "obstacles_static", "obstacles_moving", "local_minimum"}) {
+    const Scenario s = load_scenario(name, {{"limits.governor", "0.7"}});
+    ASSERT_TRUE(s.params.limit_v_max.has_value()) << name;
+    expect_same_scenario(s, parse_scenario(scenario_to_yaml(s), "roundtrip"));
+  }
+}
+
 TEST(ScenarioYaml, WritesEveryParameterOfTheTable) {
   Scenario s = load_scenario("paper_fig5", {{"K", "-1,0,0,0,-1,0,0,0,-1"}});
   const std::string with_k = scenario_to_yaml(s);
   for (const std::string_view key : param_keys_under("")) {
+    if (key == "limits") continue;  // all unset: the group is left out (below)
     EXPECT_NE(with_k.find("\n  " + std::string(key) + ": "), std::string::npos) << key;
   }
+  EXPECT_EQ(with_k.find("limits"), std::string::npos) << "no limits: no limits group";
+  EXPECT_EQ(with_k.find("obstacles:"), std::string::npos) << "no obstacles: no section";
+  const std::string limited = scenario_to_yaml(load_scenario("paper_fig5", {{"limits.v_max", "30"}}));
+  EXPECT_NE(limited.find("\n  limits: {v_max: 30}\n"), std::string::npos) << limited;
   EXPECT_NE(with_k.find("\n  D: {l: 120, w: 60}\n"), std::string::npos) << with_k;
   s.params.K.reset();  // an unset K is left out, so the reader falls back to -k2 I
   EXPECT_EQ(scenario_to_yaml(s).find("\n  K: "), std::string::npos);
