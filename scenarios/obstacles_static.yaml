@@ -59,7 +59,7 @@ targets:
 
 # Cylinders stand on the ground (z from 0 to height); the sphere floats at 20 m.
 obstacles:
-  - {id: 1, shape: cylinder, x: -60.0, y: -15.0, radius: 8.0, height: 40.0}
+  - {id: 1, shape: cylinder, x: -60.0, y: -20.0, radius: 8.0, height: 40.0}
   - {id: 2, shape: cylinder, x: -60.0, y: 25.0, radius: 6.0, height: 40.0}
   - {id: 3, shape: cylinder, x: 0.0, y: 0.0, radius: 10.0, height: 60.0}
   - {id: 4, shape: cylinder, x: 60.0, y: -35.0, radius: 8.0, height: 40.0}
