@@ -59,7 +59,12 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(EqualityCase{"paper_fig2", {}, 0}, EqualityCase{"paper_fig3", {}, 1},
                       EqualityCase{"paper_fig4", {}, 2}, EqualityCase{"paper_fig5", {}, 3, true},
                       EqualityCase{"moving_targets", {"t_end=40"}, 4},
-                      EqualityCase{"swarm_24x4", {"t_end=5"}, 5}),
+                      EqualityCase{"swarm_24x4", {"t_end=5"}, 5},
+                      // Vehicle limits and obstacles (MODEL.md §11-§12) cross the wire only
+                      // inside ScenarioInfo's scenario text. Domains 4 and 5 again: the cases
+                      // of this suite run one after another (RUN_SERIAL).
+                      EqualityCase{"obstacles_static", {"t_end=25"}, 4},
+                      EqualityCase{"obstacles_moving", {"t_end=10"}, 5}),
     [](const auto& info) { return info.param.scenario; });
 
 }  // namespace
