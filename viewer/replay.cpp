@@ -285,6 +285,18 @@ json target_json(const TargetSpec& t) {
   return {{"id", t.id}, {"z", t.z}, {"motion", kTypes[static_cast<int>(t.motion.type)]}};
 }
 
+// An obstacle as the page draws it (MODEL.md §12): the page moves it with its motion.
+json obstacle_json(const ObstacleSpec& o) {
+  static constexpr const char* kTypes[] = {"static", "constant_velocity", "circle"};
+  const TargetMotionSpec& m = o.motion;
+  return {{"id", o.id},
+          {"shape", o.shape == ObstacleSpec::Shape::kSphere ? "sphere" : "cylinder"},
+          {"x", o.x}, {"y", o.y}, {"z", o.z}, {"radius", o.radius}, {"height", o.height},
+          {"clearance", o.clearance},
+          {"motion", {{"type", kTypes[static_cast<int>(m.type)]}, {"vx", m.vx}, {"vy", m.vy},
+                      {"radius", m.radius}, {"omega", m.omega}, {"phase_deg", m.phase_deg}}}};
+}
+
 json params_json(const Scenario& scenario) {
   json rows = json::array();
   for (const ParamDescriptor& d : scenario_param_table()) {
@@ -353,6 +365,8 @@ json build_replay_data(const fs::path& out_dir, const Scenario& scenario, const 
   for (const UavSpec& u : scenario.uavs) uav_ids.push_back(u.id);
   json target_list = json::array();
   for (const TargetSpec& t : scenario.targets) target_list.push_back(target_json(t));
+  json obstacle_list = json::array();
+  for (const ObstacleSpec& o : scenario.obstacles) obstacle_list.push_back(obstacle_json(o));
   json event_list = json::array();
   for (const Event& e : events) event_list.push_back({{"t", e.t}, {"uav", e.uav}, {"event", e.what}});
   json frame_ticks = json::array();
@@ -375,6 +389,7 @@ json build_replay_data(const fs::path& out_dir, const Scenario& scenario, const 
       {"collision_radius", scenario.params.collision_radius},
       {"uavs", uav_ids},
       {"targets", target_list},
+      {"obstacles", obstacle_list},
       {"frame_ticks", frame_ticks},
       {"positions", base64_int32(reader.positions())},
       {"target_positions", base64_int32(targets)},

@@ -152,6 +152,60 @@
     return Math.atan2(dy, dx);
   }
 
+  // Obstacles (MODEL.md §12), moved with their motion to the frame's time.
+  const OBSTACLES = D.obstacles || [];
+  function obstacleAt(o, t) {
+    const m = o.motion;
+    if (m.type === 'constant_velocity') return { x: o.x + m.vx * t, y: o.y + m.vy * t };
+    if (m.type === 'circle') {
+      const a = m.omega * t + m.phase_deg * Math.PI / 180;
+      return { x: o.x + m.radius * Math.cos(a), y: o.y + m.radius * Math.sin(a) };
+    }
+    return { x: o.x, y: o.y };
+  }
+  function drawObstaclesTop(ctx, tr) {
+    const t = frameT[Math.floor(cur)];
+    for (const o of OBSTACLES) {
+      const c = obstacleAt(o, t);
+      ctx.fillStyle = 'rgba(90, 96, 110, 0.35)'; ctx.strokeStyle = '#5a606e'; ctx.lineWidth = 1.5;
+      ctx.beginPath(); ctx.arc(tr.X(c.x), tr.Y(c.y), o.radius * tr.s, 0, 2 * Math.PI); ctx.fill(); ctx.stroke();
+      ctx.setLineDash([3, 3]);
+      ctx.beginPath(); ctx.arc(tr.X(c.x), tr.Y(c.y), (o.radius + o.clearance) * tr.s, 0, 2 * Math.PI); ctx.stroke();
+      ctx.setLineDash([]);
+      ctx.fillStyle = '#5a606e'; ctx.font = '10px sans-serif';
+      ctx.fillText('O' + o.id, tr.X(c.x) + 3, tr.Y(c.y) - 3);
+    }
+  }
+  function drawObstaclesPersp(ctx, P) {
+    const t = frameT[Math.floor(cur)];
+    ctx.strokeStyle = '#5a606e'; ctx.lineWidth = 1.2;
+    for (const o of OBSTACLES) {
+      const c = obstacleAt(o, t);
+      const rings = o.shape === 'sphere'
+        ? [[o.z, o.radius], [o.z - o.radius * 0.7, o.radius * 0.71], [o.z + o.radius * 0.7, o.radius * 0.71]]
+        : [[0, o.radius], [o.height, o.radius]];
+      for (const [z, r] of rings) {
+        ctx.beginPath();
+        for (let k = 0; k <= 24; k++) {
+          const a = 2 * Math.PI * k / 24;
+          const p = P(c.x + r * Math.cos(a), c.y + r * Math.sin(a), z);
+          if (!p) continue;
+          if (k === 0) ctx.moveTo(p[0], p[1]); else ctx.lineTo(p[0], p[1]);
+        }
+        ctx.stroke();
+      }
+      if (o.shape !== 'sphere') {
+        ctx.beginPath();
+        for (let k = 0; k < 4; k++) {
+          const a = Math.PI * k / 2;
+          line3(ctx, P, [c.x + o.radius * Math.cos(a), c.y + o.radius * Math.sin(a), 0],
+                [c.x + o.radius * Math.cos(a), c.y + o.radius * Math.sin(a), o.height]);
+        }
+        ctx.stroke();
+      }
+    }
+  }
+
   function drawTop() {
     const { ctx, w, h } = fit(topCanvas);
     const tr = topTransform(w, h);
@@ -189,6 +243,7 @@
       ctx.stroke();
     }
     ctx.globalAlpha = 1;
+    drawObstaclesTop(ctx, tr);
     // targets
     drawn.targets = 0;
     for (let j = 0; j < T; j++) {
@@ -272,6 +327,7 @@
     const corners = [[c.x - hl, c.y - hw, 0], [c.x + hl, c.y - hw, 0], [c.x + hl, c.y + hw, 0], [c.x - hl, c.y + hw, 0]];
     for (let k = 0; k < 4; k++) line3(ctx, P, corners[k], corners[(k + 1) % 4]);
     ctx.stroke(); ctx.setLineDash([]);
+    drawObstaclesPersp(ctx, P);
     // targets
     for (let j = 0; j < T; j++) {
       const t = targetAt(j, cur);
