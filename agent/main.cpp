@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : swarm::kExitBadInput;
   }
   spdlog::set_pattern("%H:%M:%S.%e %^%l%$ %v");
+  options.transport.name_timeout_s = options.join_timeout_s;  // --dds-peer NAME: retried that long
   swarm::middleware::SwarmAgent agent(options, swarm::middleware::stock_policy());
   g_agent = &agent;
   std::signal(SIGINT, on_signal);

@@ -15,6 +15,9 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <spdlog/spdlog.h>
+
+#include "middleware/peer_resolution.hpp"
 
 namespace swarm::middleware {
 
@@ -319,6 +322,11 @@ void require_not_every_interface(const fdds::DomainParticipantQos& qos) {
 fdds::DomainParticipantQos make_participant_qos(std::string_view name,
                                                 const TransportOptions& options) {
   validate(options);
+  if (has_names(options)) {
+    throw TransportError("DDS participant '" + std::string(name) + "': the names in " +
+                         describe(options) + " must be resolved first (create_participant "
+                         "does: peer_resolution.hpp)");
+  }
   check_discovery_server_env(options);
   fdds::DomainParticipantQos qos;
   switch (options.mode) {
@@ -344,7 +352,19 @@ fdds::DomainParticipantQos make_participant_qos(std::string_view name,
   return qos;
 }
 
-ParticipantPtr create_participant(std::string_view name, const TransportOptions& options) {
+ParticipantPtr create_participant(std::string_view name, const TransportOptions& given) {
+  TransportOptions options = given;
+  if (has_names(given)) {  // --dds-peer NAME, --dds-interface CIDR
+    RetryPolicy policy;
+    policy.timeout_s = given.name_timeout_s;
+    ResolveEnv env;
+    env.on_wait = [name, &policy](const std::vector<std::string>& open) {
+      spdlog::info("{}: waiting up to {} s for DDS names to resolve: {}", name, policy.timeout_s,
+                   join(open, ", "));
+    };
+    options = resolve_names(given, policy, env);
+    spdlog::info("{}: DDS names resolved: {}", name, describe(options));
+  }
   const auto qos = make_participant_qos(name, options);
   auto* p = fdds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<fdds::DomainId_t>(options.domain_id), qos);

@@ -32,11 +32,14 @@ inline constexpr double kParticipantAnnouncementS = 3.0;   ///< [s]
 /// Builds (and validates) the participant QoS for `options`; no participant is created.
 /// kXmlProfile loads the file into the DomainParticipantFactory (a side effect). Loopback
 /// mode also refuses a non-loopback ROS_DISCOVERY_SERVER. Throws TransportError on invalid
-/// options or an unsafe result.
+/// options, names not yet resolved (resolve_names), or an unsafe result.
 eprosima::fastdds::dds::DomainParticipantQos make_participant_qos(
     std::string_view name, const TransportOptions& options);
 
-/// make_participant_qos + DomainParticipantFactory::create_participant. Never returns null:
+/// Names in `options` (--dds-peer NAME, --dds-interface CIDR) resolved first, retried for
+/// options.name_timeout_s (peer_resolution.hpp; blocks that long at most, logging once what
+/// it waits for), then make_participant_qos + DomainParticipantFactory::create_participant.
+/// Never returns null:
 /// throws TransportError (with the reason) instead.
 ParticipantPtr create_participant(std::string_view name, const TransportOptions& options);
 

@@ -4,6 +4,28 @@
 
 namespace swarm::middleware {
 
+namespace {
+
+// --dds-interface: an IPv4 address or an IPv4 subnet (the one local address inside it).
+const CLI::Validator kInterfaceArg(
+    [](std::string& v) {
+      std::uint32_t net = 0;
+      int prefix = 0;
+      if (parse_ipv4_cidr(v, net, prefix) && prefix > 0) return std::string();
+      return CLI::ValidIPV4(v);
+    },
+    "IPV4|CIDR");
+
+// --dds-peer: an IPv4 address or a host/service name (resolved at start).
+const CLI::Validator kPeerArg(
+    [](std::string& v) {
+      if (CLI::ValidIPV4(v).empty() || is_host_name(v)) return std::string();
+      return "'" + v + "' is neither an IPv4 address nor a host name";
+    },
+    "IPV4|NAME");
+
+}  // namespace
+
 CLI::Option* add_domain_option(CLI::App& app, TransportOptions& options) {
   return app
       .add_option("--domain", options.domain_id,
@@ -19,9 +41,9 @@ std::vector<CLI::Option*> add_transport_options(CLI::App& app, TransportOptions&
                          options.mode = TransportMode::kInterface;
                          options.interface_address = ip;
                        },
-                       "Use the real network interface with this IPv4 address (default: "
-                       "loopback only)")
-                    ->check(CLI::ValidIPV4);
+                       "Use the real network interface with this IPv4 address, or the one "
+                       "local address inside this IPv4 subnet (a.b.c.d/p) (default: loopback only)")
+                    ->check(kInterfaceArg);
   auto* profile = app.add_option_function<std::string>(
                          "--dds-profile",
                          [&options](const std::string& file) {
@@ -37,9 +59,10 @@ std::vector<CLI::Option*> add_transport_options(CLI::App& app, TransportOptions&
                      "Participant profile in --dds-profile (default: its default profile)")
           ->needs(profile);
   auto* peer = app.add_option("--dds-peer", options.peers,
-                              "Unicast discovery peer IPv4 address (with --dds-interface; "
-                              "repeatable)")
-                   ->check(CLI::ValidIPV4)
+                              "Unicast discovery peer: IPv4 address or host/service name, "
+                              "resolved at start and retried until --join-timeout (with "
+                              "--dds-interface; repeatable)")
+                   ->check(kPeerArg)
                    ->needs(iface);
   auto* shm = app.add_flag("--dds-shm", options.shared_memory,
                            "Loopback mode: add the shared-memory transport")

@@ -27,7 +27,53 @@ std::string join(const std::vector<std::string>& v, std::string_view sep) {
   return out;
 }
 
+bool all_digits(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+bool valid_label(std::string_view label) {
+  if (label.empty() || label.size() > 63 || label.front() == '-' || label.back() == '-') {
+    return false;
+  }
+  return std::all_of(label.begin(), label.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+           c == '-' || c == '_';
+  });
+}
+
 }  // namespace
+
+bool is_host_name(std::string_view text) {
+  if (!text.empty() && text.back() == '.') text.remove_suffix(1);
+  if (text.empty() || text.size() > 253) return false;
+  bool numeric = true;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = text.find('.', start);
+    const std::string_view label = text.substr(start, dot == std::string_view::npos ? dot : dot - start);
+    if (!valid_label(label)) return false;
+    numeric = numeric && all_digits(label);
+    if (dot == std::string_view::npos) break;
+    start = dot + 1;
+  }
+  return !numeric;
+}
+
+bool parse_ipv4_cidr(std::string_view text, std::uint32_t& network, int& prefix) {
+  const std::size_t slash = text.find('/');
+  if (slash == std::string_view::npos) return false;
+  const std::string_view bits = text.substr(slash + 1);
+  if (!all_digits(bits) || bits.size() > 2) return false;
+  const int p = std::stoi(std::string(bits));
+  in_addr a{};
+  if (p > 32 || inet_pton(AF_INET, std::string(text.substr(0, slash)).c_str(), &a) != 1) return false;
+  const std::uint32_t addr = ntohl(a.s_addr);
+  const std::uint32_t mask = p == 0 ? 0u : ~std::uint32_t{0} << (32 - p);
+  if ((addr & ~mask) != 0) return false;
+  network = addr;
+  prefix = p;
+  return true;
+}
 
 std::string_view to_string(Discovery discovery) {
   return discovery == Discovery::kServer ? "server" : "simple";
@@ -120,17 +166,23 @@ void validate(const TransportOptions& o) {
             "loopback mode takes no interface address, peers or profile file");
       }
       break;
-    case TransportMode::kInterface:
-      if (!is_ipv4(o.interface_address) || is_wildcard(o.interface_address) ||
-          o.interface_address == "0.0.0.0") {
-        throw TransportError("--dds-interface needs the IPv4 address of one interface, got '" +
-                             o.interface_address + "'");
+    case TransportMode::kInterface: {
+      std::uint32_t net = 0;
+      int prefix = 0;
+      const bool subnet = parse_ipv4_cidr(o.interface_address, net, prefix);
+      if (subnet ? prefix == 0 : (!is_ipv4(o.interface_address) || is_wildcard(o.interface_address))) {
+        throw TransportError("--dds-interface needs the IPv4 address of one interface or an IPv4 "
+                             "subnet holding exactly one of this host's addresses "
+                             "(a.b.c.d/p, p 1..32), got '" + o.interface_address + "'");
       }
       for (const auto& p : o.peers) {
-        if (!is_ipv4(p)) throw TransportError("--dds-peer needs an IPv4 address, got '" + p + "'");
+        if (!is_ipv4(p) && !is_host_name(p)) {
+          throw TransportError("--dds-peer needs an IPv4 address or a host name, got '" + p + "'");
+        }
       }
       if (o.shared_memory) throw TransportError("shared memory is a loopback-mode option");
       break;
+    }
     case TransportMode::kXmlProfile:
       if (o.profile_file.empty()) throw TransportError("XML profile mode needs a profile file");
       if (o.shared_memory || !o.peers.empty() || !o.interface_address.empty()) {

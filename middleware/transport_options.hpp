@@ -45,8 +45,11 @@ Discovery parse_discovery(std::string_view text);
 struct TransportOptions {
   std::uint32_t domain_id = 0;  ///< DDS domain id, 0..kMaxDomainId
   TransportMode mode = TransportMode::kLoopback;
-  std::string interface_address;   ///< kInterface: IPv4 address of the one interface
-  /// kInterface: unicast initial peers (IPv4); empty = multicast discovery on the interface.
+  /// kInterface: IPv4 address of the one interface, or an IPv4 subnet "a.b.c.d/p" meaning
+  /// the one local address inside it (resolved at start: peer_resolution.hpp).
+  std::string interface_address;
+  /// kInterface: unicast initial peers, IPv4 addresses or host/service names (resolved at
+  /// start: peer_resolution.hpp); empty = multicast discovery on the interface.
   std::vector<std::string> peers;
   std::string profile_file;        ///< kXmlProfile: Fast DDS XML profiles file
   std::string profile_name;        ///< kXmlProfile: participant profile; empty = the default one
@@ -59,15 +62,28 @@ struct TransportOptions {
   Discovery discovery = Discovery::kSimple;  ///< kLoopback only
   /// Discovery::kServer: this participant IS the server (swarm-sim sets it; no flag).
   bool host_discovery_server = false;
+  /// [s] how long create_participant retries names that do not resolve yet (no flag:
+  /// swarm-sim and swarm-agent set their --join-timeout).
+  double name_timeout_s = 30.0;
 
   /// The command-line flags (transport_cli.hpp) that give these options, "--domain N" first;
-  /// options at their default are left out. host_discovery_server has no flag (not included).
+  /// options at their default are left out. host_discovery_server and name_timeout_s have no
+  /// flag (not included).
   std::vector<std::string> to_args() const;
 };
 
 /// Throws TransportError if `options` are inconsistent or out of range (the domain's ports,
 /// the peer range, mode-specific fields, addresses that are not IPv4).
 void validate(const TransportOptions& options);
+
+/// True if `text` is a syntactically valid host or service name for --dds-peer: 1..253
+/// characters of dot-separated labels (1..63 of letters, digits, '-' and '_', not starting or
+/// ending with '-'), an optional final '.', not all-numeric (a malformed IPv4 address).
+bool is_host_name(std::string_view text);
+
+/// IPv4 CIDR "a.b.c.d/p" (p 0..32) -> network (host order; host bits must be 0) and prefix.
+/// False if `text` is not one.
+bool parse_ipv4_cidr(std::string_view text, std::uint32_t& network, int& prefix);
 
 /// One line for logs, e.g. "domain 7, loopback (UDPv4 127.0.0.1, 120 peers)".
 std::string describe(const TransportOptions& options);

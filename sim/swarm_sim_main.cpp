@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   }
   options.mode = swarm::middleware::parse_run_mode(mode);
   spdlog::set_pattern("%H:%M:%S.%e %^%l%$ %v");
+  options.transport.name_timeout_s = options.join_timeout_s;  // --dds-peer NAME: retried that long
   swarm::middleware::SwarmSimApp sim(options);
   g_app = &sim;
   std::signal(SIGINT, on_signal);

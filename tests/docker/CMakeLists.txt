@@ -33,3 +33,24 @@ add_test(NAME docker_hardening
 set_tests_properties(docker_hardening PROPERTIES
   LABELS docker TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
   FIXTURES_REQUIRED dds_swarm_image)
+
+# Docker Swarm mode (`swarm compose --stack`, tests/docker/stack_test.sh): a one-node swarm
+# made by the fixture docker_swarm_up (`docker swarm init --advertise-addr 127.0.0.1`, unless
+# the daemon is already in a swarm) and left by docker_swarm_down only if it was made there.
+set(_stack_test ${CMAKE_CURRENT_SOURCE_DIR}/stack_test.sh)
+add_test(NAME docker_swarm_up COMMAND ${SWARM_BASH} ${_stack_test} up ${CMAKE_CURRENT_BINARY_DIR}/swarm_node)
+add_test(NAME docker_swarm_down COMMAND ${SWARM_BASH} ${_stack_test} down ${CMAKE_CURRENT_BINARY_DIR}/swarm_node)
+set_tests_properties(docker_swarm_up PROPERTIES
+  LABELS docker TIMEOUT 180 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE FIXTURES_SETUP dds_swarm_node)
+set_tests_properties(docker_swarm_down PROPERTIES
+  LABELS docker TIMEOUT 180 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE FIXTURES_CLEANUP dds_swarm_node)
+foreach(mode fig5 rejoin names)
+  add_test(NAME docker_stack_${mode}
+    COMMAND ${SWARM_BASH} ${_stack_test} ${mode} $<TARGET_FILE:swarm>
+            ${CMAKE_CURRENT_BINARY_DIR}/stack_${mode} ${PROJECT_SOURCE_DIR})
+  math(EXPR _stack_domain "${SWARM_TEST_DOMAIN_BASE} + 19")  # offset table: tests/integration
+  set_tests_properties(docker_stack_${mode} PROPERTIES
+    LABELS docker TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+    ENVIRONMENT SWARM_TEST_COMPOSE_DOMAIN=${_stack_domain}
+    FIXTURES_REQUIRED "dds_swarm_image;dds_swarm_node")
+endforeach()

@@ -3,6 +3,7 @@
 
   compare_runs.py equal REF_DIR RUN_DIR     the compose run equals the in-process run
   compare_runs.py fault RUN_DIR UAV_ID      UAV_ID was lost, its target reassigned, the run completed
+  compare_runs.py rejoin RUN_DIR UAV_ID     the same, then UAV_ID's restarted agent rejoined
 
 Prints what it checked; exit 0 when everything holds, 1 otherwise (each failure named).
 """
@@ -94,7 +95,7 @@ def equal(ref_dir, run_dir):
           + ("" if first_bad is None else f"; first: {first_bad}"))
 
 
-def fault(run_dir, uav):
+def fault(run_dir, uav, rejoined=False):
     s = load(run_dir + "/summary.json")
     check(s["status"] == "completed_with_faults", f"status {s['status']!r} == 'completed_with_faults'")
     losses = s.get("distributed", {}).get("losses", [])
@@ -121,8 +122,22 @@ def fault(run_dir, uav):
     takers = [i for i, a in by_t.get(k_loss, {}).items() if i != uav and a == held]
     check(len(takers) == 1, f"target {held} reassigned at the loss tick t = {t_loss} to uav {takers}")
     last = max(by_t)
-    final_holders = [i for i, a in by_t[last].items() if i != uav and a == held]
-    check(len(final_holders) == 1, f"target {held} still covered at the end by uav {final_holders}")
+    if not rejoined:
+        final_holders = [i for i, a in by_t[last].items() if i != uav and a == held]
+        check(len(final_holders) == 1, f"target {held} still covered at the end by uav {final_holders}")
+        return
+    # A restarted agent flew the vehicle again after the loss: 'rejoined' after 'lost', and at
+    # the end every target held by exactly one UAV.
+    rejoins = [e for e in s["events"] if e["uav"] == uav and e["event"] == "rejoined"]
+    check(len(rejoins) == 1 and float(rejoins[0]["t"]) > t_loss,
+          f"one 'rejoined' event of uav {uav} after the loss at t = {t_loss}: {rejoins}")
+    if rejoins:
+        print(f"[ measured ] uav {uav} rejoined at t = {rejoins[0]['t']} s "
+              f"({float(rejoins[0]['t']) - t_loss:.2f} s of simulated time after the loss)")
+    held_at_end = [a for a in by_t[last].values() if a != -1]
+    check(len(held_at_end) == len(set(held_at_end)), f"no target held twice at the end: {by_t[last]}")
+    check(by_t[last].get(uav, -1) != -1 or held in held_at_end,
+          f"uav {uav}'s old target {held} still covered at the end: {by_t[last]}")
 
 
 def main(argv):
@@ -130,6 +145,8 @@ def main(argv):
         equal(argv[2], argv[3])
     elif len(argv) == 4 and argv[1] == "fault":
         fault(argv[2], int(argv[3]))
+    elif len(argv) == 4 and argv[1] == "rejoin":
+        fault(argv[2], int(argv[3]), rejoined=True)
     else:
         print(__doc__, file=sys.stderr)
         return 2

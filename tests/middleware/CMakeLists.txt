@@ -5,6 +5,10 @@ swarm_add_test(transport_options_test SOURCES transport_options_test.cpp
   DEPS swarm_transport_cli swarm_test_support_lib LABELS unit)
 swarm_add_test(participant_test SOURCES participant_test.cpp
   DEPS swarm_participant swarm_topics swarm_test_support_lib LABELS unit)
+# Peer names and interface subnets: syntax, backoff, retries and the timeout error with an
+# injected resolver and clock (no DNS query; "localhost" only from /etc/hosts).
+swarm_add_test(peer_resolution_test SOURCES peer_resolution_test.cpp
+  DEPS swarm_participant LABELS unit)
 swarm_add_test(topic_table_test SOURCES topic_table_test.cpp
   DEPS swarm_topic_table LABELS unit)
 target_compile_definitions(topic_table_test PRIVATE

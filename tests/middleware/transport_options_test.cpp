@@ -81,7 +81,12 @@ TEST(TransportCli, RejectsBadValuesAndCombinations) {
       {"--dds-profile", "/nonexistent/profile.xml"},
       {"--dds-profile-name", "x"},
       {"--dds-peer", "192.0.2.5"},
-      {"--dds-interface", "192.0.2.4", "--dds-peer", "peer.example"},
+      {"--dds-interface", "192.0.2.4", "--dds-peer", "bad name"},
+      {"--dds-interface", "192.0.2.4", "--dds-peer", "10.0.0"},
+      {"--dds-interface", "192.0.2.4", "--dds-peer", "-x"},
+      {"--dds-interface", "192.0.2.0/33"},
+      {"--dds-interface", "192.0.2.1/24"},
+      {"--dds-interface", "0.0.0.0/0"},
       {"--domain", "-1"},
       {"--domain", "seven"},
       {"--domain"},
@@ -130,6 +135,9 @@ TEST(TransportOptions, ToArgsReproducesTheOptions) {
   cases[2].interface_address = "10.210.0.2";
   cases[2].peers = {"10.210.0.3", "10.210.0.4"};
   cases[2].max_participants_per_host = 1;
+  cases.push_back(cases[2]);  // names and a subnet, forwarded as given (each process resolves)
+  cases.back().interface_address = "10.220.0.0/24";
+  cases.back().peers = {"sim", "tasks.uav-3", "host-a.local", "10.220.0.9"};
   cases[3].mode = TransportMode::kXmlProfile;
   cases[3].profile_file = f.path();
   cases[3].profile_name = "swarm";
@@ -159,12 +167,22 @@ TEST(TransportOptions, ValidateChecksWhatTheCommandLineCannot) {
   EXPECT_THROW(validate(o), TransportError);
   o = {};
   o.mode = TransportMode::kInterface;
-  for (const char* bad : {"", "0.0.0.0", "eth0", "::1", "10.0.0"}) {
+  for (const char* bad : {"", "0.0.0.0", "eth0", "::1", "10.0.0", "0.0.0.0/0", "10.0.0.1/8"}) {
     o.interface_address = bad;
     EXPECT_THROW(validate(o), TransportError) << bad;
   }
   o.interface_address = "192.0.2.10";
   EXPECT_NO_THROW(validate(o));
+  o.peers = {"uav-3", "tasks.uav-3", "host-a.local", "192.0.2.11"};
+  EXPECT_NO_THROW(validate(o));
+  o.interface_address = "192.0.2.0/24";
+  EXPECT_NO_THROW(validate(o));
+  for (const char* bad : {"bad name", "uav_3!", "1.2.3", ""}) {
+    o.peers = {bad};
+    EXPECT_THROW(validate(o), TransportError) << bad;
+  }
+  o.peers.clear();
+  o.interface_address = "192.0.2.10";
   o.shared_memory = true;
   EXPECT_THROW(validate(o), TransportError);
   o = {};

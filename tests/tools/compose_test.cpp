@@ -322,6 +322,153 @@ void scalars(const YAML::Node& n, std::vector<std::string>& out) {
   }
 }
 
+// --- stack mode (docker stack deploy) -----------------------------------------------------------
+
+ComposeOptions stack_options() {
+  ComposeOptions o;
+  o.stack = true;
+  o.out_dir = "/tmp/compose_test_out";
+  o.domain = 7;
+  o.subnet = "10.220.0.0/24";
+  return o;
+}
+
+TEST(ComposeStack, EveryNGivesOneServicePerUavPeeredByNameOnAnInternalOverlay) {
+  const ComposeOptions o = stack_options();
+  for (int n : {1, 3, 17, 60}) {
+    SCOPED_TRACE("N = " + std::to_string(n));
+    const Scenario sc = parse_scenario(scenario_text(n), "gen.yaml");
+    const YAML::Node doc = generate(sc, o);
+    EXPECT_EQ(doc["version"].as<std::string>(), "3.8") << "docker stack deploy (20.10) needs it";
+    const YAML::Node net = doc["networks"]["swarm"];
+    EXPECT_EQ(net["driver"].as<std::string>(), "overlay");
+    EXPECT_TRUE(net["attachable"].as<bool>());
+    EXPECT_TRUE(net["internal"].as<bool>());
+    EXPECT_TRUE(net["driver_opts"]["encrypted"].IsDefined());
+    EXPECT_EQ(net["ipam"]["config"][0]["subnet"].as<std::string>(), "10.220.0.0/24");
+    const YAML::Node services = doc["services"];
+    ASSERT_EQ(services.size(), static_cast<std::size_t>(n) + 1);
+    std::set<std::string> names;
+    for (const auto& kv : services) names.insert(kv.first.as<std::string>());
+    for (const auto& kv : services) {
+      const std::string name = kv.first.as<std::string>();
+      const YAML::Node svc = kv.second;
+      EXPECT_FALSE(svc["ports"]) << name << ": nothing published";
+      EXPECT_FALSE(svc["network_mode"]) << name;
+      ASSERT_TRUE(svc["networks"].IsSequence()) << name;
+      EXPECT_EQ(svc["networks"].size(), 1u) << name;
+      EXPECT_EQ(svc["networks"][0].as<std::string>(), "swarm") << name;
+      const YAML::Node deploy = svc["deploy"];
+      EXPECT_EQ(deploy["replicas"].as<int>(), 1) << name;
+      EXPECT_EQ(deploy["endpoint_mode"].as<std::string>(), "dnsrr") << name;
+      const auto argv = command_of(svc);
+      EXPECT_EQ(values(argv, "--dds-interface"), std::vector<std::string>{"10.220.0.0/24"}) << name;
+      const auto peers = values(argv, "--dds-peer");
+      std::set<std::string> want(names);
+      want.erase(name);
+      EXPECT_EQ(std::set<std::string>(peers.begin(), peers.end()), want) << name;
+      EXPECT_EQ(peers.size(), static_cast<std::size_t>(n)) << name;
+      EXPECT_EQ(values(argv, "--dds-max-participants"), std::vector<std::string>{"1"}) << name;
+      EXPECT_EQ(values(argv, "--domain"), std::vector<std::string>{"7"}) << name;
+      // Hardening that stack deploy honours; /tmp a 16 MiB tmpfs mount.
+      EXPECT_EQ(svc["cap_drop"][0].as<std::string>(), "ALL") << name;
+      EXPECT_TRUE(svc["read_only"].as<bool>()) << name;
+      EXPECT_FALSE(svc["tmpfs"]) << name << ": ignored by stack deploy; a tmpfs mount instead";
+      EXPECT_FALSE(svc["security_opt"]) << name << ": ignored by stack deploy 20.10";
+      const YAML::Node vols = svc["volumes"];
+      ASSERT_GE(vols.size(), 1u) << name;
+      EXPECT_EQ(vols[0]["type"].as<std::string>(), "tmpfs") << name;
+      EXPECT_EQ(vols[0]["target"].as<std::string>(), "/tmp") << name;
+      EXPECT_EQ(vols[0]["tmpfs"]["size"].as<std::uint64_t>(), 16u << 20) << name;
+      const YAML::Node restart = deploy["restart_policy"];
+      if (name == "sim") {
+        EXPECT_EQ(restart["condition"].as<std::string>(), "none");
+        EXPECT_EQ(deploy["placement"]["constraints"][0].as<std::string>(), "node.role == manager");
+        ASSERT_EQ(vols.size(), 2u);
+        EXPECT_EQ(vols[1]["type"].as<std::string>(), "bind");
+        EXPECT_EQ(vols[1]["source"].as<std::string>(), "/tmp/compose_test_out");
+        EXPECT_EQ(vols[1]["target"].as<std::string>(), "/out");
+        EXPECT_EQ(argv[0], "swarm-sim");
+      } else {
+        EXPECT_EQ(restart["condition"].as<std::string>(), "on-failure") << name;
+        EXPECT_EQ(restart["max_attempts"].as<int>(), kStackRestartMaxAttempts) << name;
+        EXPECT_FALSE(deploy["placement"]) << name << ": no constraint unless asked";
+        EXPECT_EQ(vols.size(), 1u) << name << ": agents write nothing";
+        EXPECT_EQ(argv[0], "swarm-agent");
+        EXPECT_EQ(deploy["labels"]["org.dds-swarm.uav-id"].as<std::string>(), values(argv, "--id").at(0));
+      }
+    }
+  }
+}
+
+TEST(ComposeStack, PlacementsEncryptionAndTheSubnet) {
+  const Scenario sc = load_scenario("paper_fig5");
+  ComposeOptions o = stack_options();
+  o.placements = {"sim=node.hostname==host-a", "agents=node.labels.dds-swarm.uavs==true",
+                  "uav-3 = node.hostname != host-a", "uav-3=node.labels.zone==b"};
+  o.encrypt = false;
+  const YAML::Node doc = generate(sc, o);
+  const auto constraints = [&doc](const std::string& service) {
+    std::vector<std::string> c;
+    for (const auto& x : doc["services"][service]["deploy"]["placement"]["constraints"]) c.push_back(x.as<std::string>());
+    return c;
+  };
+  EXPECT_EQ(constraints("sim"), std::vector<std::string>{"node.hostname == host-a"});
+  EXPECT_EQ(constraints("uav-1"), std::vector<std::string>{"node.labels.dds-swarm.uavs == true"});
+  EXPECT_EQ(constraints("uav-3"), (std::vector<std::string>{"node.labels.dds-swarm.uavs == true",
+                                                            "node.hostname != host-a", "node.labels.zone == b"}));
+  EXPECT_FALSE(doc["networks"]["swarm"]["driver_opts"]) << "--no-encrypt";
+  EXPECT_TRUE(doc["networks"]["swarm"]["internal"].as<bool>());
+
+  // A /24 holds 254 - 2 (gateway, sim) - 8 spare = 244 agents in stack mode.
+  o = stack_options();
+  EXPECT_NO_THROW(plan_compose(parse_scenario(scenario_text(244), "gen.yaml"), o, ""));
+  try {
+    plan_compose(parse_scenario(scenario_text(245), "gen.yaml"), o, "");
+    FAIL() << "no error";
+  } catch (const ComposeError& e) {
+    EXPECT_NE(std::string(e.what()).find("spare ones for nodes and restarted tasks"), std::string::npos) << e.what();
+  }
+  // External network: no overlay of ours, no internal key.
+  o.external_network = "my-overlay";
+  const YAML::Node ext = generate(sc, o);
+  EXPECT_TRUE(ext["networks"]["swarm"]["external"].as<bool>());
+  EXPECT_FALSE(ext["networks"]["swarm"]["driver"]);
+  EXPECT_EQ(render_compose(plan_compose(sc, o, ""), o), render_compose(plan_compose(sc, o, ""), o));
+}
+
+TEST(ComposeStack, BadPlacementsAndStackOnlyOptionsAreRefused) {
+  const Scenario sc = load_scenario("paper_fig5");
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"uav-9=node.hostname==a", "SERVICE sim, agents or uav-<id>"},
+      {"node.hostname==a", "SERVICE sim, agents or uav-<id>"},
+      {"sim=node.hostname", "not a placement constraint"},
+      {"sim=node.hostname==", "not a placement constraint"},
+      {"sim===a", "not a placement constraint"},
+      {"sim=node.hostname==a b", "not a placement constraint"},
+      {"sim=node.hostname==\"a\"", "not a placement constraint"},
+      {"sim=node host==a", "not a placement constraint"},
+  };
+  for (const auto& [placement, why] : bad) {
+    ComposeOptions o = stack_options();
+    o.placements = {placement};
+    try {
+      plan_compose(sc, o, "");
+      ADD_FAILURE() << placement << " accepted";
+    } catch (const ComposeError& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + placement + "'"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
+  ComposeOptions plain;
+  plain.out_dir = "/tmp/compose_test_out";
+  plain.placements = {"sim=node.role==manager"};
+  EXPECT_THROW(plan_compose(sc, plain, ""), ComposeError);
+  plain.placements.clear();
+  plain.encrypt = false;
+  EXPECT_THROW(plan_compose(sc, plain, ""), ComposeError);
+}
+
 TEST(ComposeEscaping, EveryDollarIsDoubledSoComposeSubstitutesNothing) {
   const swarm::testing::TestDir test_dir;
   const fs::path dir = test_dir / "compose_dollar_$HOME_${USER}";
@@ -529,6 +676,25 @@ TEST_F(ComposeCommand, AHostileScenarioNameWritesNothingWithoutOut) {
   const YAML::Node doc = YAML::LoadFile(yaml.string());
   EXPECT_EQ(doc["services"]["sim"]["volumes"][0]["source"].as<std::string>(), (work_ / "o").string());
   EXPECT_FALSE(fs::exists(work_ / "PWNED"));
+}
+
+TEST_F(ComposeCommand, StackFlagsOnTheCommandLine) {
+  Result r = run_swarm({"compose", "paper_fig5", "--stack", "--no-encrypt", "--placement",
+                        "uav-2=node.hostname==b", "--out", (work_ / "o").string()},
+                       work_);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const YAML::Node doc = YAML::Load(r.out);
+  EXPECT_EQ(doc["services"]["uav-2"]["deploy"]["placement"]["constraints"][0].as<std::string>(),
+            "node.hostname == b");
+  EXPECT_FALSE(doc["networks"]["swarm"]["driver_opts"]);
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"compose", "paper_fig5", "--no-encrypt"},
+        std::vector<std::string>{"compose", "paper_fig5", "--placement", "sim=node.role==manager"},
+        std::vector<std::string>{"compose", "paper_fig5", "--stack", "--placement", "uav-7=a==b"}}) {
+    r = run_swarm(bad, work_);
+    EXPECT_EQ(r.rc, 2) << bad.back() << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << bad.back();
+  }
 }
 
 }  // namespace

@@ -20,6 +20,15 @@
 // into the sim. The sim runs as --user (default: the caller's uid:gid unless that is root,
 // else the image's user swarm, 10001), so its outputs belong to the caller; the agents run
 // as the image's user.
+// Stack mode (--stack; docs/docker.md "Docker Swarm mode"): a file for `docker stack deploy`
+// (version "3.8", Docker 20.10): an attachable internal overlay network (encrypted unless
+// --no-encrypt) whose addresses Docker assigns, so every process gets --dds-interface <the
+// subnet> (its one address inside it) and --dds-peer <service name> for every other
+// service, resolved by the process itself (middleware/peer_resolution.hpp); every service
+// endpoint_mode dnsrr (the name resolves to the task's own address), one replica; agents
+// restart on failure (a killed agent comes back and rejoins), the sim never; placement
+// constraints per service (--placement; the sim by default on a manager, where --out must
+// exist); nothing is published to the host's ports.
 // Hardening (docs/docker.md "Container hardening"): every service has cap_drop [ALL],
 // security_opt [no-new-privileges:true], read_only: true and a small tmpfs on /tmp; the
 // sim's /out is the only writable bind mount. Every value is a double-quoted YAML scalar
@@ -53,14 +62,24 @@ struct ComposeOptions {
   std::string user;                      ///< "UID:GID" for the sim; empty = see above
   std::string external_network;          ///< explicit: use this existing network, not an internal one
   std::string network_name = "swarm";    ///< the network's key in the file
+  bool stack = false;                    ///< a `docker stack deploy` file (see above)
+  bool encrypt = true;                   ///< stack: the overlay network encrypted (IPsec)
+  /// stack: "SERVICE=CONSTRAINT" (SERVICE: sim, agents or uav-<id>; CONSTRAINT: a Swarm
+  /// placement constraint "KEY==VALUE" or "KEY!=VALUE"); repeatable, ANDed per service.
+  std::vector<std::string> placements;
 };
+
+/// Restart policy of every agent service in stack mode.
+inline constexpr int kStackRestartMaxAttempts = 5;
+inline constexpr const char* kStackRestartDelay = "1s";
 
 /// One service of the generated file.
 struct ComposeService {
   std::string name;                  ///< "sim" or "uav-<id>"
   int uav_id = -1;                   ///< -1 for the sim
-  std::string address;               ///< its IPv4 address on the compose network
+  std::string address;               ///< its IPv4 address on the compose network; stack: empty
   std::vector<std::string> command;  ///< argv
+  std::vector<std::string> constraints;  ///< stack: placement constraints
 };
 
 struct ComposePlan {
@@ -74,7 +93,8 @@ struct ComposePlan {
 /// The services, addresses and commands for `scenario` (already loaded with `options.sets`).
 /// `scenario_file` is the scenario argument if it names an existing file, else empty.
 /// Throws ComposeError on bad options (subnet syntax or too small for the swarm, domain,
-/// mode, every, image, user, names, a bind mount outside the output folder) and
+/// mode, every, image, user, names, a bind mount outside the output folder, a placement
+/// naming no service or with a malformed constraint, stack-only options without --stack) and
 /// ScenarioError (key `name`) when there is no --out and the scenario's name is not safe.
 ComposePlan plan_compose(const Scenario& scenario, const ComposeOptions& options,
                          const std::string& scenario_file);

@@ -90,6 +90,17 @@ int main(int argc, char** argv) {
   compose_cmd->add_option("--external-network", compose.external_network,
                           "Attach to this EXISTING Docker network instead of an internal one (explicit "
                           "real-network use only; addresses still from --subnet)");
+  auto* stack_flag = compose_cmd->add_flag(
+      "--stack", compose.stack,
+      "A Docker Swarm mode file for `docker stack deploy`: an attachable internal overlay network, "
+      "peers by service name, agents restarted on failure (docs/docker.md)");
+  compose_cmd->add_flag("--no-encrypt{false}", compose.encrypt,
+                        "--stack: do not encrypt the overlay network (IPsec needs ESP in every node's kernel)")
+      ->needs(stack_flag);
+  compose_cmd->add_option("--placement", compose.placements,
+                          "--stack: SERVICE=CONSTRAINT (SERVICE sim, agents or uav-<id>), e.g. "
+                          "uav-3=node.hostname==host-b; repeatable")
+      ->needs(stack_flag);
   compose_cmd->add_option("--output,-o", compose_output, "Write the file here instead of stdout");
 
   std::string plot_dir;
