@@ -88,8 +88,9 @@ swarm=$2 work=$3 src=$4
 shift 4
 [[ -x "$swarm" ]] || fail "$swarm is not executable"
 [[ $(swarm_state) == active ]] || fail "this daemon is not in a swarm (the docker_swarm_up fixture makes one)"
-docker image inspect dds-swarm:latest >/dev/null 2>&1 \
-  || fail "dds-swarm:latest is missing (the docker_images test builds it: docker/build_images.sh)"
+image=${SWARM_TEST_IMAGE:-dds-swarm:latest}  # the image under test (docker_images builds dds-swarm:latest)
+docker image inspect "$image" >/dev/null 2>&1 \
+  || fail "$image is missing (the docker_images test builds dds-swarm:latest: docker/build_images.sh)"
 domain=${SWARM_TEST_COMPOSE_DOMAIN:-20}
 [[ $domain =~ ^[0-9]+$ && $domain -le 231 ]] || fail "SWARM_TEST_COMPOSE_DOMAIN '$domain' is not a domain 0..231"
 case "$mode" in  # one overlay subnet per mode (two build trees: their own domains)
@@ -198,7 +199,7 @@ deploy() {
   rm -rf "$out" && mkdir -p "$out"
   if [[ $(id -u) -eq 0 ]]; then chown 10001:10001 "$out"; fi  # the sim runs as 10001 then
   "$swarm" compose "$scenario" --stack --out "$out" --subnet "$subnet" --domain "$domain" \
-    --image dds-swarm:latest "$@" -o "$work/stack.yaml" 2>"$work/compose_gen.log" \
+    --image "$image" "$@" -o "$work/stack.yaml" 2>"$work/compose_gen.log" \
     || fail "swarm compose --stack failed: $(cat "$work/compose_gen.log")"
   stack=$name
   echo "$stack" >"$work/stack"
@@ -254,6 +255,8 @@ case "$mode" in
       [[ $ports == "null null" ]] || fail "$s publishes ports: $ports"
     done
     log "ok: $net is an internal attachable encrypted overlay, each container's only network; CapDrop ALL, read-only root, nothing published"
+    # Whether this kernel could carry the encryption between nodes (one node sends no VXLAN).
+    log "measured: $("$src/docker/ipsec_check.sh" 2>&1)"
     timeout 300 "$swarm" run paper_fig5 --in-process --out "$work/ref" -q || fail "the in-process reference run failed"
     /usr/bin/python3 "$src/tests/docker/compare_runs.py" equal "$work/ref" "$out" \
       || fail "the stack run differs from the in-process run"
@@ -261,8 +264,9 @@ case "$mode" in
     ;;
   rejoin)
     out=$work/out
-    # 12,001 ticks: long enough to be acted on mid-run however fast the host is.
-    deploy "ddsswarm-rejoin-$$" paper_fig5 "$out" --set t_end=120 --join-timeout 120
+    # 12,001 ticks at most 400 ticks/s (>= 30 s): time for Swarm to restart the killed task
+    # and for the new agent to rejoin, however fast the host is.
+    deploy "ddsswarm-rejoin-$$" paper_fig5 "$out" --set t_end=120 --max-rate 400 --join-timeout 120
     sim=$(wait_container sim 120) || fail "no sim container within 120 s"
     wait_log "$sim" "all 3 agents joined" 150 || fail "the agents did not join within 150 s"
     wait_sim_time "$sim" 3 120 || fail "the run did not reach t = 3 s within 120 s: $(state "$sim")"
@@ -299,7 +303,7 @@ case "$mode" in
       local n=$1
       shift
       docker run -d --name "$n" --label "org.dds-swarm.test=$net" --network "$net" --cap-drop ALL \
-        --read-only --init dds-swarm:latest swarm-agent --id 1 --domain "$domain" \
+        --read-only --init "$image" swarm-agent --id 1 --domain "$domain" \
         --dds-interface "$subnet" --dds-max-participants 1 "$@"
     }
     # 1. A name that never resolves: exit 1 after the join timeout, naming it.
@@ -311,7 +315,7 @@ case "$mode" in
       || fail "no clear error naming the peer: $msg"
     log "ok: unresolvable peer: exit 1, '$(grep -o "DDS peer never-$$ did not resolve[^)]*)" <<<"$msg")'"
     # 2. A malformed name: refused at once (exit 2), naming it.
-    code=$(docker run --rm --network "$net" --label "org.dds-swarm.test=$net" dds-swarm:latest swarm-agent --id 1 \
+    code=$(docker run --rm --network "$net" --label "org.dds-swarm.test=$net" "$image" swarm-agent --id 1 \
       --dds-interface "$subnet" --dds-peer "bad_name!" >"$work/bad.log" 2>&1; echo $?)
     [[ $code -eq 2 ]] || fail "a malformed peer name exited $code, not 2: $(cat "$work/bad.log")"
     grep -F "bad_name!" "$work/bad.log" >/dev/null || fail "the error does not name 'bad_name!': $(cat "$work/bad.log")"
@@ -322,7 +326,7 @@ case "$mode" in
     wait_log "$net-early" "waiting up to 20 s for DDS names to resolve: late-$$" 30 || fail "the agent did not log that it waits for late-$$"
     sleep 3
     docker run -d --name "$net-late" --label "org.dds-swarm.test=$net" --network "$net" --network-alias "late-$$" \
-      dds-swarm:latest sleep 60 >/dev/null || fail "cannot start the late peer"
+      "$image" sleep 60 >/dev/null || fail "cannot start the late peer"
     late_ip=$(docker inspect -f "{{(index .NetworkSettings.Networks \"$net\").IPAddress}}" "$net-late")
     wait_log "$net-early" "DDS names resolved" 30 || fail "the agent did not resolve late-$$ after it appeared: $(docker logs "$net-early" 2>&1 | tail -5)"
     grep -F "peers $late_ip" <<<"$(docker logs "$net-early" 2>&1)" >/dev/null \

@@ -170,6 +170,13 @@ TEST(Compose, OptionsReachTheServices) {
   EXPECT_EQ(values(argv, "--mode"), std::vector<std::string>{"realtime"});
   EXPECT_EQ(values(argv, "--every"), std::vector<std::string>{"10"});
   EXPECT_EQ(values(argv, "--join-timeout"), std::vector<std::string>{"45"});
+  EXPECT_TRUE(values(argv, "--max-rate").empty());
+  o.mode = "lockstep";
+  o.max_rate = 250;
+  EXPECT_EQ(values(command_of(generate(sc, o)["services"]["sim"]), "--max-rate"), std::vector<std::string>{"250"});
+  o.mode = "realtime";
+  EXPECT_THROW(plan_compose(sc, o, ""), ComposeError);
+  o.max_rate = 0;
   EXPECT_EQ(values(command_of(doc["services"]["uav-2"]), "--join-timeout"),
             std::vector<std::string>{"45"});
   EXPECT_EQ(sim["networks"]["swarm"]["ipv4_address"].as<std::string>(), "192.168.77.2");

@@ -238,6 +238,10 @@ void check_options(const ComposeOptions& o) {
   }
   if (o.every < 1) throw ComposeError("--every " + std::to_string(o.every) + ": must be >= 1");
   if (o.join_timeout_s < 0) throw ComposeError("--join-timeout must be positive");
+  if (o.max_rate < 0) throw ComposeError("--max-rate must be positive");
+  if (o.max_rate > 0 && o.mode != "lockstep") {
+    throw ComposeError("--max-rate is a lockstep option (realtime runs at 1 / dt)");
+  }
   if (o.image.empty() || has_control_or_space(o.image)) {
     throw ComposeError("--image '" + o.image + "' is not an image name");
   }
@@ -261,6 +265,7 @@ std::vector<std::string> sim_command(const ComposeOptions& o, const std::string&
   for (const std::string& s : o.sets) c.insert(c.end(), {"--set", s});
   c.insert(c.end(), {"--out", kOutInContainer, "--every", std::to_string(o.every), "--mode", o.mode});
   if (o.join_timeout_s > 0) c.insert(c.end(), {"--join-timeout", shortest(o.join_timeout_s)});
+  if (o.max_rate > 0) c.insert(c.end(), {"--max-rate", shortest(o.max_rate)});
   return c;
 }
 

@@ -59,6 +59,7 @@ struct ComposeOptions {
   std::string mode = "lockstep";         ///< lockstep | realtime
   std::int64_t every = 1;                ///< trajectory every K-th tick
   double join_timeout_s = 0.0;           ///< > 0: --join-timeout for every process
+  double max_rate = 0.0;                 ///< > 0: the sim's --max-rate [ticks/s] (lockstep only)
   std::string user;                      ///< "UID:GID" for the sim; empty = see above
   std::string external_network;          ///< explicit: use this existing network, not an internal one
   std::string network_name = "swarm";    ///< the network's key in the file

@@ -85,6 +85,9 @@ int main(int argc, char** argv) {
   compose_cmd->add_option("--join-timeout", compose.join_timeout_s,
                           "Seconds the processes wait for each other to join")
       ->check(CLI::PositiveNumber);
+  compose_cmd->add_option("--max-rate", compose.max_rate,
+                          "Lockstep: the sim runs at most this many ticks per second")
+      ->check(CLI::PositiveNumber);
   compose_cmd->add_option("--user", compose.user,
                           "UID[:GID] the sim runs as (default: yours unless root, else the image's user)");
   compose_cmd->add_option("--external-network", compose.external_network,
