@@ -19,7 +19,8 @@ enum class TopicId : std::uint8_t {
   kTargetDistances,
   kPose,
   kControl,
-  kAgentStatus
+  kAgentStatus,
+  kTelemetry
 };
 
 enum class Reliability : std::uint8_t { kReliable, kBestEffort };
@@ -149,6 +150,18 @@ inline constexpr TopicSpec kTopics[] = {
      .lockstep = {Reliability::kReliable, Durability::kTransientLocal, 1},
      .realtime = {Reliability::kReliable, Durability::kTransientLocal, 1},
      .why = "joins (also for a sim started later), owners of UAV ids, duplicate ids"},
+    {.id = TopicId::kTelemetry,
+     .name = "swarm/telemetry",
+     .type = "swarm::msgs::Telemetry",
+     .from = "sim",
+     .to = "monitors",
+     .keyed = false,
+     .liveliness = false,
+     .per_uav_topic = false,
+     .partitioned = false,
+     .lockstep = {Reliability::kBestEffort, Durability::kVolatile, 1},
+     .realtime = {Reliability::kBestEffort, Durability::kVolatile, 1},
+     .why = "the whole swarm at <= 10 Hz of wall time for `swarm watch`: newest only, never slows a tick"},
 };
 inline constexpr std::size_t kNumTopics = sizeof(kTopics) / sizeof(kTopics[0]);
 

@@ -136,6 +136,7 @@ void register_types(fdds::DomainParticipant& participant) {
   register_one<swarm::msgs::PosePubSubType>(participant, type_name(TopicId::kPose));
   register_one<swarm::msgs::ControlPubSubType>(participant, type_name(TopicId::kControl));
   register_one<swarm::msgs::AgentStatusPubSubType>(participant, type_name(TopicId::kAgentStatus));
+  register_one<swarm::msgs::TelemetryPubSubType>(participant, type_name(TopicId::kTelemetry));
 }
 
 namespace {

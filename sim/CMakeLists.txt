@@ -19,9 +19,12 @@ swarm_add_library(swarm_sim_progress SOURCES progress.cpp PRIVATE_DEPS nlohmann_
 
 # swarm-sim: the distributed plant process (needs the DDS middleware of middleware/).
 if(SWARM_BUILD_DDS)
+  # The Telemetry writer for monitors (swarm watch; docs/viewer.md).
+  swarm_add_library(swarm_telemetry_writer SOURCES telemetry.cpp
+    DEPS swarm_topics swarm_conversions swarm_run_metrics swarm_scenario)
   swarm_add_library(swarm_sim_app SOURCES swarm_sim_app.cpp
     DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs swarm_seats swarm_control_check
-      swarm_distributed_summary
+      swarm_distributed_summary swarm_telemetry_writer
       swarm_dds_node swarm_liveliness_keeper swarm_assignment_digest swarm_conversions
       swarm_scenario_yaml swarm_output_folder spdlog::spdlog)
   target_link_libraries(swarm_sim_app PUBLIC swarm_sim_progress)  # --progress-fd

@@ -29,6 +29,7 @@
 #include "sim/run_outputs.hpp"
 #include "sim/seats.hpp"
 #include "sim/swarm_guidance.hpp"
+#include "sim/telemetry.hpp"
 
 namespace swarm::middleware {
 
@@ -104,6 +105,7 @@ struct SwarmSimApp::Impl {
   SampleListener<msgs::AgentStatus> status_listener;
   std::unique_ptr<DdsNode> node;
   std::unique_ptr<LivelinessKeeper> keeper;
+  std::unique_ptr<TelemetryWriter> telemetry;  // for monitors (docs/viewer.md)
   fdds::DataWriter* scenario_writer = nullptr;
   fdds::DataWriter* run_status_writer = nullptr;
   fdds::DataWriter* tick_writer = nullptr;
@@ -281,6 +283,7 @@ std::optional<ExitCode> SwarmSimApp::Impl::start_dds() {
     }
     node->make_reader(TopicId::kAgentStatus, sizing, &status_listener);
     node->make_reader(TopicId::kControl, sizing, &control_listener);
+    telemetry = std::make_unique<TelemetryWriter>(node->participant(), scenario, run_id, options.mode);
   } catch (const std::exception& e) {
     log->error("cannot start DDS: {}", e.what());
     return kExitFailure;
@@ -543,6 +546,7 @@ ExitCode SwarmSimApp::Impl::run_ticks() {
       const std::map<int, ControlSample> got = collect_controls(k, roster);
       if (stop.load()) continue;  // handled at the top of the loop
       const std::vector<InputVector> inputs = record_tick(got);
+      telemetry->offer(record, k == steps);
       stats.tick_latency_ms.push_back(seconds_since(tick_start) * 1e3);
       if (k < steps) plant->step(inputs);
       report_progress(k);

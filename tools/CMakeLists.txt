@@ -16,6 +16,14 @@ target_link_libraries(swarm PRIVATE swarm_compose swarm_in_process_run swarm_sce
 target_compile_definitions(swarm PRIVATE
   SWARM_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plot_run.py"
   SWARM_PLOT_SCRIPT_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/dds_swarm/plot_run.py")
+# `swarm watch` / `swarm run --view` (docs/viewer.md "Live view") read the swarm over DDS.
+if(SWARM_BUILD_DDS)
+  target_sources(swarm PRIVATE swarm/watch.cpp)
+  target_link_libraries(swarm PRIVATE swarm_dds_node swarm_conversions)
+else()
+  target_sources(swarm PRIVATE swarm/watch_unavailable.cpp)
+endif()
+target_link_libraries(swarm PRIVATE swarm_live)
 swarm_warnings(swarm)
 set_target_properties(swarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS swarm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

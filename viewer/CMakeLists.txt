@@ -14,8 +14,17 @@ add_custom_command(
   COMMENT "Embedding viewer/page/ into swarm_replay"
   VERBATIM)
 # Part of the `swarm` command (like swarm_compose), not of the installed package.
-add_library(swarm_replay STATIC replay.cpp "${SWARM_PAGE_CPP}")
+add_library(swarm_replay STATIC replay.cpp page_data.cpp "${SWARM_PAGE_CPP}")
 target_include_directories(swarm_replay PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_replay PUBLIC swarm_scenario nlohmann_json::nlohmann_json
   PRIVATE swarm_target_motion)
 swarm_warnings(swarm_replay)
+
+# The live view (docs/viewer.md "Live view"): the state of a running swarm fed by telemetry
+# (no DDS here) and its HTTP server on 127.0.0.1 (Debian's cpp-httplib, libcpp-httplib-dev).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+add_library(swarm_live STATIC live_run.cpp live_server.cpp)
+target_include_directories(swarm_live PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_live PUBLIC swarm_replay Threads::Threads PRIVATE PkgConfig::CPP_HTTPLIB)
+swarm_warnings(swarm_live)

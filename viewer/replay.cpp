@@ -11,8 +11,7 @@
 #include <vector>
 
 #include "common/scenario_params.hpp"
-#include "common/target_motion.hpp"
-#include "viewer/page_template.hpp"
+#include "viewer/page_data.hpp"
 
 namespace swarm::viewer {
 namespace {
@@ -22,7 +21,6 @@ namespace fs = std::filesystem;
 
 constexpr const char* kHeader = "t,id,rx,ry,theta,v,omega,rz,vz,gamma_x,gamma_y,ref_x,ref_y,ref_z,assigned";
 constexpr int kColumns = 15;
-constexpr int kPerUav = 5;  // x, y, z, gamma_x, gamma_y [cm] per UAV per frame
 
 std::string line_prefix(const fs::path& file, std::int64_t line) {
   return file.string() + ":" + std::to_string(line) + ": ";
@@ -32,36 +30,6 @@ std::int32_t to_cm(double metres, const fs::path& file, std::int64_t line) {
   const double cm = std::round(metres * 100.0);
   if (!(std::abs(cm) < 2.0e9)) throw ReplayError(file, line, "position out of range for the page (|x| >= 2e7 m)");
   return static_cast<std::int32_t>(cm);
-}
-
-std::string base64(const void* data, std::size_t bytes) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  const auto* p = static_cast<const unsigned char*>(data);
-  std::string out;
-  out.reserve((bytes + 2) / 3 * 4);
-  std::size_t i = 0;
-  for (; i + 2 < bytes; i += 3) {
-    const unsigned v = (p[i] << 16) | (p[i + 1] << 8) | p[i + 2];
-    for (int s : {18, 12, 6, 0}) out += kAlphabet[(v >> s) & 63];
-  }
-  if (i < bytes) {
-    const unsigned v = (p[i] << 16) | (i + 1 < bytes ? p[i + 1] << 8 : 0);
-    out += kAlphabet[(v >> 18) & 63];
-    out += kAlphabet[(v >> 12) & 63];
-    out += i + 1 < bytes ? kAlphabet[(v >> 6) & 63] : '=';
-    out += '=';
-  }
-  return out;
-}
-
-// Little-endian Int32 array as base64 (the page reads it into an Int32Array).
-std::string base64_int32(const std::vector<std::int32_t>& v) {
-  std::vector<unsigned char> bytes(v.size() * 4);
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const auto u = static_cast<std::uint32_t>(v[i]);
-    for (int b = 0; b < 4; ++b) bytes[i * 4 + b] = static_cast<unsigned char>((u >> (8 * b)) & 0xff);
-  }
-  return base64(bytes.data(), bytes.size());
 }
 
 json read_summary(const fs::path& out_dir) {
@@ -77,29 +45,6 @@ json read_summary(const fs::path& out_dir) {
   } catch (const json::exception& e) {
     throw ReplayError(file, 0, std::string("not valid JSON (truncated?): ") + e.what());
   }
-}
-
-// Per-tick minimum 3-D distance between active bodies (sweep over x), or +inf.
-double min_separation(const std::vector<double>& x, const std::vector<double>& y,
-                      const std::vector<double>& z, const std::vector<char>& active,
-                      std::vector<std::size_t>& order) {
-  order.clear();
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (active[i]) order.push_back(i);
-  }
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t a = 0; a < order.size(); ++a) {
-    const std::size_t i = order[a];
-    for (std::size_t b = a + 1; b < order.size(); ++b) {
-      const std::size_t j = order[b];
-      const double dx = x[j] - x[i];
-      if (dx >= best) break;
-      const double d = std::sqrt(dx * dx + (y[j] - y[i]) * (y[j] - y[i]) + (z[j] - z[i]) * (z[j] - z[i]));
-      best = std::min(best, d);
-    }
-  }
-  return best;
 }
 
 struct Event {
@@ -280,21 +225,6 @@ std::vector<Event> read_events(const json& s, const fs::path& file) {
   return out;
 }
 
-json target_json(const TargetSpec& t) {
-  static constexpr const char* kTypes[] = {"static", "constant_velocity", "circle"};
-  return {{"id", t.id}, {"z", t.z}, {"motion", kTypes[static_cast<int>(t.motion.type)]}};
-}
-
-json params_json(const Scenario& scenario) {
-  json rows = json::array();
-  for (const ParamDescriptor& d : scenario_param_table()) {
-    const std::string value = param_value_yaml(d, scenario.params);
-    if (value.empty()) continue;
-    rows.push_back({std::string(d.key), value, std::string(d.unit)});
-  }
-  return rows;
-}
-
 }  // namespace
 
 ReplayError::ReplayError(const fs::path& file, std::int64_t line, const std::string& message)
@@ -325,93 +255,42 @@ json build_replay_data(const fs::path& out_dir, const Scenario& scenario, const 
 
   // Targets (and, last, the centroid) at every frame [cm].
   std::vector<std::int32_t> targets;
-  for (std::int64_t k : ticks) {
-    const TargetField field = evaluate_targets(scenario, static_cast<double>(k) * dt);
-    for (const TargetKinematics& tk : field.targets) {
-      targets.push_back(static_cast<std::int32_t>(std::lround(tk.pos.x() * 100.0)));
-      targets.push_back(static_cast<std::int32_t>(std::lround(tk.pos.y() * 100.0)));
-    }
-    targets.push_back(static_cast<std::int32_t>(std::lround(field.centroid.pos.x() * 100.0)));
-    targets.push_back(static_cast<std::int32_t>(std::lround(field.centroid.pos.y() * 100.0)));
-  }
-  // Assignment changes: [uav index, frame, target id] triples, every UAV at frame 0.
-  json assign = json::array();
-  const auto& a = reader.assignments();
-  for (std::size_t f = 0; f < ticks.size(); ++f) {
-    for (std::size_t i = 0; i < scenario.uavs.size(); ++i) {
-      const int now = a[f * scenario.uavs.size() + i];
-      if (f == 0 || now != a[(f - 1) * scenario.uavs.size() + i]) {
-        assign.push_back(i), assign.push_back(f), assign.push_back(now);
-      }
-    }
-  }
-  json min_sep = json::array();
-  for (double d : reader.min_sep()) {
-    min_sep.push_back(std::isfinite(d) ? json(std::round(d * 100.0) / 100.0) : json(nullptr));
-  }
-  json uav_ids = json::array();
-  for (const UavSpec& u : scenario.uavs) uav_ids.push_back(u.id);
-  json target_list = json::array();
-  for (const TargetSpec& t : scenario.targets) target_list.push_back(target_json(t));
+  for (std::int64_t k : ticks) append_target_positions(scenario, static_cast<double>(k) * dt, targets);
   json event_list = json::array();
   for (const Event& e : events) event_list.push_back({{"t", e.t}, {"uav", e.uav}, {"event", e.what}});
   json frame_ticks = json::array();
   for (std::int64_t k : ticks) frame_ticks.push_back(k);
-  const std::int64_t trail_stride =
-      n <= options.max_trail_uavs ? 1 : (n + options.max_trail_uavs - 1) / options.max_trail_uavs;
+  const std::int64_t stride = trail_stride(n, options.max_trail_uavs);
 
   json summary_view = json::object();
   for (const char* key : {"status", "mode", "min_pair_distance", "collision", "collision_radius", "collision_pairs"}) {
     if (summary.contains(key)) summary_view[key] = summary[key];
   }
-  return {
+  json data = scenario_page_data(scenario);
+  data.update(json{
       {"format", 1},
-      {"scenario", {{"name", scenario.name}, {"description", scenario.description}, {"source", scenario.source}}},
-      {"params", params_json(scenario)},
       {"summary", summary_view},
-      {"dt", dt},
-      {"t_end", scenario.params.t_end},
-      {"area", {{"l", scenario.params.D_l}, {"w", scenario.params.D_w}}},
-      {"collision_radius", scenario.params.collision_radius},
-      {"uavs", uav_ids},
-      {"targets", target_list},
       {"frame_ticks", frame_ticks},
       {"positions", base64_int32(reader.positions())},
       {"target_positions", base64_int32(targets)},
-      {"assign", assign},
-      {"min_sep", min_sep},
+      {"assign", assignment_changes(reader.assignments(), scenario.uavs.size())},
+      {"min_sep", min_sep_json(reader.min_sep())},
       {"events", event_list},
       {"decimation",
        {{"frames", ticks.size()},
         {"window_ticks", plan.window},
         {"recorded_ticks", reader.recorded_ticks()},
         {"ticks", scenario.params.num_steps() + 1},
-        {"trail_stride", trail_stride},
+        {"trail_stride", stride},
         {"rule", "one frame per window of " + std::to_string(plan.window) +
                      " ticks (its first recorded tick) plus the last tick; minimum separation = "
                      "minimum over every recorded tick of the window; positions in cm; trails for every " +
-                     std::to_string(trail_stride) + (trail_stride == 1 ? "st" : "th") + " UAV"}}},
-  };
+                     std::to_string(stride) + (stride == 1 ? "st" : "th") + " UAV"}}},
+  });
+  return data;
 }
 
-std::string render_replay_html(const json& data) {
-  std::string payload = data.dump();
-  std::string escaped;
-  escaped.reserve(payload.size());
-  for (char c : payload) {
-    if (c == '<') {
-      escaped += "\\u003c";
-    } else {
-      escaped += c;
-    }
-  }
-  std::string page(page_template());
-  const std::string marker = "@SWARM_REPLAY_DATA@";
-  const std::size_t at = page.find(marker);
-  if (at == std::string::npos) throw std::logic_error("replay page template has no data marker");
-  page.replace(at, marker.size(), escaped);
-  return page;
-}
+std::string render_replay_html(const json& data) { return render_page(data, PageKind::kReplay); }
 
 fs::path write_replay(const fs::path& out_dir, const Scenario& scenario, const ReplayOptions& options) {
   const std::string page = render_replay_html(build_replay_data(out_dir, scenario, options));

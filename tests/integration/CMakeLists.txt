@@ -13,6 +13,7 @@
 #   15 wire_input  16 two swarms on one domain  17 custom_agent
 #   18 network_hygiene (its own network namespace)  19 docker compose (own subnets)
 #   20 process negatives (swarm-sim / swarm-agent refusing bad input)
+#   21, 22 the live view (tests/viewer: live_browser_test, live_cli_test)
 set(SWARM_TEST_DOMAIN_BASE 1 CACHE STRING
     "First DDS domain of the multi-process tests (the tests use BASE .. BASE + 20)")
 if(NOT SWARM_TEST_DOMAIN_BASE MATCHES "^[0-9]+$" OR SWARM_TEST_DOMAIN_BASE GREATER 211)

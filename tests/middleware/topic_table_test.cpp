@@ -23,12 +23,14 @@ TEST(TopicTable, EveryTopicOnceWithItsOwnNameAndType) {
     EXPECT_STREQ(topic_name(t.id), t.name);
     EXPECT_STREQ(type_name(t.id), t.type);
   }
-  EXPECT_EQ(kNumTopics, 8u);
+  EXPECT_EQ(kNumTopics, 9u);
 }
 
 TEST(TopicTable, LockstepIsReliableAndDurableEverywhere) {
-  // Every sample of every tick is needed, also by a reader that matched after the write.
+  // Every sample of every tick is needed, also by a reader that matched after the write
+  // (the protocol's topics; Telemetry is for monitors, not part of the tick protocol).
   for (const TopicSpec& t : kTopics) {
+    if (t.id == TopicId::kTelemetry) continue;
     EXPECT_EQ(t.lockstep.reliability, Reliability::kReliable) << t.name;
     EXPECT_EQ(t.lockstep.durability, Durability::kTransientLocal) << t.name;
     EXPECT_GE(t.lockstep.depth, 1) << t.name;
@@ -52,6 +54,19 @@ TEST(TopicTable, DeathDetectionAndAddressing) {
     EXPECT_EQ(topic_spec(id).realtime.reliability, Reliability::kBestEffort) << topic_name(id);
     EXPECT_EQ(topic_spec(id).realtime.depth, 1) << topic_name(id);
   }
+}
+
+TEST(TopicTable, TelemetryIsNewestOnlyBestEffortInBothModes) {
+  // A monitor never holds up the sim (no acknowledgements, nothing kept for late joiners).
+  const TopicSpec& t = topic_spec(TopicId::kTelemetry);
+  EXPECT_EQ(t.id, kTopics[kNumTopics - 1].id);
+  for (RunMode mode : {RunMode::kLockstep, RunMode::kRealtime}) {
+    EXPECT_EQ(t.qos(mode).reliability, Reliability::kBestEffort);
+    EXPECT_EQ(t.qos(mode).durability, Durability::kVolatile);
+    EXPECT_EQ(t.qos(mode).depth, 1);
+  }
+  EXPECT_FALSE(t.keyed);
+  EXPECT_FALSE(t.liveliness);
 }
 
 TEST(TopicTable, MarkdownHasOneRowPerTopic) {

@@ -70,6 +70,26 @@ def nonblank(png_path):
     return len(colours), frac
 
 
+def chromium(profile_dir):
+    """Headless chromium with no name resolution and a proxy that goes nowhere (so nothing
+    off this host can be fetched), its console collected in window.__errors."""
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = "/usr/bin/chromium"
+    for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1500,1000",
+              "--disable-background-networking", "--disable-component-update", "--disable-sync",
+              "--no-first-run", "--disable-default-apps", "--host-resolver-rules=MAP * ~NOTFOUND",
+              "--proxy-server=127.0.0.1:9", "--user-data-dir=" + profile_dir):
+        opts.add_argument(a)
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    driver = webdriver.Chrome(service=Service(executable_path="/usr/bin/chromedriver"), options=opts)
+    driver.execute_cdp_cmd("Page.addScriptToEvaluateOnNewDocument", {"source": """
+        window.__errors = [];
+        window.addEventListener('error', e => window.__errors.push(String(e.message)));
+        const ce = console.error.bind(console);
+        console.error = (...a) => { window.__errors.push(a.join(' ')); ce(...a); };"""})
+    return driver
+
+
 def main():
     if len(sys.argv) < 3:
         print(__doc__, file=sys.stderr)
@@ -87,21 +107,8 @@ def main():
     traj = os.path.join(out, "trajectory.csv")
     dt = 0.01
 
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = "/usr/bin/chromium"
-    for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1500,1000",
-              "--disable-background-networking", "--disable-component-update", "--disable-sync",
-              "--no-first-run", "--disable-default-apps", "--host-resolver-rules=MAP * ~NOTFOUND",
-              "--proxy-server=127.0.0.1:9", "--user-data-dir=" + os.path.join(work, "chromium-profile")):
-        opts.add_argument(a)
-    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    driver = webdriver.Chrome(service=Service(executable_path="/usr/bin/chromedriver"), options=opts)
+    driver = chromium(os.path.join(work, "chromium-profile"))
     try:
-        driver.execute_cdp_cmd("Page.addScriptToEvaluateOnNewDocument", {"source": """
-            window.__errors = [];
-            window.addEventListener('error', e => window.__errors.push(String(e.message)));
-            const ce = console.error.bind(console);
-            console.error = (...a) => { window.__errors.push(a.join(' ')); ce(...a); };"""})
         driver.get("file://" + os.path.abspath(page))
         driver.execute_script("return document.readyState")
         has_hook = driver.execute_script("return typeof window.swarmReplay === 'object'")

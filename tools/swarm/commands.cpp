@@ -9,6 +9,7 @@
 #include <iostream>
 #include <string>
 #include <string_view>
+#include <thread>
 
 #include "common/output_folder.hpp"
 #include "common/scenario.hpp"
@@ -16,6 +17,8 @@
 #include "tools/process/process.hpp"
 #include "tools/swarm/launcher.hpp"
 #include "tools/swarm/log.hpp"
+#include "tools/swarm/watch.hpp"
+#include "viewer/live_server.hpp"
 #include "viewer/replay.hpp"
 
 namespace swarm::cli {
@@ -202,6 +205,39 @@ int run_here(const RunOptions& options, const Scenario& scenario, const std::fil
   return kExitOk;
 }
 
+// `swarm run --view`: the watcher listens before anything is started (a port in use is bad
+// input, nothing runs); the URL is printed even with --quiet (the port must be known).
+int start_view(const RunOptions& options, std::unique_ptr<Watcher>& watcher) {
+  if (options.in_process) {
+    log().error("--view watches the swarm of processes (its telemetry topic): drop --in-process");
+    return kExitBadInput;
+  }
+  WatchOptions w;
+  w.transport = options.transport;
+  w.port = options.view_port;
+  w.quiet = options.quiet;
+  try {
+    watcher = std::make_unique<Watcher>(w);
+  } catch (const viewer::PortError& e) {
+    log().error("{} (--port 0 picks a free port)", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    log().error("cannot start the live view: {}", e.what());
+    return kExitFailure;
+  }
+  log().info("live view: {}", watcher->url());
+  return kExitOk;
+}
+
+// Open pages poll at least every second: kViewLingerS lets them fetch the final state.
+void linger_view(const std::atomic<bool>& stop) {
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(kViewLingerS));
+  while (!stop.load() && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
@@ -231,6 +267,10 @@ int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
     log().error("{}", e.what());
     return kExitBadInput;
   }
+  std::unique_ptr<Watcher> watcher;
+  if (options.view) {
+    if (const int view_rc = start_view(options, watcher); view_rc != kExitOk) return view_rc;
+  }
   const int rc = options.in_process ? run_here(options, scenario, out, stop)
                                     : run_distributed(options, scenario, out, stop);
   if (rc != kExitOk) return rc;
@@ -241,6 +281,7 @@ int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
       return kExitFailure;  // the run's outputs are complete; only the page failed
     }
   }
+  if (watcher) linger_view(stop);
   if (options.plot) return plot_command(out.string());
   return kExitOk;
 }

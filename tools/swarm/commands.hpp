@@ -35,7 +35,13 @@ struct RunOptions {
   middleware::TransportOptions transport;  ///< --domain, --dds-*: forwarded to every process
   double join_timeout_s = 0.0;      ///< > 0: --join-timeout for every process
   double max_rate = 0.0;            ///< > 0: lockstep at most this many ticks/s (swarm-sim --max-rate)
+  bool view = false;                ///< serve the live view (tools/swarm/watch.hpp) during the run
+  int view_port = 0;                ///< its port on 127.0.0.1; 0 = a free one
 };
+
+/// [s] How long `swarm run --view` keeps serving after the run, so that open pages fetch
+/// the final state.
+inline constexpr double kViewLingerS = 2.0;
 
 /// Validates the scenario (exit 2 on bad input, before anything runs or is spawned), runs it
 /// in this process or as a swarm of processes, then plots if asked.

@@ -13,6 +13,7 @@
 #include "middleware/transport_cli.hpp"
 #include "tools/swarm/commands.hpp"
 #include "tools/swarm/compose.hpp"
+#include "tools/swarm/watch.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -50,6 +51,11 @@ int main(int argc, char** argv) {
                                        "Lockstep: at most this many ticks per second (100 at "
                                        "dt = 0.01 = real time; default: as fast as it goes)")
                        ->check(CLI::PositiveNumber);
+  auto* view = run_cmd->add_flag("--view", run.view,
+                                 "Serve the live view of the run on http://127.0.0.1:PORT/ (docs/viewer.md)");
+  run_cmd->add_option("--port", run.view_port, "Port of --view on 127.0.0.1 (default 0: a free one)")
+      ->check(CLI::Range(0, 65535))
+      ->needs(view);
   distributed_only.insert(distributed_only.end(), {join, max_rate});
   for (CLI::Option* option : distributed_only) in_process->excludes(option);
 
@@ -91,6 +97,19 @@ int main(int argc, char** argv) {
                           "Attach to this EXISTING Docker network instead of an internal one (explicit "
                           "real-network use only; addresses still from --subnet)");
   compose_cmd->add_option("--output,-o", compose_output, "Write the file here instead of stdout");
+
+  swarm::cli::WatchOptions watch;
+  auto* watch_cmd = app.add_subcommand(
+      "watch", "Serve the live view of a swarm running on a DDS domain on http://127.0.0.1:PORT/ (docs/viewer.md)");
+  swarm::middleware::add_transport_options(*watch_cmd, watch.transport);
+  watch_cmd->add_option("--port", watch.port, "Port on 127.0.0.1 (default 0: a free one)")
+      ->check(CLI::Range(0, 65535));
+  watch_cmd->add_option("--wait", watch.wait_s, "Seconds to wait for a swarm to show up (default 10)")
+      ->check(CLI::PositiveNumber);
+  watch_cmd->add_option("--linger", watch.linger_s,
+                        "Exit this many seconds after the run ends (default: serve until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  watch_cmd->add_flag("--quiet,-q", watch.quiet, "Only the URL and errors");
 
   std::string plot_dir;
   auto* plot_cmd = app.add_subcommand("plot", "Draw the PNG plots of a finished run");
@@ -142,6 +161,7 @@ int main(int argc, char** argv) {
     return std::cout ? swarm::kExitOk : swarm::kExitFailure;
   }
   if (*plot_cmd) return swarm::cli::plot_command(plot_dir);
+  if (*watch_cmd) return swarm::cli::watch_command(watch, g_stop);
   if (*compose_cmd) {
     compose.domain = static_cast<int>(compose_transport.domain_id);
     return swarm::cli::compose_command(compose, compose_output);

@@ -1,5 +1,7 @@
 // dds-swarm replay page: plain JavaScript, no library, nothing fetched. The run's data is the
 // JSON of <script id="swarm-data"> (written by viewer/replay.cpp, format in docs/viewer.md).
+// Live mode (the data has "live"; served by `swarm watch` / `swarm run --view`, see
+// viewer/live_run.hpp): the page polls live.json on its own origin for new frames and events.
 // window.swarmReplay is a small read-only hook for tests: state(), setFrame(f), frameCount.
 (function () {
   'use strict';
@@ -7,7 +9,7 @@
     '#17becf', '#bcbd22', '#393b79', '#ad494a', '#637939'];
   const CENTROID_COLOUR = '#7f7f7f';
   const EVENT_COLOURS = { lost: '#d62728', rejoined: '#2ca02c', fault_min_altitude: '#ff7f0e',
-    fault_diverged: '#9467bd' };
+    fault_diverged: '#9467bd', failsafe_entered: '#e377c2', failsafe_left: '#17becf' };
   const PER_UAV = 5;
 
   function fail(message) {
@@ -34,46 +36,43 @@
   }
   if (D.format !== 1) fail('unknown data format ' + D.format);
 
+  const LIVE = D.live || null;
   const N = D.uavs.length;
   const T = D.targets.length;
-  const F = D.frame_ticks.length;
-  const pos = decodeInt32(D.positions);
-  const tpos = decodeInt32(D.target_positions);
-  if (pos.length !== F * N * PER_UAV || tpos.length !== F * (T + 1) * 2) fail('inconsistent run data');
-  const frameT = D.frame_ticks.map((k) => k * D.dt);
-  const tEnd = frameT[F - 1];
+  const tEnd = D.t_end;  // the charts' time axis: the whole run, also while it is live
   const trailStride = D.decimation.trail_stride;
 
-  // Assignment per frame per UAV (Int16 is enough for target ids of a page; -1 = centroid).
-  const assigned = new Int32Array(F * N);
-  {
-    const a = D.assign;
+  // ---- frames (appendable: the live view adds them as they come) ----
+  let F = 0, cap = 0;
+  let pos = new Int32Array(0), tpos = new Int32Array(0), assigned = new Int32Array(0);
+  const frameT = [], frameTicks = [], minSep = [];
+  // World extents so far (bodies, footprints, targets, D).
+  const ext = { x0: Infinity, x1: -Infinity, y0: Infinity, y1: -Infinity, z1: 1 };
+  let centre = [0, 0, 0], span = 1;
+
+  function grow(need) {
+    if (need <= cap) return;
+    cap = Math.max(need, cap * 2, 16);
+    const p = new Int32Array(cap * N * PER_UAV); p.set(pos); pos = p;
+    const t = new Int32Array(cap * (T + 1) * 2); t.set(tpos); tpos = t;
+    const a = new Int32Array(cap * N); a.set(assigned); assigned = a;
+  }
+  // Assignment per frame per UAV from [uav index, frame, target id] triples (every UAV at
+  // frame 0 of the chunk, then the changes; -1 = centroid).
+  function decodeAssign(a, frames) {
+    const out = new Int32Array(frames * N);
     const changes = [];
     for (let c = 0; c < a.length; c += 3) changes.push([a[c], a[c + 1], a[c + 2]]);
     changes.sort((p, q) => p[1] - q[1]);
-    const cur = new Int32Array(N).fill(-1);
+    const now = new Int32Array(N).fill(-1);
     let c = 0;
-    for (let f = 0; f < F; f++) {
-      while (c < changes.length && changes[c][1] === f) { cur[changes[c][0]] = changes[c][2]; c++; }
-      assigned.set(cur, f * N);
+    for (let f = 0; f < frames; f++) {
+      while (c < changes.length && changes[c][1] === f) { now[changes[c][0]] = changes[c][2]; c++; }
+      out.set(now, f * N);
     }
+    return out;
   }
-  const targetIndex = new Map(D.targets.map((t, j) => [t.id, j]));
-  function colourOf(targetId) {
-    const j = targetIndex.get(targetId);
-    return j === undefined ? CENTROID_COLOUR : PALETTE[j % PALETTE.length];
-  }
-  const events = D.events.map((e) => ({ ...e, frame: frameAt(e.t) }));
-
-  function frameAt(t) {  // the last frame at or before t
-    let lo = 0, hi = F - 1;
-    while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (frameT[mid] <= t + 1e-9) lo = mid; else hi = mid - 1; }
-    return lo;
-  }
-
-  // World extents over the whole run (bodies, footprints, targets, D).
-  const ext = { x0: Infinity, x1: -Infinity, y0: Infinity, y1: -Infinity, z1: 1 };
-  for (let f = 0; f < F; f++) {
+  function extend(f) {
     for (let i = 0; i < N; i++) {
       const o = (f * N + i) * PER_UAV;
       const x = pos[o] / 100, y = pos[o + 1] / 100, z = pos[o + 2] / 100;
@@ -87,9 +86,54 @@
       ext.x0 = Math.min(ext.x0, x - hl); ext.x1 = Math.max(ext.x1, x + hl);
       ext.y0 = Math.min(ext.y0, y - hw); ext.y1 = Math.max(ext.y1, y + hw);
     }
+    centre = [(ext.x0 + ext.x1) / 2, (ext.y0 + ext.y1) / 2, 0];
+    span = Math.max(ext.x1 - ext.x0, ext.y1 - ext.y0, 1);
   }
-  const centre = [(ext.x0 + ext.x1) / 2, (ext.y0 + ext.y1) / 2, 0];
-  const span = Math.max(ext.x1 - ext.x0, ext.y1 - ext.y0, 1);
+  // Keeps every second frame (the first included): the live view's bound on frames.
+  function compact() {
+    let g = 0;
+    for (let f = 0; f < F; f += 2, g++) {
+      pos.copyWithin(g * N * PER_UAV, f * N * PER_UAV, (f + 1) * N * PER_UAV);
+      tpos.copyWithin(g * (T + 1) * 2, f * (T + 1) * 2, (f + 1) * (T + 1) * 2);
+      assigned.copyWithin(g * N, f * N, (f + 1) * N);
+      frameT[g] = frameT[f]; frameTicks[g] = frameTicks[f]; minSep[g] = minSep[f];
+    }
+    frameT.length = frameTicks.length = minSep.length = g;
+    F = g;
+  }
+  function appendFrames(fr) {
+    const k = fr.frame_ticks.length;
+    if (!k) return 0;
+    const p = decodeInt32(fr.positions), tp = decodeInt32(fr.target_positions);
+    if (p.length !== k * N * PER_UAV || tp.length !== k * (T + 1) * 2 || fr.min_sep.length !== k) fail('inconsistent run data');
+    const a = decodeAssign(fr.assign, k);
+    const maxFrames = LIVE ? LIVE.max_frames : Infinity;
+    for (let c = 0; c < k; c++) {
+      if (F >= maxFrames) compact();
+      grow(F + 1);
+      pos.set(p.subarray(c * N * PER_UAV, (c + 1) * N * PER_UAV), F * N * PER_UAV);
+      tpos.set(tp.subarray(c * (T + 1) * 2, (c + 1) * (T + 1) * 2), F * (T + 1) * 2);
+      assigned.set(a.subarray(c * N, (c + 1) * N), F * N);
+      frameTicks.push(fr.frame_ticks[c]); frameT.push(fr.frame_ticks[c] * D.dt); minSep.push(fr.min_sep[c]);
+      extend(F);
+      F++;
+    }
+    return k;
+  }
+  appendFrames(D);
+  if (!LIVE && F === 0) fail('the run data holds no frame');
+  const targetIndex = new Map(D.targets.map((t, j) => [t.id, j]));
+  function colourOf(targetId) {
+    const j = targetIndex.get(targetId);
+    return j === undefined ? CENTROID_COLOUR : PALETTE[j % PALETTE.length];
+  }
+  const events = D.events.slice();
+
+  function frameAt(t) {  // the last frame at or before t
+    let lo = 0, hi = F - 1;
+    while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (frameT[mid] <= t + 1e-9) lo = mid; else hi = mid - 1; }
+    return lo;
+  }
 
   // ---- state ----
   let cur = 0;          // fractional frame position
@@ -358,7 +402,7 @@
     ctx.clearRect(0, 0, w, h);
     // y range: up to 1.3 x the 90th percentile (the approach from far away is clipped, so
     // close passes stay readable), at least 2.5 collision radii.
-    const vals = D.min_sep.filter((v) => v !== null).sort((a, b) => a - b);
+    const vals = minSep.filter((v) => v !== null).sort((a, b) => a - b);
     let max = D.collision_radius * 2.5;
     if (vals.length) max = Math.max(max, Math.min(vals[vals.length - 1], 1.3 * vals[Math.floor(0.9 * (vals.length - 1))]));
     const clipped = vals.length && vals[vals.length - 1] > max;
@@ -378,7 +422,7 @@
     ctx.strokeStyle = '#1f77b4'; ctx.lineWidth = 1.5; ctx.beginPath();
     let pen = false;
     for (let f = 0; f < F; f++) {
-      const v = D.min_sep[f];
+      const v = minSep[f];
       if (v === null) { pen = false; continue; }
       const x = chartX(frameT[f], w);
       if (!pen) { ctx.moveTo(x, Y(v)); pen = true; } else ctx.lineTo(x, Y(v));
@@ -447,24 +491,34 @@
 
   function updateClock() {
     const f = Math.floor(cur);
-    clock.textContent = 't = ' + frameT[f].toFixed(2) + ' / ' + tEnd.toFixed(2) + ' s  (tick ' + D.frame_ticks[f] +
+    clock.textContent = 't = ' + frameT[f].toFixed(2) + ' / ' + tEnd.toFixed(2) + ' s  (tick ' + frameTicks[f] +
       ', frame ' + (f + 1) + '/' + F + ')';
   }
 
   function drawAll() {
+    if (F === 0) {  // live, before the first sample
+      for (const c of [topCanvas, perspCanvas, sepChart, assignChart, timeline]) { const { ctx, w, h } = fit(c); ctx.clearRect(0, 0, w, h); }
+      clock.textContent = 'waiting for the first telemetry sample';
+      return;
+    }
     drawTop(); drawPersp(); drawSepChart(); drawAssignChart(); drawTimeline(); updateClock();
   }
 
+  // follow: (live) the view stays on the newest frame as frames arrive.
+  let follow = true;
   function setFrame(f) {
     cur = Math.max(0, Math.min(F - 1, f));
+    follow = cur >= F - 1;
+    slider.max = String(Math.max(0, F - 1));
     slider.value = String(Math.floor(cur));
     drawAll();
   }
 
   // ---- interaction ----
-  slider.max = String(F - 1);
+  slider.max = String(Math.max(0, F - 1));
   slider.addEventListener('input', () => { playing = false; playButton.textContent = 'Play'; setFrame(Number(slider.value)); });
   function togglePlay() {
+    if (F === 0) return;
     playing = !playing;
     if (playing && cur >= F - 1) cur = 0;
     playButton.textContent = playing ? 'Pause' : 'Play';
@@ -477,12 +531,13 @@
     if (!playing) return;
     const simDt = (now - lastWall) / 1000 * Number(speedSelect.value);
     lastWall = now;
-    const t = Math.min(tEnd, frameT[Math.floor(cur)] + (cur - Math.floor(cur)) * frameSpan(Math.floor(cur)) + simDt);
+    const t = Math.min(frameT[F - 1], frameT[Math.floor(cur)] + (cur - Math.floor(cur)) * frameSpan(Math.floor(cur)) + simDt);
     const f0 = frameAt(t);
     const next = Math.min(F - 1, f0 + 1);
     const frac = next > f0 ? (t - frameT[f0]) / (frameT[next] - frameT[f0]) : 0;
     cur = f0 + Math.max(0, Math.min(1, frac));
     if (cur >= F - 1) { cur = F - 1; playing = false; playButton.textContent = 'Play'; }
+    follow = cur >= F - 1;
     slider.value = String(Math.floor(cur));
     drawAll();
     if (playing) requestAnimationFrame(tick);
@@ -492,7 +547,7 @@
   function jumpFromChart(canvas, ev) {
     const r = canvas.getBoundingClientRect();
     playing = false; playButton.textContent = 'Play';
-    setFrame(frameAt(chartT(ev.clientX - r.left, r.width)));
+    if (F) setFrame(frameAt(chartT(ev.clientX - r.left, r.width)));
   }
   [sepChart, assignChart, timeline].forEach((c) => c.addEventListener('click', (ev) => jumpFromChart(c, ev)));
 
@@ -528,8 +583,9 @@
   document.getElementById('title').textContent = 'dds-swarm replay: ' + D.scenario.name;
   document.title = D.scenario.name + ' - dds-swarm replay';
   const S = D.summary;
-  document.getElementById('status').textContent = (S.status || '') + (S.mode ? ' (' + S.mode + ')' : '') +
-    ' - ' + N + ' UAVs, ' + T + ' targets, ' + D.decimation.ticks + ' ticks of ' + D.dt + ' s';
+  const statusLine = document.getElementById('status');
+  const about = ' - ' + N + ' UAVs, ' + T + ' targets, ' + D.decimation.ticks + ' ticks of ' + D.dt + ' s';
+  statusLine.textContent = (S.status || '') + (S.mode ? ' (' + S.mode + ')' : '') + about;
   const sc = document.getElementById('scenario');
   sc.appendChild(el('div', D.scenario.description));
   sc.appendChild(el('div', 'source: ' + D.scenario.source));
@@ -549,38 +605,92 @@
   }
   if (S.collision !== undefined) run.appendChild(el('div', 'collision (< ' + S.collision_radius + ' m): ' + (S.collision ? 'YES' : 'no')));
   const ev = document.getElementById('events');
-  if (!events.length) ev.appendChild(el('div', 'none'));
-  events.slice(0, 500).forEach((e) => {
-    const row = el('div', 't = ' + e.t + ' s: uav ' + e.uav + ' ' + e.event, 'event');
-    row.style.color = EVENT_COLOURS[e.event] || '#1d2330';
-    row.addEventListener('click', () => { playing = false; playButton.textContent = 'Play'; setFrame(e.frame); });
-    ev.appendChild(row);
-  });
-  if (events.length > 500) ev.appendChild(el('div', '... ' + (events.length - 500) + ' more (on the timeline)'));
+  let eventRows = 0;
+  function listEvents() {  // rows for events[eventRows ..], at most 500 in all
+    if (ev.dataset.none) { ev.textContent = ''; delete ev.dataset.none; }
+    for (; eventRows < Math.min(events.length, 500); eventRows++) {
+      const e = events[eventRows];
+      const row = el('div', 't = ' + (+e.t.toFixed(6)) + ' s: uav ' + e.uav + ' ' + e.event, 'event');
+      row.style.color = EVENT_COLOURS[e.event] || '#1d2330';
+      row.addEventListener('click', () => { playing = false; playButton.textContent = 'Play'; if (F) setFrame(frameAt(e.t)); });
+      ev.appendChild(row);
+    }
+    const more = document.getElementById('events-more');
+    if (more) more.remove();
+    if (events.length > 500) { const m = el('div', '... ' + (events.length - 500) + ' more (on the timeline)'); m.id = 'events-more'; ev.appendChild(m); }
+    if (!events.length) { ev.appendChild(el('div', 'none')); ev.dataset.none = '1'; }
+  }
+  listEvents();
   const params = document.getElementById('params');
   D.params.forEach(([k, v, unit]) => {
     const tr = el('tr');
     tr.appendChild(el('td', k)); tr.appendChild(el('td', v + (unit ? ' ' + unit : '')));
     params.appendChild(tr);
   });
-  document.getElementById('decimation').textContent = F + ' frames of ' + D.decimation.recorded_ticks +
-    ' recorded ticks: ' + D.decimation.rule + '.';
+  function describeFrames(recorded) {
+    document.getElementById('decimation').textContent = F + ' frames of ' + recorded +
+      (LIVE ? ' samples received: ' : ' recorded ticks: ') + D.decimation.rule + '.';
+  }
+  describeFrames(D.decimation.recorded_ticks);
   if (lanes) document.getElementById('assign-label').firstChild.textContent = 'Assignment per UAV (colour = target) ';
   else document.getElementById('assign-label').firstChild.textContent = 'UAVs per target ';
 
+  // ---- live: poll live.json (same origin) for frames and events ----
+  const live = LIVE ? { status: LIVE, seq: LIVE.seq, connected: true, polls: 0, failures: 0, done: false } : null;
+  function showLive() {
+    const st = live.status;
+    const where = st.tick >= 0 ? 'tick ' + st.tick + ' / ' + (st.ticks - 1) : 'no sample yet';
+    const what = { gathering: 'waiting for the agents', running: 'running', finished: 'finished', sim_gone: 'the sim has gone' }[st.phase] || st.phase;
+    statusLine.textContent = 'LIVE (' + st.mode + ', domain ' + st.domain + ', run ' + st.run_id + '): ' + what + ', ' +
+      where + (live.connected ? '' : ' - the live server has stopped; this is the last state received') + about;
+  }
+  function liveUpdate(j) {
+    if (j.status.run_id !== LIVE.run_id) { location.reload(); return; }
+    live.status = j.status;
+    const wasLast = follow || F === 0;
+    appendFrames(j.frames);
+    if (j.frames.seqs.length) live.seq = j.frames.seqs[j.frames.seqs.length - 1];
+    for (const e of j.events) events.push(e);
+    listEvents();
+    describeFrames(j.status.samples);
+    if (wasLast && !playing) setFrame(F - 1); else { slider.max = String(Math.max(0, F - 1)); drawAll(); }
+    live.done = (j.status.phase === 'finished' && j.status.tick === j.status.ticks - 1) || j.status.phase === 'sim_gone';
+  }
+  async function poll() {
+    try {
+      const r = await fetch('live.json?after=' + live.seq + '&events=' + events.length, { cache: 'no-store' });
+      if (!r.ok) throw new Error('HTTP ' + r.status);
+      liveUpdate(await r.json());
+      live.connected = true;
+      live.polls++;
+    } catch (e) {
+      live.connected = false;
+      live.failures++;
+    }
+    showLive();
+    // Done: the final state is here (the page keeps it); nothing more to ask for.
+    if (!live.done) setTimeout(poll, live.connected ? 100 : 2000);
+  }
+
   // ---- test hook (read-only) ----
   window.swarmReplay = Object.freeze({
-    frameCount: F,
+    get frameCount() { return F; },
     state() {
+      if (F === 0) return { frame: -1, tick: -1, t: NaN, playing, uavs: [], targets: [], drawn: { uavs: 0, targets: 0 }, live: liveState() };
       const f = Math.floor(cur);
       const uavs = [];
       for (let i = 0; i < N; i++) uavs.push({ id: D.uavs[i], ...uavAt(i, cur) });
       const targets = [];
       for (let j = 0; j < T; j++) targets.push({ id: D.targets[j].id, ...targetAt(j, cur) });
-      return { frame: f, tick: D.frame_ticks[f], t: frameT[f], playing, uavs, targets,
-        drawn: { uavs: drawn.uavs, targets: drawn.targets } };
+      return { frame: f, tick: frameTicks[f], t: frameT[f], playing, uavs, targets,
+        drawn: { uavs: drawn.uavs, targets: drawn.targets }, live: liveState() };
     },
     setFrame(f) { playing = false; playButton.textContent = 'Play'; setFrame(f); },
   });
-  setFrame(0);
+  function liveState() {
+    return live ? { phase: live.status.phase, tick: live.status.tick, samples: live.status.samples, connected: live.connected,
+      polls: live.polls, failures: live.failures, done: live.done, follow } : null;
+  }
+  if (live) { document.title = D.scenario.name + ' - dds-swarm live'; document.getElementById('title').textContent = 'dds-swarm live: ' + D.scenario.name;
+    setFrame(F - 1); showLive(); poll(); } else setFrame(0);
 })();
