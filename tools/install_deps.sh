@@ -15,6 +15,7 @@ build_packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
+  libcpp-httplib-dev
 )
 test_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev fastdds-tools

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 
 namespace swarm::viewer {
@@ -110,10 +111,15 @@ LiveServer::LiveServer(int port) : server_(std::make_unique<httplib::Server>()) 
     }
     port_ = port;
   }
-  thread_ = std::thread([this] { server_->listen_after_bind(); });
+  thread_ = std::thread([this] {
+    server_->listen_after_bind();
+    listen_returned_ = true;
+  });
 }
 
 LiveServer::~LiveServer() {
+  // httplib's stop() does nothing before its listen loop runs: wait for that first.
+  while (!server_->is_running() && !listen_returned_) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   server_->stop();
   if (thread_.joinable()) thread_.join();
 }

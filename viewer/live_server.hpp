@@ -58,6 +58,7 @@ class LiveServer {
   std::unique_ptr<httplib::Server> server_;
   int port_ = 0;
   std::thread thread_;
+  std::atomic<bool> listen_returned_{false};
   mutable std::mutex m_;
   std::shared_ptr<const LiveRun> run_;
   std::string waiting_ = "waiting for the swarm";

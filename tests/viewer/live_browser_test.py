@@ -34,7 +34,10 @@ URL_RE = re.compile(r"live view: (http://127\.0\.0\.1:\d+/)")
 class Proc:
     """A child whose stderr is collected by a thread (and searched for the live URL)."""
 
+    started = []
+
     def __init__(self, argv, log_path):
+        Proc.started.append(self)
         self.argv = argv
         self.log = open(log_path, "w")
         self.p = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -111,8 +114,8 @@ def lockstep_part(swarm, work, domain):
     if not run.url:
         run.wait(5)
         return
-    a = chromium(os.path.join(work, "profile-a"))
-    b = chromium(os.path.join(work, "profile-b"))
+    a = chromium(os.path.join(work, "profile-a"), loopback=True)
+    b = chromium(os.path.join(work, "profile-b"), loopback=True)
     try:
         samples = []
         sa, sb = open_live(a, run.url), open_live(b, run.url)
@@ -174,7 +177,7 @@ def realtime_part(swarm, work, domain):
         watch.wait(5)
         run.wait(60)
         return
-    d = chromium(os.path.join(work, "profile-rt"))
+    d = chromium(os.path.join(work, "profile-rt"), loopback=True)
     try:
         s0 = open_live(d, watch.url)
         s1 = wait_for(d, lambda s: s["tick"] > (s0["tick"] if s0 else 0) + 20, 20, "the realtime page advances")
@@ -191,6 +194,16 @@ def realtime_part(swarm, work, domain):
 
 
 def main():
+    try:
+        return run_parts()
+    finally:
+        for p in Proc.started:
+            if p.p.poll() is None:
+                print(f"stopping {p.argv[:3]} (pid {p.p.pid})", flush=True)
+                p.wait(0)
+
+
+def run_parts():
     if len(sys.argv) < 5:
         print(__doc__, file=sys.stderr)
         return 2

@@ -70,14 +70,16 @@ def nonblank(png_path):
     return len(colours), frac
 
 
-def chromium(profile_dir):
+def chromium(profile_dir, loopback=False):
     """Headless chromium with no name resolution and a proxy that goes nowhere (so nothing
-    off this host can be fetched), its console collected in window.__errors."""
+    off this host can be fetched; with loopback, http://127.0.0.1 is reachable, which
+    chromium never sends through a proxy), its console collected in window.__errors."""
     opts = webdriver.ChromeOptions()
     opts.binary_location = "/usr/bin/chromium"
     for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1500,1000",
               "--disable-background-networking", "--disable-component-update", "--disable-sync",
-              "--no-first-run", "--disable-default-apps", "--host-resolver-rules=MAP * ~NOTFOUND",
+              "--no-first-run", "--disable-default-apps",
+              "--host-resolver-rules=MAP * ~NOTFOUND" + (", EXCLUDE 127.0.0.1" if loopback else ""),
               "--proxy-server=127.0.0.1:9", "--user-data-dir=" + profile_dir):
         opts.add_argument(a)
     opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
