@@ -17,7 +17,7 @@ swarm_add_library(swarm_inbox SOURCES inbox.cpp DEPS swarm_tick_window swarm_age
 # SwarmAgent: joining, the tick protocol, validation, liveliness; a Policy decides.
 swarm_add_library(swarm_agent SOURCES swarm_agent.cpp
   DEPS swarm_agent_core swarm_pose_addressing swarm_duplicate_check swarm_inbox swarm_dds_node
-    swarm_liveliness_keeper swarm_assignment_digest swarm_participant spdlog::spdlog
+    swarm_liveliness_keeper swarm_assignment_digest swarm_participant swarm_link_metrics spdlog::spdlog
   PRIVATE_DEPS swarm_conversions)
 
 add_executable(swarm-agent main.cpp)

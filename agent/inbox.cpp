@@ -264,4 +264,14 @@ const NeighbourBody* Inbox::pose(std::int64_t k, int uav) const {
   return it == t->second.end() ? nullptr : &it->second;
 }
 
+std::int64_t Inbox::newest_row_tick(int uav) const {
+  const auto it = latest_rows_.find(uav);
+  return config_.lockstep || it == latest_rows_.end() ? -1 : it->second.first;
+}
+
+std::int64_t Inbox::newest_pose_tick(int uav) const {
+  const auto it = latest_poses_.find(uav);
+  return config_.lockstep || it == latest_poses_.end() ? -1 : it->second.first;
+}
+
 }  // namespace swarm::middleware

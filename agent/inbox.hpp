@@ -121,6 +121,10 @@ class Inbox {
   const DistanceRow* row(std::int64_t k, int uav) const;
   /// As row(), for a pose.
   const NeighbourBody* pose(std::int64_t k, int uav) const;
+  /// Realtime: the tick of `uav`'s newest row / pose (the one row() / pose() return); -1 when
+  /// there is none, and always in lockstep. For the age rule (MODEL.md §9).
+  std::int64_t newest_row_tick(int uav) const;
+  std::int64_t newest_pose_tick(int uav) const;
 
   const InboxStats& stats() const { return stats_; }
   const TickWindow& window() const { return window_; }

@@ -11,10 +11,12 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <thread>
 
 #include "agent/duplicate_check.hpp"
 #include "agent/inbox.hpp"
 #include "agent/pose_addressing.hpp"
+#include "common/links.hpp"
 #include "idl/swarm_msgs.h"
 #include "idl/swarm_msgsPubSubTypes.h"
 #include "middleware/conversions.hpp"
@@ -45,6 +47,9 @@ namespace {
 constexpr double kSimGraceLeases = 2.0;
 constexpr auto kInboxPoll = std::chrono::milliseconds(100);
 constexpr std::uint64_t kMaxRejectionsLogged = 20;
+// Realtime: how long into a tick (fraction of dt, from the moment the agent takes it up) it
+// waits for its own state of that tick before deciding from its newest older one.
+constexpr double kStateGraceFraction = 0.3;
 
 bool all_finite(const StateVector& x, double t) {
   return std::isfinite(t) && x.allFinite();
@@ -53,6 +58,15 @@ bool all_finite(const StateVector& x, double t) {
 Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
+
+// What one decision's table held of the other UAVs (MODEL.md §9): complete iff a usable row
+// of every roster member; rows of others used, the sum and the largest of their ages.
+struct TableUse {
+  bool complete = true;
+  std::int64_t rows = 0;
+  std::int64_t age_sum = 0;  // [ticks]
+  std::int64_t age_max = 0;  // [ticks]
+};
 
 // The logger "agent": every line carries "[agent <id>]" (the same text as the process's
 // other lines, which use the default logger's pattern).
@@ -88,6 +102,11 @@ struct SwarmAgent::Impl {
   std::optional<msgs::RunStatus> run_status;  // the sim's latest (the duplicate check)
   GuidPrefix_t sim_participant;               // the writer of the ScenarioInfo joined
   AgentStats counters;  // what the inbox does not count
+  // Realtime (MODEL.md §9): the newest TickInfo's roster and tick, and the newest own state,
+  // so that a tick whose TickInfo or UavState was lost is still decided.
+  std::vector<int> last_roster;
+  std::int64_t last_announced = -1;
+  std::optional<UavStateSample> newest_state;
   std::uint64_t rejections_logged = 0;
   Clock::time_point last_sim_activity = Clock::now();
 
@@ -97,6 +116,7 @@ struct SwarmAgent::Impl {
   GuidPrefix_t self;
   QosSizing sizing;
   Policy policy;
+  std::int64_t age_limit = 0;  // [ticks] A of the age rule (MODEL.md §9)
   std::optional<AgentCore> core;  // own row and pose peers: protocol, not policy
   std::optional<PoseAddressing> addressing;
 
@@ -126,6 +146,9 @@ struct SwarmAgent::Impl {
     std::vector<DistanceRow> table;  // this tick's rows of the roster, roster order
     std::vector<int> peers;
     std::vector<NeighbourBody> neighbours;
+    Clock::time_point started = Clock::now();  // when the agent took up tick k
+    std::optional<Clock::time_point> wake_at;  // realtime: re-check then even without news
+    TableUse use;                              // the table's rows of others and their ages
   };
   TickWork work;
 
@@ -147,13 +170,19 @@ struct SwarmAgent::Impl {
   std::optional<ExitCode> wait_for_scenario();
   std::optional<ExitCode> check_duplicate();
   std::optional<ExitCode> make_endpoints();
+  void wait_for_sim_match(fdds::DataReader& state_reader);
   ExitCode fly();
   ExitCode finish(ExitCode code, const std::string& why);
   void publish_status(msgs::AgentState state);
 
   // ---- steps of a tick (caller holds `lock`) ----
   Next check_sim(std::unique_lock<std::mutex>& lock);
+  void announce_from_state();
   void advance_tick();
+  bool take_own_state(const TickAnnouncement& tick);
+  const DistanceRow* usable_row(int member);
+  const NeighbourBody* usable_pose(int peer) const;
+  void wait_for_news(std::unique_lock<std::mutex>& lock);
   Next wait_for_tick(const TickAnnouncement*& tick);
   Next exchange_rows(std::unique_lock<std::mutex>& lock, const TickAnnouncement& tick);
   Next exchange_poses(std::unique_lock<std::mutex>& lock);
@@ -218,6 +247,10 @@ void SwarmAgent::Impl::on_tick(const msgs::TickInfo& s) {
   last_sim_activity = Clock::now();
   ++counters.tick_infos_received;
   if (!s.finished()) inbox->announce(s.tick());  // kept-early rows of that tick are due
+  if (!s.finished() && s.tick() > last_announced) {
+    last_announced = s.tick();
+    last_roster.assign(s.roster().begin(), s.roster().end());
+  }
   auto it = ticks.find(s.tick());
   if (it == ticks.end() || s.round() > it->second.round || s.finished()) ticks[s.tick()] = from_msg(s);
   cv.notify_all();
@@ -252,6 +285,7 @@ void SwarmAgent::Impl::on_state(const msgs::UavState& s) {
   last_sim_activity = Clock::now();
   ++counters.states_received;
   states[state.tick] = state;
+  if (!newest_state || state.tick > newest_state->tick) newest_state = state;
   cv.notify_all();
 }
 
@@ -348,6 +382,7 @@ std::optional<ExitCode> SwarmAgent::Impl::join(const PolicyFactory& factory) {
   }
   sizing = QosSizing{static_cast<int>(scenario.uavs.size()), run->mode, 8};
   sizing.liveliness_lease_s = run->liveliness_lease_s;
+  age_limit = age_limit_ticks(scenario.params.row_age_limit, scenario.params.dt);
   return std::nullopt;
 }
 
@@ -407,6 +442,7 @@ std::optional<ExitCode> SwarmAgent::Impl::check_duplicate() {
 
 // The endpoints of the tick protocol, the liveliness keeper, then READY.
 std::optional<ExitCode> SwarmAgent::Impl::make_endpoints() {
+  fdds::DataReader* state_reader = nullptr;
   state_listener.on_sample = [this](const msgs::UavState& t, const fdds::SampleInfo&) { on_state(t); };
   distances_listener.on_sample = [this](const msgs::TargetDistances& t, const fdds::SampleInfo& i) {
     on_distances(t, i);
@@ -422,8 +458,8 @@ std::optional<ExitCode> SwarmAgent::Impl::make_endpoints() {
     pose_writer = node->make_partitioned_writer(TopicId::kPose, sizing, partitions);
     control_writer = node->make_writer(TopicId::kControl, sizing);
     status_writer = node->make_writer(TopicId::kAgentStatus, sizing);
-    node->make_reader(TopicId::kUavState, sizing, &state_listener,
-                      get_uav_state_topic(node->participant(), id, sizing));
+    state_reader = node->make_reader(TopicId::kUavState, sizing, &state_listener,
+                                     get_uav_state_topic(node->participant(), id, sizing));
     node->make_reader(TopicId::kTargetDistances, sizing, &distances_listener);
     node->make_partitioned_reader(TopicId::kPose, sizing, &pose_listener, {pose_partition(id)});
   } catch (const std::exception& e) {
@@ -433,6 +469,7 @@ std::optional<ExitCode> SwarmAgent::Impl::make_endpoints() {
   keeper = std::make_unique<LivelinessKeeper>(run->liveliness_lease_s * kLivelinessPeriodFraction);
   keeper->add(control_writer);
   keeper->add(status_writer);
+  if (run->mode == RunMode::kRealtime) wait_for_sim_match(*state_reader);
   {
     std::lock_guard lock(m);
     last_sim_activity = Clock::now();
@@ -442,6 +479,23 @@ std::optional<ExitCode> SwarmAgent::Impl::make_endpoints() {
   log->info("joined run {:x}: scenario {} ({} UAVs, {} targets), {}", run_id, scenario.name,
             scenario.uavs.size(), scenario.targets.size(), to_string(run->mode));
   return std::nullopt;
+}
+
+// Realtime: READY only once the sim can hear this agent's Control and this agent the sim's
+// UavState — the sim starts the wall clock when every agent is READY, and under datagram
+// loss discovery can lag by seconds (every tick without a control is a tick of failsafe).
+// Bounded by the join timeout; then READY anyway, with a warning.
+void SwarmAgent::Impl::wait_for_sim_match(fdds::DataReader& state_reader) {
+  const auto deadline = Clock::now() + seconds(options.join_timeout_s);
+  fdds::PublicationMatchedStatus control;
+  fdds::SubscriptionMatchedStatus state;
+  while (!stop.load() && Clock::now() < deadline) {
+    control_writer->get_publication_matched_status(control);
+    state_reader.get_subscription_matched_status(state);
+    if (control.current_count > 0 && state.current_count > 0) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!stop.load()) log->warn("READY without a match of its Control or UavState with the sim");
 }
 
 void SwarmAgent::Impl::publish_status(msgs::AgentState state) {
@@ -492,6 +546,11 @@ ExitCode SwarmAgent::Impl::finish(ExitCode code, const std::string& why) {
       "pose recipient changes {}",
       st.tick_infos_received, st.states_received, st.rows_received, st.poses_received,
       st.poses_replayed, st.poses_needed, st.pose_recipient_changes);
+  log->info(
+      "tables: {} decisions, {} on incomplete tables, {} rows of others (max age {} ticks); "
+      "{} ticks announced by the own state, {} decided from an older state",
+      st.tables.decisions, st.tables.incomplete, st.tables.rows, st.tables.age_max,
+      st.ticks_from_state, st.stale_states_used);
   keeper.reset();
   return code;
 }
@@ -517,15 +576,28 @@ SwarmAgent::Impl::Next SwarmAgent::Impl::check_sim(std::unique_lock<std::mutex>&
   return Next::kProceed;
 }
 
+// Realtime: an own state newer than every TickInfo (that TickInfo lost or late) announces
+// its tick, with the roster of the newest TickInfo (MODEL.md §9: every tick is decided).
+void SwarmAgent::Impl::announce_from_state() {
+  if (!newest_state || last_announced < 0) return;  // before the first TickInfo: nothing to go by
+  const std::int64_t k = newest_state->tick;
+  if (k <= work.k || (!ticks.empty() && ticks.rbegin()->first >= k)) return;
+  ticks[k] = TickAnnouncement{k, newest_state->t, 0, last_roster, false};
+  inbox->announce(k);
+  ++counters.ticks_from_state;
+}
+
 // Moves on to the newest tick the sim has announced (lockstep: the next one; realtime:
 // possibly skipping ticks this agent was too slow for) and forgets older ones.
 void SwarmAgent::Impl::advance_tick() {
+  if (run->mode == RunMode::kRealtime) announce_from_state();
   if (ticks.empty() || ticks.rbegin()->first <= work.k) return;
   const bool lockstep = run->mode == RunMode::kLockstep;
   const std::int64_t next =
       lockstep && work.k >= 0 && ticks.count(work.k + 1) ? work.k + 1 : ticks.rbegin()->first;
   work = TickWork{};
   work.k = next;
+  work.started = Clock::now();
   inbox->begin_tick(next);
   ticks.erase(ticks.begin(), ticks.lower_bound(next));
   states.erase(states.begin(), states.lower_bound(next));
@@ -541,12 +613,50 @@ SwarmAgent::Impl::Next SwarmAgent::Impl::wait_for_tick(const TickAnnouncement*& 
   const bool in_roster = std::binary_search(tick->roster.begin(), tick->roster.end(), id);
   if (in_roster) inbox->joined_roster();
   if (!in_roster || tick->round <= work.done_round) return Next::kWait;
-  if (!work.own_state) {
-    const auto st = states.find(work.k);
-    if (st == states.end()) return Next::kWait;
-    work.own_state = st->second;
-  }
+  if (!work.own_state && !take_own_state(*tick)) return Next::kWait;
   return Next::kProceed;
+}
+
+// This UAV's state of tick k. Realtime: once kStateGraceFraction of dt has passed without it
+// (lost or late), the newest older state stands for it (MODEL.md §9); false: wait.
+bool SwarmAgent::Impl::take_own_state(const TickAnnouncement& tick) {
+  if (const auto st = states.find(work.k); st != states.end()) {
+    work.own_state = st->second;
+    return true;
+  }
+  if (run->mode != RunMode::kRealtime || !newest_state || newest_state->tick > work.k) return false;
+  const auto due = work.started + seconds(kStateGraceFraction * run->scenario.params.dt);
+  if (Clock::now() < due) {
+    work.wake_at = due;
+    return false;
+  }
+  UavStateSample st = *newest_state;
+  st.tick = work.k;
+  st.t = tick.t;
+  work.own_state = st;
+  ++counters.stale_states_used;
+  return true;
+}
+
+// Realtime: the newest row of `member` if the age rule admits it at tick k (a row of a peer
+// already one tick on has age 0), counted in work.use; lockstep: the tick's row.
+const DistanceRow* SwarmAgent::Impl::usable_row(int member) {
+  const DistanceRow* row = inbox->row(work.k, member);
+  if (run->mode == RunMode::kLockstep || row == nullptr) return row;
+  const std::int64_t age = std::max<std::int64_t>(0, work.k - inbox->newest_row_tick(member));
+  if (age > age_limit) return nullptr;
+  ++work.use.rows;
+  work.use.age_sum += age;
+  work.use.age_max = std::max(work.use.age_max, age);
+  return row;
+}
+
+// As usable_row, for a pose (not counted).
+const NeighbourBody* SwarmAgent::Impl::usable_pose(int peer) const {
+  const NeighbourBody* body = inbox->pose(work.k, peer);
+  if (run->mode == RunMode::kLockstep || body == nullptr) return body;
+  const std::int64_t age = std::max<std::int64_t>(0, work.k - inbox->newest_pose_tick(peer));
+  return age > age_limit ? nullptr : body;
 }
 
 // Publishes this UAV's row once per tick, then builds the table: this UAV's row and the
@@ -564,13 +674,16 @@ SwarmAgent::Impl::Next SwarmAgent::Impl::exchange_rows(std::unique_lock<std::mut
   }
   work.table.clear();
   work.table.reserve(tick.roster.size());
+  work.use = TableUse{};
   for (int member : tick.roster) {
     if (member == id) {
       work.table.push_back(*work.own_row);
-    } else if (const DistanceRow* row = inbox->row(work.k, member)) {
+    } else if (const DistanceRow* row = usable_row(member)) {
       work.table.push_back(*row);
     } else if (run->mode == RunMode::kLockstep) {
       return Next::kWait;
+    } else {
+      work.use.complete = false;  // realtime: out of this decision's table (MODEL.md §9)
     }
   }
   return Next::kProceed;
@@ -613,7 +726,7 @@ SwarmAgent::Impl::Next SwarmAgent::Impl::exchange_poses(std::unique_lock<std::mu
   work.neighbours.clear();
   work.neighbours.reserve(work.peers.size());
   for (int p : work.peers) {
-    if (const NeighbourBody* body = inbox->pose(work.k, p)) {
+    if (const NeighbourBody* body = usable_pose(p)) {
       work.neighbours.push_back(*body);
     } else if (run->mode == RunMode::kLockstep) {
       return Next::kWait;
@@ -652,6 +765,7 @@ SwarmAgent::Impl::Next SwarmAgent::Impl::decide_and_publish(std::unique_lock<std
   lock.lock();
   work.done_round = round;
   ++counters.ticks;
+  counters.tables.add(work.use.complete, work.use.rows, work.use.age_sum, work.use.age_max);
   return Next::kProceed;
 }
 
@@ -677,8 +791,16 @@ ExitCode SwarmAgent::Impl::fly() {
       lock.unlock();
       return finish(leave.code, leave.why);
     }
-    if (next == Next::kWait) cv.wait_for(lock, kInboxPoll);
+    if (next == Next::kWait) wait_for_news(lock);
   }
+}
+
+// Until a listener notifies, kInboxPoll passes, or the tick's wake-up time (realtime) comes.
+void SwarmAgent::Impl::wait_for_news(std::unique_lock<std::mutex>& lock) {
+  const auto poll = Clock::now() + kInboxPoll;
+  const auto until = work.wake_at ? std::min(*work.wake_at, poll) : poll;
+  work.wake_at.reset();
+  cv.wait_until(lock, until);
 }
 
 // ---------------------------------------------------------------- SwarmAgent

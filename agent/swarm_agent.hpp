@@ -21,6 +21,7 @@
 
 #include "agent/agent_core.hpp"
 #include "allocator/assignment_digest.hpp"
+#include "common/link_metrics.hpp"
 #include "common/exit_code.hpp"
 #include "middleware/transport_options.hpp"
 
@@ -81,6 +82,11 @@ struct AgentStats {
   std::uint64_t poses_replayed = 0;      ///< older-tick poses resent on a new match (ignored)
   std::uint64_t poses_needed = 0;         ///< sum over ticks of this agent's pose peers
   std::uint64_t pose_recipient_changes = 0;  ///< partition changes of this agent's Pose writer
+  /// Realtime (MODEL.md §9): ticks taken up from the own state (their TickInfo lost or late)
+  /// and decisions made from an older own state (the tick's state lost or late).
+  std::uint64_t ticks_from_state = 0;
+  std::uint64_t stale_states_used = 0;
+  TableAges tables;  ///< this agent's decisions: incomplete tables, row ages
   std::uint64_t rejected_total() const {
     return rejected_nonfinite + rejected_unknown_id + rejected_stale_tick + rejected_future_tick +
            rejected_malformed + rejected_not_owner;

@@ -1,5 +1,6 @@
 #include "common/link_metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -37,6 +38,24 @@ LinkConflicts find_conflicts(const LinkTick& tick) {
   return c;
 }
 
+void TableAges::add(bool complete, std::int64_t rows_used, std::int64_t ages, std::int64_t largest) {
+  ++decisions;
+  if (!complete) ++incomplete;
+  rows += rows_used;
+  age_sum += ages;
+  age_max = std::max(age_max, largest);
+}
+
+void TableAges::write(nlohmann::json& out) const {
+  using nlohmann::json;
+  out["decisions"] = decisions;
+  out["incomplete_table_decisions"] = incomplete;
+  out["row_age"] = {
+      {"rows", rows},
+      {"mean_ticks", rows ? json(static_cast<double>(age_sum) / static_cast<double>(rows)) : json(nullptr)},
+      {"max_ticks", age_max}};
+}
+
 LinkMetrics::LinkMetrics(const LinkParams& params, std::int64_t age_limit, double dt)
     : params_(params), age_limit_(age_limit), dt_(dt) {}
 
@@ -44,11 +63,7 @@ void LinkMetrics::observe(const LinkTick& tick) {
   bool off_reference = false;
   final_tables_.clear();
   for (const LinkDecision& d : tick.decisions) {
-    ++decisions_;
-    if (!d.complete) ++incomplete_;
-    rows_used_ += d.rows_used;
-    age_sum_ += d.age_sum;
-    age_max_ = std::max(age_max_, d.age_max);
+    ages_.add(d.complete, d.rows_used, d.age_sum, d.age_max);
     if (d.assignment.target_of(d.uav_id) != tick.reference.target_of(d.uav_id)) {
       off_reference = true;
     }
@@ -77,13 +92,7 @@ nlohmann::json LinkMetrics::summary() const {
   out["range_m"] = std::isinf(params_.range_m) ? json(nullptr) : json(params_.range_m);
   out["seed"] = params_.seed;
   out["age_limit_ticks"] = age_limit_;
-  out["decisions"] = decisions_;
-  out["incomplete_table_decisions"] = incomplete_;
-  out["row_age"] = {{"rows", rows_used_},
-                    {"mean_ticks", rows_used_ ? json(static_cast<double>(age_sum_) /
-                                                     static_cast<double>(rows_used_))
-                                              : json(nullptr)},
-                    {"max_ticks", age_max_}};
+  ages_.write(out);
   out["disagreement_ticks"] = disagreement_ticks_;
   out["conflict_ticks"] = conflict_ticks_;
   out["shared_target_ticks"] = shared_ticks_;

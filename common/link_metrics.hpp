@@ -44,6 +44,24 @@ struct LinkConflicts {
 };
 LinkConflicts find_conflicts(const LinkTick& tick);
 
+/// Decisions and the ages of the other UAVs' rows they used (MODEL.md §9), summed over a run:
+/// the part of the summary that the in-process `links:` path and the distributed realtime
+/// path report alike.
+struct TableAges {
+  std::int64_t decisions = 0;
+  std::int64_t incomplete = 0;  ///< decisions on a table without exactly the active UAVs
+  std::int64_t rows = 0;        ///< rows of other UAVs used
+  std::int64_t age_sum = 0;     ///< [ticks]
+  std::int64_t age_max = 0;     ///< [ticks]
+
+  /// One decision: its table complete or not, the rows of others it used, their age sum
+  /// and largest age (>= 0).
+  void add(bool complete, std::int64_t rows_used, std::int64_t ages, std::int64_t largest);
+  /// Sets out["decisions"], out["incomplete_table_decisions"] and out["row_age"] =
+  /// {rows, mean_ticks (null without rows), max_ticks}.
+  void write(nlohmann::json& out) const;
+};
+
 class LinkMetrics {
  public:
   LinkMetrics(const LinkParams& params, std::int64_t age_limit, double dt);
@@ -59,8 +77,7 @@ class LinkMetrics {
   std::int64_t age_limit_;
   double dt_;
   std::int64_t ticks_ = 0;
-  std::int64_t decisions_ = 0, incomplete_ = 0;
-  std::int64_t rows_used_ = 0, age_sum_ = 0, age_max_ = 0;
+  TableAges ages_;
   std::int64_t disagreement_ticks_ = 0, shared_ticks_ = 0, unserved_ticks_ = 0;
   std::int64_t conflict_ticks_ = 0, off_reference_ticks_ = 0;
   std::int64_t last_unsettled_k_ = -1;  // last tick with a disagreement or a conflict

@@ -17,8 +17,10 @@ std::string_view to_string(RunMode m) {
   return m == RunMode::kLockstep ? "lockstep" : "realtime";
 }
 
-double heartbeat_period_for(int num_uavs) {
-  return std::max(kHeartbeatPeriodS, static_cast<double>(num_uavs) / 100.0);
+double heartbeat_period_for(int num_uavs, RunMode mode) {
+  if (mode == RunMode::kRealtime) return kRealtimeHeartbeatS;
+  const double n = static_cast<double>(num_uavs);
+  return std::max(kLockstepHeartbeatFloorS, n * n * kLockstepHeartbeatPerPairS);
 }
 
 double liveliness_lease_for(int num_uavs) {

@@ -1,6 +1,6 @@
 #pragma once
 // How the QoS of every topic is sized to a run: the run mode, the liveliness lease and the
-// reliable writers' heartbeat period as functions of the swarm size (no Fast DDS needed).
+// reliable writers' heartbeat period as functions of the swarm size and mode (no Fast DDS).
 // The figures behind them: docs/network.md "Lease and heartbeat sizing".
 
 #include <string_view>
@@ -28,11 +28,20 @@ inline constexpr double kLivelinessPeriodFraction = kLivelinessAnnouncementS / k
 /// num_uavs / 30 (1 s at 30, 2 s at 60). Chosen by the sim, published in ScenarioInfo.
 double liveliness_lease_for(int num_uavs);
 
-/// [s] Reliable-writer heartbeat period of swarms <= 10 UAVs (no piggybacked heartbeats).
-inline constexpr double kHeartbeatPeriodS = 0.1;
-/// [s] Heartbeat period of a swarm of `num_uavs`: kHeartbeatPeriodS up to 10 UAVs, then
-/// num_uavs / 100 (0.3 s at 30, 1 s at 100). Writer-local: processes need not agree on it.
-double heartbeat_period_for(int num_uavs);
+/// Reliable writers' heartbeat period H: how soon a lost sample is repaired (its reader
+/// answers the next heartbeat with a NACK; nack and heartbeat response delays are 0), and,
+/// as long as a writer has unacknowledged samples, one heartbeat + ACKNACK per matched reader
+/// per H. Docs: protocol.md "Acknowledgements", BENCHMARKS.md "Loss".
+/// Lockstep: H = max(kLockstepHeartbeatFloorS, N^2 x kLockstepHeartbeatPerPairS) — about
+/// the length of a lossless tick (which grows as N^2): 5 ms up to 7 UAVs, 10 ms at 10,
+/// 90 ms at 30, 1 s at 100.
+inline constexpr double kLockstepHeartbeatFloorS = 0.005;    ///< [s]
+inline constexpr double kLockstepHeartbeatPerPairS = 1e-4;   ///< [s] per N^2
+/// Realtime: H = kRealtimeHeartbeatS at any N, so that a lost TickInfo or Control is
+/// repaired within its 10 ms tick (each sample costs one heartbeat + ACKNACK per reader).
+inline constexpr double kRealtimeHeartbeatS = 0.002;         ///< [s]
+/// [s] H of a swarm of `num_uavs` (>= 1) in `mode`. Writer-local: processes need not agree.
+double heartbeat_period_for(int num_uavs, RunMode mode = RunMode::kLockstep);
 
 /// Sizes the QoS to the swarm (resource limits replace Fast DDS's max_instances = 10, which
 /// silently drops UAVs 11..N). Both ends of a topic must use the same sizing.
@@ -40,13 +49,13 @@ struct QosSizing {
   int num_uavs = 1;                ///< UAVs of the scenario (= keyed instances), >= 1
   RunMode mode = RunMode::kLockstep;
   int spare_readers = 8;           ///< extra instances room (unknown ids, monitors, tests)
-  /// [s] reliable writers' heartbeat period; 0 (the default): heartbeat_period_for(num_uavs)
+  /// [s] reliable writers' heartbeat period; 0 (the default): heartbeat_period_for(num_uavs, mode)
   double heartbeat_period_s = 0.0;
   double liveliness_lease_s = kLivelinessLeaseS;  ///< [s] lease of the topics that have one
 
   /// [s] The period writers use: heartbeat_period_s, or the swarm's if that is 0.
   double heartbeat_period() const {
-    return heartbeat_period_s == 0.0 ? heartbeat_period_for(num_uavs) : heartbeat_period_s;
+    return heartbeat_period_s == 0.0 ? heartbeat_period_for(num_uavs, mode) : heartbeat_period_s;
   }
 };
 

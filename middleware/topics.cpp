@@ -108,8 +108,14 @@ fdds::DataWriterQos writer_qos(TopicId id, const QosSizing& sizing) {
   const Common c = common(id, sizing);
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply_common(q, c);
+  // Repair timing (qos_sizing.hpp, heartbeat_period_for): a periodic heartbeat every H and
+  // no piggybacked one (a lockstep writer's next sample waits for the tick, so a piggybacked
+  // heartbeat never announces a loss in time; it only makes every reader answer every sample),
+  // a NACK answered at once and never suppressed.
   q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(sizing.heartbeat_period());
-  q.reliable_writer_qos().disable_heartbeat_piggyback = true;  // see kHeartbeatPeriodS
+  q.reliable_writer_qos().disable_heartbeat_piggyback = true;
+  q.reliable_writer_qos().times.nackResponseDelay = Duration_t(0.0);
+  q.reliable_writer_qos().times.nackSupressionDuration = Duration_t(0.0);
   // SYNCHRONOUS publishing (the default): write() sends from the calling thread, the
   // lowest latency for the lockstep round trip.
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
@@ -122,6 +128,8 @@ fdds::DataReaderQos reader_qos(TopicId id, const QosSizing& sizing) {
   const Common c = common(id, sizing);
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   apply_common(q, c);
+  // A heartbeat that shows a gap is answered with a NACK at once (default: after 5 ms).
+  q.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0.0);
   q.data_sharing().off();
   return q;
 }

@@ -20,7 +20,8 @@ namespace swarm::middleware {
 /// The QoS of topic `id` sized by `sizing` (the row's reliability, durability and depth for
 /// sizing.mode; KEEP_LAST; resource limits for the swarm; MANUAL_BY_TOPIC liveliness with
 /// sizing.liveliness_lease_s where the row has a lease). Writers add the heartbeat period
-/// sizing.heartbeat_period() without piggybacked heartbeats. Throws std::invalid_argument on
+/// sizing.heartbeat_period() without piggybacked heartbeats and a zero NACK response delay,
+/// readers a zero heartbeat response delay (lost samples repaired at once). Throws std::invalid_argument on
 /// a sizing with num_uavs < 1, a lease <= 0 or a negative heartbeat period.
 eprosima::fastdds::dds::TopicQos topic_qos(TopicId id, const QosSizing& sizing);
 eprosima::fastdds::dds::DataWriterQos writer_qos(TopicId id, const QosSizing& sizing);

@@ -49,6 +49,12 @@ void Plant::step(std::span<const std::optional<InputVector>> controls) {
   ++tick_;
 }
 
+InputVector Plant::control_for(std::size_t i, const std::optional<InputVector>& control) const {
+  const PlantVehicle& v = vehicles_.at(i);
+  ControlWatch watch = v.watch;  // a copy: the preview changes nothing
+  return watch.resolve(control, v.x, v.altitude_cmd, failsafe_, params_, failsafe_ticks_);
+}
+
 void Plant::advance(PlantVehicle& v, const InputVector& u) {
   v.applied_u = u;
   const VehicleStepResult next = step_vehicle(v.x, u, dt_, params_, rz_min_);

@@ -48,6 +48,12 @@ class Plant {
   /// step() bit for bit. Same throw as step().
   void step(std::span<const std::optional<InputVector>> controls);
 
+  /// The control step(controls) would apply to vehicle i (plant order) with controls[i] =
+  /// `control`, without changing anything: `control` itself when set, else the stale or safe
+  /// law of MODEL.md §8 from the vehicle's current watch and state. Throws std::out_of_range
+  /// for i >= vehicles().size().
+  InputVector control_for(std::size_t i, const std::optional<InputVector>& control) const;
+
  private:
   void advance(PlantVehicle& v, const InputVector& u);
 

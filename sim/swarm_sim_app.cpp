@@ -115,7 +115,6 @@ struct SwarmSimApp::Impl {
   std::unique_ptr<RunRecorder> recorder;
   std::optional<Plant> plant;
   std::optional<SwarmGuidance> guidance;  // the central assignment and the tick records
-  std::vector<InputVector> held;          // last control of each vehicle (realtime: held)
   std::vector<int> held_target;
   std::vector<std::uint64_t> missed;
   TickRecord record;
@@ -139,7 +138,7 @@ struct SwarmSimApp::Impl {
   std::map<int, ControlSample> collect_controls(std::int64_t k, std::vector<int>& roster);
   void collect_lockstep(std::unique_lock<std::mutex>& lock, std::int64_t k, std::vector<int>& roster);
   void collect_realtime(std::unique_lock<std::mutex>& lock, std::int64_t k, const std::vector<int>& roster);
-  std::vector<InputVector> record_tick(const std::map<int, ControlSample>& got);
+  std::vector<std::optional<InputVector>> record_tick(const std::map<int, ControlSample>& got);
   void report_progress(std::int64_t k);
 
   // ---- listeners (Fast DDS threads) ----
@@ -476,30 +475,31 @@ std::map<int, ControlSample> SwarmSimApp::Impl::collect_controls(std::int64_t k,
   return controls;
 }
 
-// Records the tick with the controls received (realtime: the previous one held for a
-// missing one) and checks them against the central assignment. Returns the plant's inputs.
-std::vector<InputVector> SwarmSimApp::Impl::record_tick(const std::map<int, ControlSample>& got) {
+// Records the tick with the controls received and checks them against the central
+// assignment. Returns the plant's inputs: the control received, or none (realtime: late or
+// lost), for which the plant applies its failsafe (MODEL.md §8) — the record shows that.
+std::vector<std::optional<InputVector>> SwarmSimApp::Impl::record_tick(
+    const std::map<int, ControlSample>& got) {
   // The decentralized assignment must equal what the sim computes centrally.
   const Assignment& central = guidance->assign_active(*plant, record);
   const std::uint64_t central_digest = assignment_digest(central);
   bool mismatch = false;
-  std::vector<InputVector> inputs(plant->vehicles().size(), InputVector::Zero());
+  std::vector<std::optional<InputVector>> inputs(plant->vehicles().size());
   for (std::size_t i = 0; i < plant->vehicles().size(); ++i) {
     const PlantVehicle& v = plant->vehicles()[i];
     if (v.status != VehicleStatus::kActive) continue;
     if (const auto c = got.find(v.id); c != got.end()) {
-      held[i] = c->second.u;
+      inputs[i] = c->second.u;
       held_target[i] = c->second.assigned_target;
       mismatch = mismatch || c->second.assignment_digest != central_digest ||
                  c->second.assigned_target != central.target_of(v.id);
     } else {
-      ++missed[i];  // realtime: late or missing, the previous control is held
+      ++missed[i];  // realtime: late or missing; the vehicle flies on its last target's law
     }
     UavTickRecord& r = record.uavs[i];
-    r.u = held[i];
+    r.u = plant->control_for(i, inputs[i]);
     r.target_index = held_target[i];
     r.ref = reference_for(guidance->field(), held_target[i], v.altitude_cmd).R;
-    inputs[i] = held[i];
   }
   stats.assignment_mismatch_ticks += mismatch;
   recorder->record(record);
@@ -523,7 +523,6 @@ ExitCode SwarmSimApp::Impl::run_ticks() {
   const std::int64_t steps = scenario.params.num_steps();
   plant.emplace(scenario);
   guidance.emplace(scenario);
-  held.assign(scenario.uavs.size(), InputVector::Zero());
   held_target.assign(scenario.uavs.size(), kCentroid);
   missed.assign(scenario.uavs.size(), 0);
   stats.tick_latency_ms.reserve(static_cast<std::size_t>(std::min<std::int64_t>(steps + 1, 1 << 22)));
@@ -542,7 +541,7 @@ ExitCode SwarmSimApp::Impl::run_ticks() {
       publish_states(k);
       const std::map<int, ControlSample> got = collect_controls(k, roster);
       if (stop.load()) continue;  // handled at the top of the loop
-      const std::vector<InputVector> inputs = record_tick(got);
+      const std::vector<std::optional<InputVector>> inputs = record_tick(got);
       stats.tick_latency_ms.push_back(seconds_since(tick_start) * 1e3);
       if (k < steps) plant->step(inputs);
       report_progress(k);

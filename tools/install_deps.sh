@@ -19,7 +19,7 @@ build_packages=(
 test_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev fastdds-tools
   python3 python3-matplotlib
-  iproute2 tcpdump util-linux procps
+  iproute2 tcpdump util-linux procps nftables
 )
 viewer_packages=(chromium chromium-driver python3-selenium)
 fuzz_packages=(clang-14 libclang-rt-14-dev)

@@ -167,5 +167,19 @@ TEST(Inbox, RealtimeKeepsTheNewestRowPerUav) {
   EXPECT_EQ(in.stats().rows_received, 2u);
 }
 
+TEST(Inbox, RealtimeTellsTheTickOfTheNewestSampleForTheAgeRule) {
+  Inbox in = running_at(10, false);
+  EXPECT_EQ(in.newest_row_tick(2), -1);
+  EXPECT_EQ(in.newest_pose_tick(2), -1);
+  in.offer_row(row(2, 9), kB);
+  in.offer_row(row(2, 11), kB);
+  in.offer_row(row(2, 8), kB);  // older: the newest stays
+  EXPECT_EQ(in.newest_row_tick(2), 11);
+  EXPECT_EQ(in.newest_row_tick(3), -1);
+  Inbox lockstep = running_at(10);
+  lockstep.offer_row(row(2, 10), kB);
+  EXPECT_EQ(lockstep.newest_row_tick(2), -1);  // lockstep: by tick, no age rule
+}
+
 }  // namespace
 }  // namespace swarm::middleware

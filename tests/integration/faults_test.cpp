@@ -462,26 +462,35 @@ TEST(Faults, TickZeroWaitsAtLeastTheJoinTimeout) {
 // constant control except ticks 50..79: those (and any that came late) are counted as missed
 // and the previous control is held — the trajectory is that of the constant control from the
 // first tick answered in time, to 1e-9; with zero applied instead it would not be.
-TEST(Faults, RealtimeCountsMissedControlsAndHoldsThePrevious) {
+// Realtime: 60 ticks without a control (50..109) — longer than T_fs = 0.5 s = 50 ticks — so
+// the plant applies the stale law, then the safe law (MODEL.md §8) and leaves it when the
+// controls return; the summary carries both events.
+TEST(Faults, RealtimeCountsMissedControlsAndAppliesTheFailsafe) {
   LocalSwarm swarm("faults_realtime", test_domain(14));
   const std::string scenario = one_uav_scenario(swarm.dir(), 2.0);
   swarm.start_sim(scenario, {}, {"--quiet", "--mode", "realtime"});
   SwarmProbe probe(swarm.domain(), 1, swarm::middleware::RunMode::kRealtime);
   const std::array<double, 3> u{0.5, 0.2, 0.1};
-  probe.act_as_agent(1, [u](std::int64_t k) { return SwarmProbe::Answer{k < 50 || k >= 80, u}; });
+  auto answers = [](std::int64_t k) { return k < 50 || k >= 110; };
+  probe.act_as_agent(1, [u, answers](std::int64_t k) { return SwarmProbe::Answer{answers(k), u}; });
   ASSERT_EQ(swarm.sim().wait_for(60s), 0) << read_file(swarm.dir() / "logs" / "sim.log");
   const nlohmann::json s = swarm.summary();
   const auto& d = s["distributed"];
   const auto missed = d["missed_controls"].get<std::uint64_t>();
-  EXPECT_GE(missed, 30u) << d.dump();
+  EXPECT_GE(missed, 60u) << d.dump();
   EXPECT_LT(missed, 201u) << "not one control arrived in time: " << d.dump();
   EXPECT_EQ(d["missed_controls_by_uav"]["1"].get<std::uint64_t>(), missed) << d.dump();
   EXPECT_NEAR(d["missed_fraction"].get<double>(), static_cast<double>(missed) / 201.0, 1e-12);
   EXPECT_EQ(s["status"], "completed");
+  std::vector<std::string> events;
+  for (const auto& e : s["events"]) events.push_back(e["event"].get<std::string>());
+  EXPECT_EQ(events, (std::vector<std::string>{"failsafe_entered", "failsafe_left"})) << s["events"].dump();
 
   const auto rows = csv_rows(swarm.out() / "trajectory.csv");
   ASSERT_EQ(rows.size(), 202u);
   const Scenario sc = load_scenario(scenario);
+  // The plant's own failsafe on the ticks without a control: before the first one in time
+  // (k < k0) and 50..109.
   auto matches_from = [&](int k0) {
     Plant plant(sc);
     for (int k = 0; k <= 200; ++k) {
@@ -491,8 +500,9 @@ TEST(Faults, RealtimeCountsMissedControlsAndHoldsThePrevious) {
           return false;
         }
       }
-      const InputVector uk = k >= k0 ? InputVector(u[0], u[1], u[2]) : InputVector::Zero();
-      plant.step(std::vector<InputVector>{uk});
+      std::optional<InputVector> uk;
+      if (k >= k0 && answers(k)) uk = InputVector(u[0], u[1], u[2]);
+      plant.step(std::vector<std::optional<InputVector>>{uk});
     }
     return true;
   };
@@ -500,7 +510,7 @@ TEST(Faults, RealtimeCountsMissedControlsAndHoldsThePrevious) {
   for (int k = 0; k < 50 && k0 < 0; ++k) {
     if (matches_from(k)) k0 = k;
   }
-  EXPECT_GE(k0, 0) << "the trajectory is not that of the control held over the missed ticks";
+  EXPECT_GE(k0, 0) << "the trajectory is not that of the plant's failsafe over the missed ticks";
   std::cout << "[ measured ] " << missed << " controls missed, first one in time at tick " << k0
             << "\n";
 }

@@ -118,6 +118,24 @@ TEST(Failsafe, PlantWithEveryControlPresentEqualsPlainStepBitForBit) {
   }
 }
 
+TEST(Failsafe, ControlForPreviewsWhatTheStepAppliesAndChangesNothing) {
+  const Scenario s = one_uav(20.0, -1.0);
+  Plant plant(s);
+  const InputVector u(0.3, -0.1, 0.2);
+  EXPECT_EQ(plant.control_for(0, u), u);
+  plant.step(std::vector<std::optional<InputVector>>{u});
+  for (int k = 0; k < 80; ++k) {  // stale ticks, then the safe law (N_fs = 50)
+    const StateVector before = plant.vehicles()[0].x;
+    const InputVector preview = plant.control_for(0, std::nullopt);
+    EXPECT_EQ(plant.control_for(0, std::nullopt), preview) << k;  // no state changed
+    EXPECT_EQ(plant.vehicles()[0].x, before) << k;
+    plant.step(std::vector<std::optional<InputVector>>{std::nullopt});
+    EXPECT_EQ(plant.vehicles()[0].applied_u, preview) << k;
+  }
+  EXPECT_TRUE(plant.vehicles()[0].watch.failsafe);
+  EXPECT_THROW(plant.control_for(1, u), std::out_of_range);
+}
+
 TEST(Failsafe, DivingVehicleWithoutControlsRecoversInsteadOfHittingTheGround) {
   // Diving at 8 m/s from 5 m, last control u3 = -10: held, it would reach the 1 m floor in
   // about 0.4 s. The plant holds the altitude instead and damps speed and turn rate.

@@ -145,13 +145,19 @@ TEST(TopicQos, LivelinessLeaseFollowsTheSwarmSize) {
 }
 
 TEST(TopicQos, HeartbeatsArePeriodicOnlyAndFollowTheSwarmSize) {
-  EXPECT_EQ(heartbeat_period_for(1), kHeartbeatPeriodS);
-  EXPECT_EQ(heartbeat_period_for(10), kHeartbeatPeriodS);
-  EXPECT_DOUBLE_EQ(heartbeat_period_for(30), 0.3);
+  // Lockstep: about a lossless tick, max(5 ms, N^2 x 0.1 ms); realtime: 2 ms at any N.
+  EXPECT_EQ(heartbeat_period_for(1), kLockstepHeartbeatFloorS);
+  EXPECT_EQ(heartbeat_period_for(7), kLockstepHeartbeatFloorS);
+  EXPECT_DOUBLE_EQ(heartbeat_period_for(10), 0.01);
+  EXPECT_DOUBLE_EQ(heartbeat_period_for(30), 0.09);
   EXPECT_DOUBLE_EQ(heartbeat_period_for(100), 1.0);
+  for (int n : {1, 10, 30, 100}) {
+    EXPECT_EQ(heartbeat_period_for(n, RunMode::kRealtime), kRealtimeHeartbeatS) << n;
+  }
   // The default (0) is the swarm's period; an explicit one wins.
   QosSizing sizing{30, RunMode::kLockstep, 8};
-  EXPECT_DOUBLE_EQ(sizing.heartbeat_period(), 0.3);
+  EXPECT_DOUBLE_EQ(sizing.heartbeat_period(), 0.09);
+  EXPECT_DOUBLE_EQ((QosSizing{30, RunMode::kRealtime, 8}.heartbeat_period()), kRealtimeHeartbeatS);
   QosSizing faster = sizing;
   faster.heartbeat_period_s = 0.05;
   EXPECT_EQ(writer_qos(TopicId::kControl, faster).reliable_writer_qos().times.heartbeatPeriod,
@@ -162,7 +168,13 @@ TEST(TopicQos, HeartbeatsArePeriodicOnlyAndFollowTheSwarmSize) {
                      TopicId::kPose, TopicId::kControl, TopicId::kAgentStatus}) {
     const auto w = writer_qos(id, sizing);
     EXPECT_TRUE(w.reliable_writer_qos().disable_heartbeat_piggyback) << topic_name(id);
-    EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, Duration_t(0.3)) << topic_name(id);
+    EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, Duration_t(sizing.heartbeat_period()))
+        << topic_name(id);
+    // A NACK is answered at once and never suppressed; a heartbeat showing a gap likewise.
+    EXPECT_EQ(w.reliable_writer_qos().times.nackResponseDelay, Duration_t(0.0)) << topic_name(id);
+    EXPECT_EQ(w.reliable_writer_qos().times.nackSupressionDuration, Duration_t(0.0)) << topic_name(id);
+    EXPECT_EQ(reader_qos(id, sizing).reliable_reader_qos().times.heartbeatResponseDelay,
+              Duration_t(0.0)) << topic_name(id);
   }
 }
 

@@ -13,3 +13,14 @@ set_tests_properties(network_hygiene PROPERTIES
   TIMEOUT 240
   SKIP_RETURN_CODE 77
   RUN_SERIAL TRUE)
+
+# Real datagram loss (loss_netns.sh: a private network + PID namespace, nftables dropping a
+# random fraction of the UDP datagrams received): lockstep 5 % = lossless byte for byte,
+# realtime 10 % without fault or collision. Needs root and nft: GTEST_SKIP otherwise.
+add_executable(loss_test loss_test.cpp)
+target_link_libraries(loss_test PRIVATE swarm_test_support GTest::gtest_main)
+target_compile_definitions(loss_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(loss_test swarm swarm-sim swarm-agent)
+swarm_warnings(loss_test)
+gtest_discover_tests(loss_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS "integration;network" TIMEOUT 900 RUN_SERIAL TRUE)
