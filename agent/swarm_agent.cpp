@@ -63,6 +63,7 @@ Clock::duration seconds(double s) {
 // of every roster member; rows of others used, the sum and the largest of their ages.
 struct TableUse {
   bool complete = true;
+  std::int64_t missing = 0;  // roster members out of the table
   std::int64_t rows = 0;
   std::int64_t age_sum = 0;  // [ticks]
   std::int64_t age_max = 0;  // [ticks]
@@ -107,6 +108,9 @@ struct SwarmAgent::Impl {
   std::vector<int> last_roster;
   std::int64_t last_announced = -1;
   std::optional<UavStateSample> newest_state;
+  // Realtime: the newest body (position, footprint) each other UAV's row carried, and its
+  // tick: it stands in for a missing or older pose (MODEL.md §9).
+  std::map<int, std::pair<std::int64_t, NeighbourBody>> row_bodies;
   std::uint64_t rejections_logged = 0;
   Clock::time_point last_sim_activity = Clock::now();
 
@@ -182,6 +186,7 @@ struct SwarmAgent::Impl {
   bool take_own_state(const TickAnnouncement& tick);
   const DistanceRow* usable_row(int member);
   const NeighbourBody* usable_pose(int peer) const;
+  void note_row_body(const RowSample& row);
   void wait_for_news(std::unique_lock<std::mutex>& lock);
   Next wait_for_tick(const TickAnnouncement*& tick);
   Next exchange_rows(std::unique_lock<std::mutex>& lock, const TickAnnouncement& tick);
@@ -294,7 +299,9 @@ void SwarmAgent::Impl::on_distances(const msgs::TargetDistances& s, const fdds::
   if (s.run_id() != run_id) return;  // another run on this domain
   const GuidPrefix_t from = writer_participant(info);
   if (from == self) return;  // our own row, kept locally
-  if (inbox->offer_row(from_msg(s), sender_key(from)).verdict == Verdict::kAccepted) {
+  const RowSample row = from_msg(s);
+  if (inbox->offer_row(row, sender_key(from)).verdict == Verdict::kAccepted) {
+    if (run->mode == RunMode::kRealtime) note_row_body(row);
     cv.notify_all();
   }
 }
@@ -642,8 +649,10 @@ bool SwarmAgent::Impl::take_own_state(const TickAnnouncement& tick) {
 // already one tick on has age 0), counted in work.use; lockstep: the tick's row.
 const DistanceRow* SwarmAgent::Impl::usable_row(int member) {
   const DistanceRow* row = inbox->row(work.k, member);
-  if (run->mode == RunMode::kLockstep || row == nullptr) return row;
-  const std::int64_t age = std::max<std::int64_t>(0, work.k - inbox->newest_row_tick(member));
+  if (row == nullptr) return nullptr;
+  const std::int64_t age = run->mode == RunMode::kLockstep
+                               ? 0
+                               : std::max<std::int64_t>(0, work.k - inbox->newest_row_tick(member));
   if (age > age_limit) return nullptr;
   ++work.use.rows;
   work.use.age_sum += age;
@@ -651,12 +660,26 @@ const DistanceRow* SwarmAgent::Impl::usable_row(int member) {
   return row;
 }
 
-// As usable_row, for a pose (not counted).
+// As usable_row, for a pose (not counted). Realtime: the newer of the peer's pose and the
+// body its newest row carried (rows reach every agent, poses only the pose peers the sender
+// addressed, and a new address needs a discovery round trip).
 const NeighbourBody* SwarmAgent::Impl::usable_pose(int peer) const {
   const NeighbourBody* body = inbox->pose(work.k, peer);
-  if (run->mode == RunMode::kLockstep || body == nullptr) return body;
-  const std::int64_t age = std::max<std::int64_t>(0, work.k - inbox->newest_pose_tick(peer));
-  return age > age_limit ? nullptr : body;
+  if (run->mode == RunMode::kLockstep) return body;
+  std::int64_t sent = body ? inbox->newest_pose_tick(peer) : -1;
+  if (const auto it = row_bodies.find(peer); it != row_bodies.end() && it->second.first > sent) {
+    body = &it->second.second;
+    sent = it->second.first;
+  }
+  if (body == nullptr) return nullptr;
+  return std::max<std::int64_t>(0, work.k - sent) > age_limit ? nullptr : body;
+}
+
+// Realtime: keeps the body of an accepted row if it is the sender's newest.
+void SwarmAgent::Impl::note_row_body(const RowSample& row) {
+  auto [it, inserted] = row_bodies.try_emplace(row.row.uav_id, row.tick, NeighbourBody{});
+  if (!inserted && it->second.first >= row.tick) return;
+  it->second = {row.tick, NeighbourBody{row.row.uav_id, row.body, row.row.gamma}};
 }
 
 // Publishes this UAV's row once per tick, then builds the table: this UAV's row and the
@@ -685,6 +708,7 @@ SwarmAgent::Impl::Next SwarmAgent::Impl::exchange_rows(std::unique_lock<std::mut
       return Next::kWait;
     } else {
       work.use.complete = false;  // realtime: out of this decision's table (MODEL.md §9)
+      ++work.use.missing;
     }
   }
   return Next::kProceed;
@@ -759,8 +783,12 @@ SwarmAgent::Impl::Next SwarmAgent::Impl::decide_and_publish(std::unique_lock<std
     lock.lock();
     return leave_with(kExitFailure, "policy failed");
   }
-  msgs::Control c = to_msg(
-      run_id, ControlSample{id, work.k, round, out.u, out.assigned_target, out.assignment_digest});
+  ControlSample sample{id, work.k, round, out.u, out.assigned_target, out.assignment_digest};
+  sample.table_rows = static_cast<std::int32_t>(work.use.rows);
+  sample.table_missing = static_cast<std::int32_t>(work.use.missing);
+  sample.table_age_sum = static_cast<std::int32_t>(work.use.age_sum);
+  sample.table_age_max = static_cast<std::int32_t>(work.use.age_max);
+  msgs::Control c = to_msg(run_id, sample);
   control_writer->write(&c);
   keeper->note_write(control_writer);
   lock.lock();

@@ -130,6 +130,10 @@ msgs::Control to_msg(std::uint64_t run_id, const ControlSample& c) {
   m.u3(c.u[2]);
   m.assigned_target(c.assigned_target);
   m.assignment_digest(c.assignment_digest);
+  m.table_rows(c.table_rows);
+  m.table_missing(c.table_missing);
+  m.table_age_sum(c.table_age_sum);
+  m.table_age_max(c.table_age_max);
   return m;
 }
 
@@ -141,6 +145,10 @@ ControlSample from_msg(const msgs::Control& m) {
   c.u = InputVector(m.u1(), m.u2(), m.u3());
   c.assigned_target = m.assigned_target();
   c.assignment_digest = m.assignment_digest();
+  c.table_rows = m.table_rows();
+  c.table_missing = m.table_missing();
+  c.table_age_sum = m.table_age_sum();
+  c.table_age_max = m.table_age_max();
   return c;
 }
 

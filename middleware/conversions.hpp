@@ -36,6 +36,9 @@ struct ControlSample {
   InputVector u = InputVector::Zero();
   int assigned_target = -1;  ///< target index, -1 = centroid
   std::uint64_t assignment_digest = 0;
+  /// The table it was decided on (MODEL.md §9): rows of others, roster members missing,
+  /// the rows' age sum and largest age [ticks].
+  std::int32_t table_rows = 0, table_missing = 0, table_age_sum = 0, table_age_max = 0;
 };
 
 /// A TickInfo sample.

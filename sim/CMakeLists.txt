@@ -11,7 +11,7 @@ swarm_add_library(swarm_seats SOURCES seats.cpp)
 swarm_add_library(swarm_control_check SOURCES control_check.cpp)
 # summary.json's "distributed" section, without DDS.
 swarm_add_library(swarm_distributed_summary SOURCES distributed_summary.cpp
-  DEPS nlohmann_json::nlohmann_json)
+  DEPS swarm_link_metrics nlohmann_json::nlohmann_json)
 swarm_add_library(swarm_in_process_run SOURCES in_process_run.cpp
   DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs)
 # swarm-sim --progress-fd: JSON-lines progress for the launcher (no DDS).

@@ -21,6 +21,8 @@ nlohmann::json distributed_summary(const DistributedRunStats& s) {
     missed_total += missed;
     if (missed) missed_by_uav[std::to_string(uav)] = missed;
   }
+  nlohmann::json tables = {{"age_limit_ticks", s.age_limit_ticks}};
+  s.tables.write(tables);
   return {
       {"run_id", s.run_id},
       {"domain", s.domain},
@@ -39,6 +41,7 @@ nlohmann::json distributed_summary(const DistributedRunStats& s) {
       {"missed_fraction", static_cast<double>(missed_total) /
                               std::max<double>(1.0, static_cast<double>(s.ticks * s.agents))},
       {"late_controls", s.late_controls},
+      {"tables", tables},
       {"lease_flaps", s.lease_flaps},
       {"rejected_controls",
        {{"nonfinite", s.rejected_controls.nonfinite},

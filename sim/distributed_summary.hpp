@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "common/link_metrics.hpp"
+
 namespace swarm {
 
 /// A vehicle the sim froze because its agent was lost.
@@ -32,6 +34,9 @@ struct DistributedRunStats {
   std::uint64_t assignment_mismatch_ticks = 0;
   std::vector<std::pair<int, std::uint64_t>> missed_controls;  ///< (uav id, count), id order
   std::uint64_t late_controls = 0;
+  /// The tables the applied controls were decided on (MODEL.md §9), and the age limit A.
+  TableAges tables;
+  std::int64_t age_limit_ticks = 0;
   std::uint64_t lease_flaps = 0;
   struct Rejected {
     std::uint64_t nonfinite = 0, unknown_id = 0, not_owner = 0, future = 0, malformed = 0;
@@ -39,7 +44,8 @@ struct DistributedRunStats {
 };
 
 /// summary.json's "distributed" object: the fields above, tick latency as p50 / p99 / max,
-/// missed controls as a total, by UAV (non-zero only) and as a fraction of ticks x agents.
+/// missed controls as a total, by UAV (non-zero only) and as a fraction of ticks x agents,
+/// "tables": {age_limit_ticks, decisions, incomplete_table_decisions, row_age} (TableAges).
 nlohmann::json distributed_summary(const DistributedRunStats& stats);
 
 }  // namespace swarm

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "allocator/assignment_digest.hpp"
+#include "common/links.hpp"
 #include "common/output_folder.hpp"
 #include "middleware/dds_node.hpp"
 #include "middleware/liveliness_keeper.hpp"
@@ -140,6 +141,7 @@ struct SwarmSimApp::Impl {
   void collect_realtime(std::unique_lock<std::mutex>& lock, std::int64_t k, const std::vector<int>& roster);
   std::vector<std::optional<InputVector>> record_tick(const std::map<int, ControlSample>& got);
   void report_progress(std::int64_t k);
+  void note_table(const ControlSample& c);
 
   // ---- listeners (Fast DDS threads) ----
   void on_status(const msgs::AgentStatus& st, const fdds::SampleInfo& info);
@@ -493,6 +495,7 @@ std::vector<std::optional<InputVector>> SwarmSimApp::Impl::record_tick(
       held_target[i] = c->second.assigned_target;
       mismatch = mismatch || c->second.assignment_digest != central_digest ||
                  c->second.assigned_target != central.target_of(v.id);
+      note_table(c->second);
     } else {
       ++missed[i];  // realtime: late or missing; the vehicle flies on its last target's law
     }
@@ -504,6 +507,13 @@ std::vector<std::optional<InputVector>> SwarmSimApp::Impl::record_tick(
   stats.assignment_mismatch_ticks += mismatch;
   recorder->record(record);
   return inputs;
+}
+
+// The table an applied control was decided on, into distributed.tables (a negative count
+// from a broken agent counts as 0: it is a report, not an input of the plant).
+void SwarmSimApp::Impl::note_table(const ControlSample& c) {
+  auto n = [](std::int32_t v) { return static_cast<std::int64_t>(std::max<std::int32_t>(0, v)); };
+  stats.tables.add(c.table_missing <= 0, n(c.table_rows), n(c.table_age_sum), n(c.table_age_max));
 }
 
 void SwarmSimApp::Impl::report_progress(std::int64_t k) {
@@ -568,6 +578,7 @@ std::optional<ExitCode> SwarmSimApp::Impl::finish() {
   stats.domain = options.transport.domain_id;
   stats.liveliness_lease_s = lease_s;
   stats.heartbeat_period_s = sizing.heartbeat_period();
+  stats.age_limit_ticks = age_limit_ticks(scenario.params.row_age_limit, scenario.params.dt);
   stats.agents = static_cast<int>(scenario.uavs.size());
   for (std::size_t i = 0; i < missed.size(); ++i) stats.missed_controls.emplace_back(scenario.uavs[i].id, missed[i]);
   nlohmann::json extra;

@@ -34,6 +34,24 @@ TEST(DistributedSummary, LatencyPercentilesMissedControlsAndCounters) {
   EXPECT_EQ(j["rejected_controls"]["nonfinite"], 0);
 }
 
+TEST(DistributedSummary, TablesCountIncompleteDecisionsAndRowAges) {
+  DistributedRunStats s;
+  s.wall_s = 1.0;
+  s.age_limit_ticks = 10;
+  s.tables.add(true, 9, 0, 0);
+  s.tables.add(false, 8, 12, 5);
+  s.tables.add(true, 9, 9, 3);
+  const nlohmann::json t = distributed_summary(s)["tables"];
+  EXPECT_EQ(t["age_limit_ticks"], 10);
+  EXPECT_EQ(t["decisions"], 3);
+  EXPECT_EQ(t["incomplete_table_decisions"], 1);
+  EXPECT_EQ(t["row_age"]["rows"], 26);
+  EXPECT_DOUBLE_EQ(t["row_age"]["mean_ticks"].get<double>(), 21.0 / 26.0);
+  EXPECT_EQ(t["row_age"]["max_ticks"], 5);
+  // No decision: the mean is null, as in the links summary.
+  EXPECT_TRUE(distributed_summary(DistributedRunStats{})["tables"]["row_age"]["mean_ticks"].is_null());
+}
+
 TEST(DistributedSummary, NoTicksNoLatency) {
   DistributedRunStats s;
   s.wall_s = 1.0;
