@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "allocator/assignment_digest.hpp"
+#include "common/links.hpp"
 #include "common/output_folder.hpp"
 #include "middleware/dds_node.hpp"
 #include "middleware/liveliness_keeper.hpp"
@@ -117,7 +118,6 @@ struct SwarmSimApp::Impl {
   std::unique_ptr<RunRecorder> recorder;
   std::optional<Plant> plant;
   std::optional<SwarmGuidance> guidance;  // the central assignment and the tick records
-  std::vector<InputVector> held;          // last control of each vehicle (realtime: held)
   std::vector<int> held_target;
   std::vector<std::uint64_t> missed;
   TickRecord record;
@@ -141,8 +141,9 @@ struct SwarmSimApp::Impl {
   std::map<int, ControlSample> collect_controls(std::int64_t k, std::vector<int>& roster);
   void collect_lockstep(std::unique_lock<std::mutex>& lock, std::int64_t k, std::vector<int>& roster);
   void collect_realtime(std::unique_lock<std::mutex>& lock, std::int64_t k, const std::vector<int>& roster);
-  std::vector<InputVector> record_tick(const std::map<int, ControlSample>& got);
+  std::vector<std::optional<InputVector>> record_tick(const std::map<int, ControlSample>& got);
   void report_progress(std::int64_t k);
+  void note_table(const ControlSample& c);
 
   // ---- listeners (Fast DDS threads) ----
   void on_status(const msgs::AgentStatus& st, const fdds::SampleInfo& info);
@@ -479,34 +480,43 @@ std::map<int, ControlSample> SwarmSimApp::Impl::collect_controls(std::int64_t k,
   return controls;
 }
 
-// Records the tick with the controls received (realtime: the previous one held for a
-// missing one) and checks them against the central assignment. Returns the plant's inputs.
-std::vector<InputVector> SwarmSimApp::Impl::record_tick(const std::map<int, ControlSample>& got) {
+// Records the tick with the controls received and checks them against the central
+// assignment. Returns the plant's inputs: the control received, or none (realtime: late or
+// lost), for which the plant applies its failsafe (MODEL.md §8) — the record shows that.
+std::vector<std::optional<InputVector>> SwarmSimApp::Impl::record_tick(
+    const std::map<int, ControlSample>& got) {
   // The decentralized assignment must equal what the sim computes centrally.
   const Assignment& central = guidance->assign_active(*plant, record);
   const std::uint64_t central_digest = assignment_digest(central);
   bool mismatch = false;
-  std::vector<InputVector> inputs(plant->vehicles().size(), InputVector::Zero());
+  std::vector<std::optional<InputVector>> inputs(plant->vehicles().size());
   for (std::size_t i = 0; i < plant->vehicles().size(); ++i) {
     const PlantVehicle& v = plant->vehicles()[i];
     if (v.status != VehicleStatus::kActive) continue;
     if (const auto c = got.find(v.id); c != got.end()) {
-      held[i] = c->second.u;
+      inputs[i] = c->second.u;
       held_target[i] = c->second.assigned_target;
       mismatch = mismatch || c->second.assignment_digest != central_digest ||
                  c->second.assigned_target != central.target_of(v.id);
+      note_table(c->second);
     } else {
-      ++missed[i];  // realtime: late or missing, the previous control is held
+      ++missed[i];  // realtime: late or missing; the vehicle flies on its last target's law
     }
     UavTickRecord& r = record.uavs[i];
-    r.u = held[i];
+    r.u = plant->control_for(i, inputs[i]);
     r.target_index = held_target[i];
     r.ref = reference_for(guidance->field(), held_target[i], v.altitude_cmd).R;
-    inputs[i] = held[i];
   }
   stats.assignment_mismatch_ticks += mismatch;
   recorder->record(record);
   return inputs;
+}
+
+// The table an applied control was decided on, into distributed.tables (a negative count
+// from a broken agent counts as 0: it is a report, not an input of the plant).
+void SwarmSimApp::Impl::note_table(const ControlSample& c) {
+  auto n = [](std::int32_t v) { return static_cast<std::int64_t>(std::max<std::int32_t>(0, v)); };
+  stats.tables.add(c.table_missing <= 0, n(c.table_rows), n(c.table_age_sum), n(c.table_age_max));
 }
 
 void SwarmSimApp::Impl::report_progress(std::int64_t k) {
@@ -526,7 +536,6 @@ ExitCode SwarmSimApp::Impl::run_ticks() {
   const std::int64_t steps = scenario.params.num_steps();
   plant.emplace(scenario);
   guidance.emplace(scenario);
-  held.assign(scenario.uavs.size(), InputVector::Zero());
   held_target.assign(scenario.uavs.size(), kCentroid);
   missed.assign(scenario.uavs.size(), 0);
   run_start = last_progress = Clock::now();
@@ -544,7 +553,7 @@ ExitCode SwarmSimApp::Impl::run_ticks() {
       publish_states(k);
       const std::map<int, ControlSample> got = collect_controls(k, roster);
       if (stop.load()) continue;  // handled at the top of the loop
-      const std::vector<InputVector> inputs = record_tick(got);
+      const std::vector<std::optional<InputVector>> inputs = record_tick(got);
       telemetry->offer(record, k == steps);
       stats.tick_latency_ms.push(seconds_since(tick_start) * 1e3);
       if (k < steps) plant->step(inputs);
@@ -572,6 +581,7 @@ std::optional<ExitCode> SwarmSimApp::Impl::finish() {
   stats.domain = options.transport.domain_id;
   stats.liveliness_lease_s = lease_s;
   stats.heartbeat_period_s = sizing.heartbeat_period();
+  stats.age_limit_ticks = age_limit_ticks(scenario.params.row_age_limit, scenario.params.dt);
   stats.agents = static_cast<int>(scenario.uavs.size());
   for (std::size_t i = 0; i < missed.size(); ++i) stats.missed_controls.emplace_back(scenario.uavs[i].id, missed[i]);
   nlohmann::json extra;
