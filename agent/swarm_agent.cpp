@@ -315,7 +315,9 @@ std::optional<ExitCode> SwarmAgent::Impl::wait_for_scenario() {
 // The participant, the scenario, the policy and the protocol's own AgentCore.
 std::optional<ExitCode> SwarmAgent::Impl::join(const PolicyFactory& factory) {
   try {
-    node = std::make_unique<DdsNode>("swarm-agent-" + std::to_string(id), options.transport);
+    TransportOptions transport = options.transport;
+    if (transport.security.identity.empty()) transport.security.identity = uav_identity(id);
+    node = std::make_unique<DdsNode>("swarm-agent-" + std::to_string(id), transport);
   } catch (const std::exception& e) {
     log->error("cannot join the swarm: {}", e.what());
     return kExitFailure;
@@ -492,6 +494,9 @@ ExitCode SwarmAgent::Impl::finish(ExitCode code, const std::string& why) {
       "pose recipient changes {}",
       st.tick_infos_received, st.states_received, st.rows_received, st.poses_received,
       st.poses_replayed, st.poses_needed, st.pose_recipient_changes);
+  if (node && node->secure()) {
+    log->info("secure mode: {} samples refused by the identity check", node->identity_refused());
+  }
   keeper.reset();
   return code;
 }

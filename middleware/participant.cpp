@@ -333,6 +333,11 @@ fdds::DomainParticipantQos make_participant_qos(std::string_view name,
       break;
   }
   qos.name(std::string(name));
+  // DDS Security: the builtin plugins, after the key files passed OpenSSL's checks (throws
+  // SecurityError naming the file otherwise; middleware/security.hpp).
+  for (auto& [key, value] : security_properties(options.security)) {
+    qos.properties().properties().emplace_back(key, value);
+  }
   require_not_every_interface(qos);
   if (options.mode == TransportMode::kLoopback) {
     const auto problems = loopback_problems(qos);
@@ -344,10 +349,11 @@ fdds::DomainParticipantQos make_participant_qos(std::string_view name,
   return qos;
 }
 
-ParticipantPtr create_participant(std::string_view name, const TransportOptions& options) {
+ParticipantPtr create_participant(std::string_view name, const TransportOptions& options,
+                                  fdds::DomainParticipantListener* listener) {
   const auto qos = make_participant_qos(name, options);
   auto* p = fdds::DomainParticipantFactory::get_instance()->create_participant(
-      static_cast<fdds::DomainId_t>(options.domain_id), qos);
+      static_cast<fdds::DomainId_t>(options.domain_id), qos, listener, fdds::StatusMask::none());
   if (p == nullptr) {
     throw TransportError("Fast DDS could not create participant '" + std::string(name) +
                          "' on domain " + std::to_string(options.domain_id) + " (" +

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include "middleware/transport_options.hpp"
@@ -32,13 +33,16 @@ inline constexpr double kParticipantAnnouncementS = 3.0;   ///< [s]
 /// Builds (and validates) the participant QoS for `options`; no participant is created.
 /// kXmlProfile loads the file into the DomainParticipantFactory (a side effect). Loopback
 /// mode also refuses a non-loopback ROS_DISCOVERY_SERVER. Throws TransportError on invalid
-/// options or an unsafe result.
+/// options or an unsafe result. With options.security enabled, the DDS-Security properties
+/// are added after validate_security (throws SecurityError naming the bad file).
 eprosima::fastdds::dds::DomainParticipantQos make_participant_qos(
     std::string_view name, const TransportOptions& options);
 
-/// make_participant_qos + DomainParticipantFactory::create_participant. Never returns null:
-/// throws TransportError (with the reason) instead.
-ParticipantPtr create_participant(std::string_view name, const TransportOptions& options);
+/// make_participant_qos + DomainParticipantFactory::create_participant, with `listener` (may
+/// be null; must outlive the participant) for discovery callbacks only (StatusMask::none()).
+/// Never returns null: throws TransportError (with the reason) instead.
+ParticipantPtr create_participant(std::string_view name, const TransportOptions& options,
+                                  eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
 
 /// Reasons why `qos` would use EVERY network interface (empty = none): builtin transports
 /// on, a socket transport (also under a chaining transport) with an empty or wildcard

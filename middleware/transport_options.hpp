@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "middleware/security.hpp"
+
 namespace swarm::middleware {
 
 /// Highest DDS domain id: with the full peer range, domain 232's probed ports exceed 65535.
@@ -59,9 +61,12 @@ struct TransportOptions {
   Discovery discovery = Discovery::kSimple;  ///< kLoopback only
   /// Discovery::kServer: this participant IS the server (swarm-sim sets it; no flag).
   bool host_discovery_server = false;
+  /// DDS Security (--keys DIR; the identity is set by the process): middleware/security.hpp.
+  SecurityOptions security;
 
   /// The command-line flags (transport_cli.hpp) that give these options, "--domain N" first;
-  /// options at their default are left out. host_discovery_server has no flag (not included).
+  /// options at their default are left out. host_discovery_server and security.identity
+  /// have no flag (not included).
   std::vector<std::string> to_args() const;
 };
 

@@ -2,21 +2,26 @@
 # its own domain (loopback only), every wait bounded, every child reaped. RUN_SERIAL: two
 # swarms of up to 25 processes at once on CI's 2 cores starve each other's liveliness.
 #
-# DDS domains: SWARM_TEST_DOMAIN_BASE + an offset 0..20 per test, so that two build trees
+# DDS domains: SWARM_TEST_DOMAIN_BASE + an offset 0..21 per test, so that two build trees
 # (the default and the asan preset: 1 and 22) run side by side without talking to each
-# other. Both spans stay inside 1..42: clear of domain 0 (a user's default), of the
-# benchmarks' 43..99 and 150, and of Linux's ephemeral ports (domains 0..100, see
+# other — except offset 21 of the default tree (the secure swarm, domain 22), which is the asan
+# tree's offset 0: the two trees' suites run one after the other (tools/test.sh) or under the
+# lock. Both spans stay inside 1..43: clear of domain 0 (a user's default), of the
+# benchmarks' 43..99 (but for the asan tree's offset 21 = 43; benchmarks run in the default
+# tree only) and 150, and of Linux's ephemeral ports (domains 0..100, see
 # ephemeral_port_warning). Offsets:
 #   0-5 lockstep_equality (fig2 fig3 fig4 fig5 moving_targets swarm_24x4)
 #   6 kill/rejoin  7 sim killed  8 duplicate  9 never joined  10 lease flap  11 long stop
 #   12 stalled tick  13 tick 0 waits  14 realtime held controls      (faults_test)
 #   15 wire_input  16 two swarms on one domain  17 custom_agent
 #   18 network_hygiene (its own network namespace)  19 docker compose (own subnets)
-#   20 process negatives (swarm-sim / swarm-agent refusing bad input)
+#   20 process negatives (swarm-sim / swarm-agent refusing bad input; also tests/security's
+#      bad key material, refused before any participant exists)
+#   21 secure swarm (tests/security: DDS Security, a stranger and an impostor)
 set(SWARM_TEST_DOMAIN_BASE 1 CACHE STRING
-    "First DDS domain of the multi-process tests (the tests use BASE .. BASE + 20)")
-if(NOT SWARM_TEST_DOMAIN_BASE MATCHES "^[0-9]+$" OR SWARM_TEST_DOMAIN_BASE GREATER 211)
-  message(FATAL_ERROR "SWARM_TEST_DOMAIN_BASE must be 0..211 (domains up to BASE + 20 <= 231)")
+    "First DDS domain of the multi-process tests (the tests use BASE .. BASE + 21)")
+if(NOT SWARM_TEST_DOMAIN_BASE MATCHES "^[0-9]+$" OR SWARM_TEST_DOMAIN_BASE GREATER 210)
+  message(FATAL_ERROR "SWARM_TEST_DOMAIN_BASE must be 0..210 (domains up to BASE + 21 <= 231)")
 endif()
 
 add_library(swarm_test_support STATIC child_process.cpp swarm_test_support.cpp)

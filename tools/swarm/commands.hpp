@@ -35,6 +35,8 @@ struct RunOptions {
   middleware::TransportOptions transport;  ///< --domain, --dds-*: forwarded to every process
   double join_timeout_s = 0.0;      ///< > 0: --join-timeout for every process
   double max_rate = 0.0;            ///< > 0: lockstep at most this many ticks/s (swarm-sim --max-rate)
+  /// DDS Security with a fresh CA and keys in OUT/keys (or transport.security.keys_dir if set)
+  bool secure = false;
 };
 
 /// Validates the scenario (exit 2 on bad input, before anything runs or is spawned), runs it
