@@ -1283,8 +1283,6 @@ TEST(ScenarioHelpers, ToStringAndGainMatrix) {
   EXPECT_EQ(p.num_steps(), 3);
 }
 
-}  // namespace
-}  // namespace swarm
 
 // ---------------------------------------------------------------------------------------
 // Run-size limits (common/limits.hpp)
@@ -1333,3 +1331,6 @@ TEST(ScenarioLimits, DocsHoldTheRenderedTable) {
   EXPECT_EQ(doc.substr(b + begin.size(), e - b - begin.size()), limits_reference_markdown())
       << "docs/scenarios.md is out of date: put the text above between the limits markers";
 }
+
+}  // namespace
+}  // namespace swarm
