@@ -10,11 +10,24 @@ and writes into OUT_DIR:
   top_view.png         the same seen from above, full view and a zoom on the end positions
   min_separation.png   minimum pairwise 3-D body distance over time and the collision radius
   assignment.png       assigned target of each UAV over time (-1 = centroid)
+  limits.png           only when the scenario has vehicle limits (params.limits): v, omega,
+                       vz and |u1|, |u2|, |u3| of every UAV over time against their bounds
+
+With obstacles (summary.json "envelope.obstacles") the 3-D and top views draw them: cylinders
+and spheres, in the top view with their clearance as a dashed ring; a moving obstacle at its
+position at the first and at the last recorded tick and the path of its centre in between.
+
+The inputs u are not in trajectory.csv: limits.png rebuilds them from the recorded states
+(the rate states integrate a held u exactly, MODEL.md section 11.1): u1 = m dv/dt,
+u2 = J domega/dt, u3 = dvz/dt between consecutive recorded ticks (with `--every K` the mean
+of K held inputs). m and J come from the parameters replay.html carries (`swarm run` writes
+it next to the outputs); without that page m = J = 1 is assumed and the plot says so.
 
 Needs matplotlib (Debian: python3-matplotlib, with /usr/bin/python3). Exit codes: 0 ok,
 1 plotting failed, 2 missing or malformed input. Every PNG is drawn to a temporary file
-first; the four are renamed into place only once all of them have been drawn, so a failed
-run never leaves a partial set behind (plots of an earlier run are left untouched).
+first; the set is renamed into place only once all of them have been drawn, so a failed
+run never leaves a partial set behind (plots of an earlier run are left untouched). A
+limits.png left by an earlier run is removed when this run has no limits.
 """
 
 import argparse
@@ -32,6 +45,8 @@ EXIT_BAD_INPUT = 2
 CSV_COLUMNS = ("t", "id", "rx", "ry", "theta", "v", "omega", "rz", "vz", "gamma_x", "gamma_y",
                "ref_x", "ref_y", "ref_z", "assigned")
 PLOT_NAMES = ("trajectories_3d.png", "top_view.png", "min_separation.png", "assignment.png")
+LIMITS_PLOT = "limits.png"      # only with vehicle limits
+MOTION_TYPES = ("static", "constant_velocity", "circle")
 
 # Automatic subsampling when --every-n is not given.
 MAX_DRAWN_TICKS = 3000          # ticks per UAV drawn in the trajectory plots
@@ -99,6 +114,107 @@ def read_summary(path):
     return s
 
 
+def read_envelope(summary, path):
+    """summary.json's "envelope" (docs/outputs.md; only with limits or obstacles) as
+    {"obstacles": [...], "limits": {...} or None}; limits None when no bound is set."""
+    env = summary.get("envelope")
+    if env is None:
+        return {"obstacles": [], "limits": None}
+    if not isinstance(env, dict):
+        raise InputError(f"{path}: 'envelope' must be an object")
+    where = f"{path}: envelope"
+
+    def number(d, key, ctx, nullable=False):
+        v = d.get(key)
+        if v is None and nullable:
+            return None
+        if not _is_number(v):
+            raise InputError(f"{ctx}: '{key}' must be a number, got {json.dumps(v)[:80]}")
+        return float(v)
+
+    obstacles = []
+    raw = env.get("obstacles", [])
+    if not isinstance(raw, list):
+        raise InputError(f"{where}: 'obstacles' must be a list")
+    for i, o in enumerate(raw):
+        ctx = f"{where}.obstacles[{i}]"
+        if not isinstance(o, dict):
+            raise InputError(f"{ctx}: expected an object")
+        shape = o.get("shape")
+        if shape not in ("cylinder", "sphere"):
+            raise InputError(f"{ctx}: 'shape' must be cylinder or sphere, got {shape!r}")
+        ob = {"id": o.get("id", i), "shape": shape, "x": number(o, "x", ctx),
+              "y": number(o, "y", ctx), "radius": number(o, "radius", ctx),
+              "clearance": number(o, "clearance", ctx),
+              "z": number(o, "z", ctx) if shape == "sphere" else 0.0,
+              "height": number(o, "height", ctx) if shape == "cylinder" else 0.0,
+              "breached": o.get("breached") is True}
+        m = o.get("motion", {"type": "static"})
+        if not isinstance(m, dict) or m.get("type") not in MOTION_TYPES:
+            raise InputError(f"{ctx}: 'motion' must be {{type: {' | '.join(MOTION_TYPES)}}}")
+        mctx = f"{ctx}.motion"
+        if m["type"] == "constant_velocity":
+            ob["motion"] = {"type": m["type"], "vx": number(m, "vx", mctx),
+                            "vy": number(m, "vy", mctx)}
+        elif m["type"] == "circle":
+            ob["motion"] = {"type": m["type"], "radius": number(m, "radius", mctx),
+                            "omega": number(m, "omega", mctx),
+                            "phase_deg": number(m, "phase_deg", mctx)}
+        else:
+            ob["motion"] = {"type": "static"}
+        obstacles.append(ob)
+
+    limits = None
+    lim = env.get("limits")
+    if lim is not None:
+        if not isinstance(lim, dict):
+            raise InputError(f"{where}: 'limits' must be an object")
+        limits = {}
+        for key in ("v", "omega", "vz", "u1", "u2", "u3"):
+            ctx = f"{where}.limits.{key}"
+            d = lim.get(key)
+            if not isinstance(d, dict):
+                raise InputError(f"{ctx}: expected an object")
+            if key == "v":
+                band = d.get("band")
+                if not (isinstance(band, list) and len(band) == 2):
+                    raise InputError(f"{ctx}: 'band' must be [v_min, v_max]")
+                lo, hi = (None if b is None else number({"b": b}, "b", f"{ctx}.band", True)
+                          for b in band)
+                limits[key] = {"min": number(d, "min", ctx), "max": number(d, "max", ctx),
+                               "bounds": (lo, hi)}
+            else:
+                limits[key] = {"max_abs": number(d, "max_abs", ctx),
+                               "bound": number(d, "bound", ctx, nullable=True)}
+        bounded = (any(b is not None for b in limits["v"]["bounds"])
+                   or any(limits[k]["bound"] is not None
+                          for k in ("omega", "vz", "u1", "u2", "u3")))
+        if not bounded:
+            limits = None
+    return {"obstacles": obstacles, "limits": limits}
+
+
+def read_page_params(path, summary):
+    """m and J from the run's replay.html (its embedded scenario data: "params" rows
+    [key, value, unit]); None when the page is missing, unreadable or of another run."""
+    marker = '<script type="application/json" id="swarm-data">'
+    try:
+        with open(path, encoding="utf-8") as f:
+            page = f.read()
+        start = page.index(marker) + len(marker)
+        data = json.loads(page[start:page.index("</script>", start)])
+        if (data.get("scenario", {}).get("name") != summary["scenario"]
+                or data.get("dt") != summary.get("dt")):
+            return None
+        rows = {r[0]: r[1] for r in data["params"] if isinstance(r, list) and len(r) >= 2}
+        m, j = float(rows["m"]), float(rows["J"])
+    except (OSError, UnicodeDecodeError, ValueError, KeyError, TypeError, AttributeError):
+        return None
+    if not (math.isfinite(m) and m > 0 and math.isfinite(j) and j > 0):
+        return None
+    return {"m": m, "J": j}
+
+
 class Run:
     """trajectory.csv as dense (tick x UAV) arrays; NaN (or -2 for `assigned`) where a UAV has
     no row at a tick."""
@@ -111,6 +227,7 @@ class Run:
         self.foot = cols["foot"]        # (T, N, 2) gamma_x, gamma_y
         self.ref = cols["ref"]          # (T, N, 2) ref_x, ref_y
         self.assigned = cols["assigned"]  # (T, N) int, -1 centroid, -2 no row
+        self.rate = cols.get("rate")    # (T, N, 3) v, omega, vz (only when asked for)
 
     @property
     def n_ticks(self):
@@ -140,7 +257,7 @@ def diagnose_csv(path, header):
     return None
 
 
-def read_trajectory(np, path):
+def read_trajectory(np, path, want_rates=False):
     if not os.path.isfile(path):
         raise InputError(f"{path} is missing (is this the output folder of a finished `swarm run`?)")
     try:
@@ -212,6 +329,8 @@ def read_trajectory(np, path):
     assigned[t_idx, u_idx] = asg.astype(np.int64)
     cols = {"pos": dense(("rx", "ry", "rz")), "foot": dense(("gamma_x", "gamma_y")),
             "ref": dense(("ref_x", "ref_y")), "assigned": assigned}
+    if want_rates:
+        cols["rate"] = dense(("v", "omega", "vz"))
     return Run(times, ids, cols, present)
 
 
@@ -277,6 +396,52 @@ def target_info(np, run, summary):
                 c["hidden"] = True
                 break
     return info
+
+
+def obstacle_centres(np, ob, t):
+    """(x, y) of an obstacle's axis (cylinder) or centre (sphere) at the times t, as a target
+    with the same motion moves (common/target_motion.hpp)."""
+    t = np.asarray(t, dtype=float)
+    m = ob["motion"]
+    if m["type"] == "constant_velocity":
+        return ob["x"] + m["vx"] * t, ob["y"] + m["vy"] * t
+    if m["type"] == "circle":
+        a = m["omega"] * t + math.radians(m["phase_deg"])
+        return ob["x"] + m["radius"] * np.cos(a), ob["y"] + m["radius"] * np.sin(a)
+    return np.full(t.shape, ob["x"]), np.full(t.shape, ob["y"])
+
+
+def obstacle_tracks(np, obstacles, t0, t1):
+    """Per obstacle: where it is drawn. "start"/"end" (x, y) at t0 and t1, "path" (K, 2) of
+    its centre from t0 to t1 (None when it does not move)."""
+    out = []
+    for ob in obstacles:
+        m = ob["motion"]
+        n = 2
+        if m["type"] == "circle":
+            turns = abs(m["omega"]) * (t1 - t0) / (2 * math.pi)
+            n = int(min(5000, max(200, math.ceil(turns * 90))))
+        ts = np.linspace(t0, t1, n)
+        xs, ys = obstacle_centres(np, ob, ts)
+        path = np.column_stack([xs, ys])
+        moves = bool(np.ptp(path, axis=0).max() > 1e-9)
+        out.append({"ob": ob, "start": (float(xs[0]), float(ys[0])),
+                    "end": (float(xs[-1]), float(ys[-1])), "path": path if moves else None})
+    return out
+
+
+def obstacle_extent(np, tracks, with_clearance):
+    """(K, 2) corner points of every drawn obstacle (for the axis limits)."""
+    pts = []
+    for tr in tracks:
+        ob = tr["ob"]
+        r = ob["radius"] + (ob["clearance"] if with_clearance else 0.0)
+        centres = [tr["start"], tr["end"]]
+        if tr["path"] is not None:
+            centres += [tuple(p) for p in tr["path"]]
+        for cx, cy in centres:
+            pts += [(cx - r, cy - r), (cx + r, cy + r)]
+    return np.array(pts) if pts else np.zeros((0, 2))
 
 
 # --------------------------------------------------------------------------------------------
@@ -352,6 +517,122 @@ def draw_targets_2d(ax, targets, label_ids=True):
             ax.plot(x, y, "X", color="0.35", markersize=10, markeredgecolor="k", zorder=5)
 
 
+OBSTACLE_STYLE = {"cylinder": {"face": (0.45, 0.45, 0.45), "edge": "0.2"},
+                  "sphere": {"face": (0.72, 0.5, 0.25), "edge": (0.42, 0.26, 0.08)}}
+
+
+def obstacle_label(ob, when=None):
+    text = f"O{ob['id']}" + (f" t={when:g}s" if when is not None else "")
+    return text + (" breached" if ob["breached"] else "")
+
+
+def draw_obstacles_2d(ax, tracks, t0, t1, labels=True):
+    """Top view: each obstacle as a filled circle (a sphere: its widest section) and its
+    clearance as a dashed ring; a moving one filled at t1, outlined (dotted) at t0, and the
+    path of its centre (dash-dot)."""
+    from matplotlib.patches import Circle
+    for tr in tracks:
+        ob = tr["ob"]
+        st = OBSTACLE_STYLE[ob["shape"]]
+        r, rc = ob["radius"], ob["radius"] + ob["clearance"]
+        lc = "red" if ob["breached"] else st["edge"]
+        moving = tr["path"] is not None
+        if moving:
+            ax.plot(tr["path"][:, 0], tr["path"][:, 1], "-.", color=st["edge"], lw=1.0,
+                    zorder=1)
+            x, y = tr["start"]
+            ax.add_patch(Circle((x, y), r, fill=False, ls=":", lw=1.3, ec=st["edge"],
+                                zorder=1))
+            ax.add_patch(Circle((x, y), rc, fill=False, ls="--", lw=0.8, ec=lc, alpha=0.6,
+                                zorder=1))
+            if labels:
+                ax.annotate(obstacle_label(ob, t0), (x, y + rc), xytext=(0, 1),
+                            textcoords="offset points", ha="center", va="bottom", fontsize=7,
+                            color="0.35", zorder=1, annotation_clip=True)
+        x, y = tr["end"]
+        ax.add_patch(Circle((x, y), r, fc=st["face"] + (0.4,), ec=st["edge"], lw=1.0,
+                            zorder=1))
+        ax.add_patch(Circle((x, y), rc, fill=False, ls="--", lw=1.0, ec=lc, zorder=1))
+        if labels:
+            ax.annotate(obstacle_label(ob, t1 if moving else None), (x, y + rc),
+                        xytext=(0, 1), textcoords="offset points", ha="center", va="bottom",
+                        fontsize=8, color=lc if ob["breached"] else "0.1", zorder=7,
+                        annotation_clip=True)
+
+
+def draw_obstacles_3d(ax, np, tracks, t0, t1):
+    """3-D: cylinders (z 0..height) and spheres as translucent surfaces; a moving one solid
+    at t1, as a dotted wireframe at t0, and the path of its centre (dash-dot)."""
+    th = np.linspace(0, 2 * np.pi, 37)
+    for tr in tracks:
+        ob = tr["ob"]
+        st = OBSTACLE_STYLE[ob["shape"]]
+        r = ob["radius"]
+        moving = tr["path"] is not None
+        zc = ob["z"] if ob["shape"] == "sphere" else 0.0
+        if moving:
+            ax.plot(tr["path"][:, 0], tr["path"][:, 1], np.full(len(tr["path"]), zc), "-.",
+                    color=st["edge"], lw=1.0)
+        for when, (cx, cy) in ((t0, tr["start"]), (t1, tr["end"])):
+            solid = when == t1 or not moving
+            if when == t0 and not moving:
+                continue
+            if ob["shape"] == "cylinder":
+                h = ob["height"]
+                X = cx + r * np.cos(th)
+                Y = cy + r * np.sin(th)
+                if solid:
+                    ax.plot_surface(np.vstack([X, X]), np.vstack([Y, Y]),
+                                    np.vstack([np.zeros_like(X), np.full_like(X, h)]),
+                                    color=st["face"], alpha=0.22, linewidth=0, shade=False)
+                ls = "-" if solid else ":"
+                for z in (0.0, h):
+                    ax.plot(X, Y, np.full_like(X, z), ls, color=st["edge"], lw=0.8)
+                if not solid:
+                    for a in np.linspace(0, 2 * np.pi, 8, endpoint=False):
+                        ax.plot([cx + r * np.cos(a)] * 2, [cy + r * np.sin(a)] * 2, [0, h],
+                                ls, color=st["edge"], lw=0.6)
+                top = h
+            else:
+                u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 25), np.linspace(0, np.pi, 13))
+                X = cx + r * np.cos(u) * np.sin(v)
+                Y = cy + r * np.sin(u) * np.sin(v)
+                Z = zc + r * np.cos(v)
+                if solid:
+                    ax.plot_surface(X, Y, Z, color=st["face"], alpha=0.3, linewidth=0,
+                                    shade=False)
+                else:
+                    ax.plot_wireframe(X, Y, Z, rstride=3, cstride=3, color=st["edge"],
+                                      lw=0.5, linestyles=":")
+                top = zc + r
+            ax.text(cx, cy, top * 1.02, obstacle_label(ob, when if moving else None),
+                    fontsize=8 if solid else 7, color="red" if ob["breached"] else "0.1",
+                    ha="center")
+
+
+def obstacle_handles(Line2D, Patch, tracks, t0, t1, clearance):
+    shapes = {tr["ob"]["shape"] for tr in tracks}
+    h = []
+    for shape, what in (("cylinder", "cylinder obstacle"),
+                        ("sphere", "sphere" + (" (widest section)" if clearance
+                                               else " obstacle"))):
+        if shape in shapes:
+            st = OBSTACLE_STYLE[shape]
+            h.append(Patch(fc=st["face"] + ((0.4,) if clearance else (0.3,)), ec=st["edge"],
+                           label=what))
+    if clearance:
+        h.append(Line2D([], [], color="0.2", ls="--", lw=1.0, label="obstacle clearance"))
+    if any(tr["path"] is not None for tr in tracks):
+        h.append(Patch(fill=False, ec="0.2", ls=":", lw=1.3,
+                       label=f"moving: at t = {t0:g} s"))
+        h.append(Patch(fc=(0.45, 0.45, 0.45, 0.4), ec="0.2",
+                       label=f"moving: at t = {t1:g} s"))
+        h.append(Line2D([], [], color="0.2", ls="-.", lw=1.0, label="moving: centre's path"))
+    if clearance and any(tr["ob"]["breached"] for tr in tracks):
+        h.append(Line2D([], [], color="red", ls="--", lw=1.0, label="clearance breached"))
+    return h
+
+
 def square_limits(xs, ys, pad_frac=0.06, min_span=10.0):
     x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
     span = max(x1 - x0, y1 - y0, min_span) * (1 + 2 * pad_frac)
@@ -379,8 +660,10 @@ def endpoints(np, run):
     return j, first, last
 
 
-def plot_3d(plt, mpl, np, run, summary, targets, idx):
+def plot_3d(plt, mpl, np, run, summary, targets, idx, tracks=()):
     from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    t0, t1 = float(run.times[0]), float(run.times[-1])
     N = run.n_uavs
     colours = uav_colours(plt, np, N)
     fig = plt.figure(figsize=(11, 7.5))
@@ -418,13 +701,21 @@ def plot_3d(plt, mpl, np, run, summary, targets, idx):
         else:
             ax.scatter([x], [y], [0], marker="X", s=90, color="0.35", edgecolors="k",
                        depthshade=False, zorder=9)
+    if tracks:
+        draw_obstacles_3d(ax, np, tracks, t0, t1)
 
     tpos = [v["pos"] for v in targets.values() if v["pos"]]
-    xs, ys = finite_extent(np, run.pos, run.foot, np.array(tpos) if tpos else np.zeros((0, 2)))
+    extents = [run.pos, run.foot, np.array(tpos) if tpos else np.zeros((0, 2))]
+    if tracks:
+        extents.append(obstacle_extent(np, tracks, with_clearance=False))
+    xs, ys = finite_extent(np, *extents)
     xl, yl = square_limits(xs, ys)
     ax.set_xlim(*xl)
     ax.set_ylim(*yl)
     zmax = float(np.nanmax(run.pos[..., 2])) if np.isfinite(run.pos[..., 2]).any() else 1.0
+    for tr in tracks:
+        ob = tr["ob"]
+        zmax = max(zmax, ob["height"] if ob["shape"] == "cylinder" else ob["z"] + ob["radius"])
     ax.set_zlim(0, max(zmax, 1.0) * 1.15)
     ax.set_box_aspect((1, 1, 0.4))
     ax.view_init(elev=24, azim=-60)
@@ -436,6 +727,8 @@ def plot_3d(plt, mpl, np, run, summary, targets, idx):
 
     have_paths = any(v["path"] is not None for v in targets.values())
     handles = style_handles(Line2D, targets, have_paths)
+    if tracks:
+        handles += obstacle_handles(Line2D, Patch, tracks, t0, t1, clearance=False)
     if N <= MANY_UAVS:
         handles = [Line2D([], [], color=colours[j], lw=2, label=f"UAV {run.ids[j]}")
                    for j in range(N)] + handles
@@ -449,9 +742,10 @@ def plot_3d(plt, mpl, np, run, summary, targets, idx):
     return fig
 
 
-def plot_top(plt, mpl, np, run, summary, targets, idx):
+def plot_top(plt, mpl, np, run, summary, targets, idx, tracks=()):
     from matplotlib.lines import Line2D
-    from matplotlib.patches import Rectangle
+    from matplotlib.patches import Patch, Rectangle
+    t0, t1 = float(run.times[0]), float(run.times[-1])
     N = run.n_uavs
     colours = uav_colours(plt, np, N)
     fig, (ax_full, ax_zoom) = plt.subplots(1, 2, figsize=(15, 7.6))
@@ -479,13 +773,18 @@ def plot_top(plt, mpl, np, run, summary, targets, idx):
                 ax.annotate(str(run.ids[j]), p0[k], xytext=(4, 4), textcoords="offset points",
                             fontsize=7, color="0.15")
         draw_targets_2d(ax, targets)
+        if tracks:
+            draw_obstacles_2d(ax, tracks, t0, t1)
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True, alpha=0.3)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
 
     tpos = [v["pos"] for v in targets.values() if v["pos"]]
-    xs, ys = finite_extent(np, run.pos, run.foot, np.array(tpos) if tpos else np.zeros((0, 2)))
+    extents = [run.pos, run.foot, np.array(tpos) if tpos else np.zeros((0, 2))]
+    if tracks:
+        extents.append(obstacle_extent(np, tracks, with_clearance=True))
+    xs, ys = finite_extent(np, *extents)
     xl, yl = square_limits(xs, ys)
     ax_full.set_xlim(*xl)
     ax_full.set_ylim(*yl)
@@ -508,6 +807,8 @@ def plot_top(plt, mpl, np, run, summary, targets, idx):
     handles[0] = Line2D([], [], color="0.2", lw=3.0, alpha=0.45, label="UAV body")
     handles.insert(4, Line2D([], [], color="0.2", marker="o", markersize=4, ls="",
                              markeredgecolor="k", label="final footprint"))
+    if tracks:
+        handles += obstacle_handles(Line2D, Patch, tracks, t0, t1, clearance=True)
     if N <= MANY_UAVS:
         handles = [Line2D([], [], color=colours[j], lw=2, label=f"UAV {run.ids[j]}")
                    for j in range(N)] + handles
@@ -679,6 +980,152 @@ def plot_assignment(plt, mpl, np, run, summary, targets):
     return fig
 
 
+def minmax_decimate(np, t, y, max_points):
+    """(t, y) thinned to at most about max_points points without losing a peak: per window
+    its smallest and its largest value, in time order (NaN where a window has none)."""
+    n = len(t)
+    if n <= max_points:
+        return t, y
+    w = int(math.ceil(n / max(1, max_points // 2)))
+    nw = int(math.ceil(n / w))
+    pad = nw * w - n
+    yy = np.concatenate([y, np.full(pad, np.nan)]).reshape(nw, w)
+    good = np.isfinite(yy)
+    lo = np.where(good, yy, np.inf).argmin(axis=1)
+    hi = np.where(good, yy, -np.inf).argmax(axis=1)
+    base = np.arange(nw) * w
+    first, second = np.minimum(lo, hi), np.maximum(lo, hi)
+    idx = np.column_stack([base + first, base + second]).reshape(-1)
+    keep = good.any(axis=1).repeat(2)
+    yo = np.where(keep, np.concatenate([y, np.full(pad, np.nan)])[idx], np.nan)
+    return np.concatenate([t, np.full(pad, t[-1])])[idx], yo
+
+
+def limits_series(np, run, params):
+    """The six quantities of limits.png: (name, times, (T', N) values) -- v, omega, vz at
+    every recorded tick; |u1|, |u2|, |u3| rebuilt from consecutive recorded ticks (the
+    interval [t_k, t_k+1) is drawn at t_k)."""
+    rate = run.rate
+    out = [("v", run.times, rate[:, :, 0]), ("omega", run.times, rate[:, :, 1]),
+           ("vz", run.times, rate[:, :, 2])]
+    if run.n_ticks < 2:
+        empty = np.full((1, run.n_uavs), np.nan)
+        return out + [(k, run.times[:1], empty) for k in ("u1", "u2", "u3")]
+    dt = np.diff(run.times)[:, None]
+    d = np.diff(rate, axis=0)
+    scale = (params["m"], params["J"], 1.0)
+    for i, key in enumerate(("u1", "u2", "u3")):
+        out.append((key, run.times[:-1], np.abs(scale[i] * d[:, :, i] / dt)))
+    return out
+
+
+LIMIT_PANELS = {
+    # key: (title, unit, bound symbol, signed)
+    "v": ("speed v", "m/s", None, True),
+    "omega": ("turn rate ω", "rad/s", "ω_max", True),
+    "vz": ("climb rate vz", "m/s", "vz_max", True),
+    "u1": ("|u1| (thrust)", "N", "u1_max", False),
+    "u2": ("|u2| (yaw torque)", "N m", "u2_max", False),
+    "u3": ("|u3| (vertical acceleration)", "m/s²", "u3_max", False),
+}
+
+
+def plot_limits(plt, mpl, np, run, summary, limits, params, params_known):
+    from matplotlib.lines import Line2D
+    N = run.n_uavs
+    colours = uav_colours(plt, np, N)
+    fig, axes = plt.subplots(3, 2, figsize=(14, 10.5), sharex=True)
+    series = {k: (t, y) for k, t, y in limits_series(np, run, params)}
+    layout = (("v", 0, 0), ("omega", 1, 0), ("vz", 2, 0), ("u1", 0, 1), ("u2", 1, 1),
+              ("u3", 2, 1))
+    t0, t1 = float(run.times[0]), float(run.times[-1])
+    dt = summary.get("dt")
+    every = 1
+    if _is_number(dt) and dt > 0 and run.n_ticks > 1:
+        every = max(1, int(round(float(np.median(np.diff(run.times))) / float(dt))))
+    for key, r, c in layout:
+        ax = axes[r][c]
+        title, unit, sym, signed = LIMIT_PANELS[key]
+        t, y = series[key]
+        for j in range(N):
+            tt, yy = minmax_decimate(np, t, y[:, j], MAX_DRAWN_TICKS)
+            ax.plot(tt, yy, "-", color=colours[j], lw=1.1 if N <= MANY_UAVS else 0.7)
+        lim = limits[key]
+        if key == "v":
+            lo, hi = lim["bounds"]
+            bounds = [(b, f"{name} = {b:g}", up)
+                      for b, name, up in ((lo, "v_min", False), (hi, "v_max", True))
+                      if b is not None]
+            seen_lo, seen_hi = lim["min"], lim["max"]
+            note = f"every tick (summary.json): {seen_lo:.4g} to {seen_hi:.4g}"
+            band = (f"band [{'-∞' if lo is None else f'{lo:g}'}, "
+                    f"{'∞' if hi is None else f'{hi:g}'}]")
+            unbounded = "" if bounds else " (unbounded)"
+        else:
+            b = lim["bound"]
+            bounds = []
+            if b is not None:
+                bounds = [(b, f"{sym} = {b:g}", True)] + ([(-b, None, False)] if signed
+                                                          else [])
+            seen_lo, seen_hi = (-lim["max_abs"], lim["max_abs"]) if signed \
+                else (0.0, lim["max_abs"])
+            note = f"every tick (summary.json): max {lim['max_abs']:.4g}"
+            band = f"bound {b:g}" if b is not None else ""
+            unbounded = "" if b is not None else " (unbounded)"
+        for value, label, _ in bounds:
+            ax.axhline(value, color="red", ls="--", lw=1.2, zorder=5)
+            if label:
+                ax.annotate(label, (1.0, value), xycoords=("axes fraction", "data"),
+                            xytext=(-4, 3), textcoords="offset points", ha="right",
+                            va="bottom", fontsize=8, color="red")
+        good = y[np.isfinite(y)]
+        vals = [float(good.min()), float(good.max())] if good.size else []
+        vals += [seen_lo, seen_hi] + [b for b, _, _ in bounds]
+        lo_y, hi_y = min(vals), max(vals)
+        if not signed:
+            lo_y = 0.0
+        if signed and key != "v":
+            m = max(abs(lo_y), abs(hi_y), 1e-9)
+            lo_y, hi_y = -m, m
+        span = max(hi_y - lo_y, 1e-9)
+        ax.set_ylim(lo_y - (0.08 * span if (signed or lo_y < 0) else 0.0), hi_y + 0.12 * span)
+        ylo, yhi = ax.get_ylim()
+        for value, _, upper in bounds:
+            if upper:
+                ax.axhspan(value, yhi, color="red", alpha=0.07, lw=0)
+            else:
+                ax.axhspan(ylo, value, color="red", alpha=0.07, lw=0)
+        ax.set_ylim(ylo, yhi)
+        ax.set_title(f"{title} [{unit}]{unbounded}\n{note}" + (f"; {band}" if band else ""),
+                     fontsize=10)
+        ax.grid(True, alpha=0.3)
+        ax.set_xlim(t0, t1)
+        if r == 2:
+            ax.set_xlabel("t [s]")
+
+    mass = (f"m = {params['m']:g} kg, J = {params['J']:g} kg m² (replay.html)" if params_known
+            else "m = J = 1 ASSUMED (no replay.html of this run to read m and J from)")
+    how = ("u rebuilt from the recorded states: u1 = m Δv/Δt, u2 = J Δω/Δt, u3 = Δvz/Δt "
+           f"({mass})" + (f"; trajectory.csv holds every {every}th tick, so u is the mean over "
+                          f"{every} ticks" if every > 1 else ""))
+    fig.suptitle(title_for(summary, "vehicle limits (MODEL.md §11), bounds dashed") + "\n"
+                 + subtitle_for(summary, run) + "\n" + how, fontsize=11)
+    bound_h = Line2D([], [], color="red", ls="--", lw=1.2, label="bound (swarm-wide)")
+    if N <= MANY_UAVS:
+        handles = [Line2D([], [], color=colours[j], lw=2, label=f"UAV {run.ids[j]}")
+                   for j in range(N)] + [bound_h]
+        fig.legend(handles=handles, loc="center right", fontsize=9, framealpha=0.9)
+        fig.subplots_adjust(left=0.06, right=0.87, top=0.86, bottom=0.06, hspace=0.38,
+                            wspace=0.16)
+    else:
+        fig.legend(handles=[bound_h], loc="lower center", fontsize=9, framealpha=0.9)
+        fig.subplots_adjust(left=0.06, right=0.9, top=0.86, bottom=0.08, hspace=0.38,
+                            wspace=0.16)
+        add_uav_colourbar(plt, mpl, fig, list(axes.ravel()), colours, list(run.ids),
+                          shrink=0.8, pad=0.02)
+    return fig
+
+
 # --------------------------------------------------------------------------------------------
 # Main
 # --------------------------------------------------------------------------------------------
@@ -687,7 +1134,9 @@ def parse_args(argv):
     p = argparse.ArgumentParser(
         prog=PROG,
         description="Draw trajectories_3d.png, top_view.png, min_separation.png and "
-                    "assignment.png for a finished `swarm run` into its output folder.")
+                    "assignment.png (and limits.png when the scenario has vehicle limits) "
+                    "for a finished `swarm run` into its output folder; obstacles are drawn "
+                    "in the 3-D and top views.")
     p.add_argument("out_dir", metavar="OUT_DIR",
                    help="output folder of a run (holds trajectory.csv and summary.json)")
 
@@ -721,8 +1170,12 @@ def main(argv):
         return fail(f"numpy is not available to {sys.executable} ({e}); "
                     "run with /usr/bin/python3 (Debian python3-matplotlib)", EXIT_FAILURE)
     try:
-        summary = read_summary(os.path.join(out_dir, "summary.json"))
-        run = read_trajectory(np, os.path.join(out_dir, "trajectory.csv"))
+        summary_path = os.path.join(out_dir, "summary.json")
+        summary = read_summary(summary_path)
+        envelope = read_envelope(summary, summary_path)
+        limits = envelope["limits"]
+        run = read_trajectory(np, os.path.join(out_dir, "trajectory.csv"),
+                              want_rates=limits is not None)
     except InputError as e:
         return fail(f"{e}; no plots written", EXIT_BAD_INPUT)
 
@@ -745,18 +1198,28 @@ def main(argv):
     idx_traj = tick_indices(np, T, every_traj)
     idx_sep = tick_indices(np, T, every_sep)
     targets = target_info(np, run, summary)
+    tracks = obstacle_tracks(np, envelope["obstacles"], float(run.times[0]),
+                             float(run.times[-1]))
+    names = PLOT_NAMES + ((LIMITS_PLOT,) if limits else ())
+    page_params = read_page_params(os.path.join(out_dir, "replay.html"), summary) \
+        if limits else None
 
     plt.rcParams.update({"figure.dpi": 100, "savefig.dpi": 110})
     makers = {
-        "trajectories_3d.png": lambda: plot_3d(plt, mpl, np, run, summary, targets, idx_traj),
-        "top_view.png": lambda: plot_top(plt, mpl, np, run, summary, targets, idx_traj),
+        "trajectories_3d.png": lambda: plot_3d(plt, mpl, np, run, summary, targets, idx_traj,
+                                               tracks),
+        "top_view.png": lambda: plot_top(plt, mpl, np, run, summary, targets, idx_traj,
+                                         tracks),
         "min_separation.png": lambda: plot_min_separation(plt, np, run, summary, idx_sep,
                                                           every_sep),
         "assignment.png": lambda: plot_assignment(plt, mpl, np, run, summary, targets),
+        LIMITS_PLOT: lambda: plot_limits(plt, mpl, np, run, summary, limits,
+                                         page_params or {"m": 1.0, "J": 1.0},
+                                         page_params is not None),
     }
     temps = {}
     try:
-        for name in PLOT_NAMES:
+        for name in names:
             fig = makers[name]()
             tmp = os.path.join(out_dir, f".{name}.{os.getpid()}.partial")
             temps[name] = tmp
@@ -764,7 +1227,7 @@ def main(argv):
                 fig.savefig(tmp, format="png")
             finally:
                 plt.close(fig)
-        for name in PLOT_NAMES:
+        for name in names:
             os.replace(temps.pop(name), os.path.join(out_dir, name))
     except Exception as e:  # noqa: BLE001 - report any drawing failure, clean up, exit 1
         for tmp in temps.values():
@@ -775,8 +1238,14 @@ def main(argv):
         return fail(f"plotting failed: {type(e).__name__}: {e}; no plots written",
                     EXIT_FAILURE)
 
+    if not limits:
+        # A limits.png of an earlier run in this folder does not belong to this one.
+        try:
+            os.remove(os.path.join(out_dir, LIMITS_PLOT))
+        except OSError:
+            pass
     note = f" (1 in {every_traj} recorded ticks drawn)" if every_traj > 1 else ""
-    print(f"plots in {out_dir}: {', '.join(PLOT_NAMES)}{note}")
+    print(f"plots in {out_dir}: {', '.join(names)}{note}")
     return EXIT_OK
 
 
