@@ -1245,6 +1245,12 @@ def main(argv):
         except OSError:
             pass
     note = f" (1 in {every_traj} recorded ticks drawn)" if every_traj > 1 else ""
+    if tracks:
+        moving = sum(tr["path"] is not None for tr in tracks)
+        note += (f"; {len(tracks)} obstacle{'s' if len(tracks) != 1 else ''} drawn"
+                 + (f" ({moving} moving)" if moving else ""))
+    if limits and page_params is None:
+        note += "; limits.png: m = J = 1 assumed (no replay.html of this run)"
     print(f"plots in {out_dir}: {', '.join(names)}{note}")
     return EXIT_OK
 

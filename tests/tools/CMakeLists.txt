@@ -8,11 +8,19 @@ else()
 endif()
 find_program(SWARM_BASH bash REQUIRED)
 
-# `swarm run --plot` draws the four PNGs of a short paper_fig5 run.
+# `swarm run --plot` draws the four PNGs of a short paper_fig5 run (and no limits.png).
 add_test(NAME plot_run_smoke
   COMMAND ${SWARM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_smoke.sh smoke
           ${SWARM_PLOT_PYTHON} $<TARGET_FILE:swarm> ${CMAKE_CURRENT_BINARY_DIR}/plot_smoke)
 set_tests_properties(plot_run_smoke PROPERTIES LABELS tools SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Obstacle scenarios (obstacles_static, obstacles_moving) with vehicle limits: the plots
+# with the obstacles drawn and limits.png; a run without limits in the same folder removes
+# that limits.png; --no-replay (no m, J to read) still draws limits.png.
+add_test(NAME plot_run_envelope
+  COMMAND ${SWARM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_smoke.sh envelope
+          ${SWARM_PLOT_PYTHON} $<TARGET_FILE:swarm> ${CMAKE_CURRENT_BINARY_DIR}/plot_envelope)
+set_tests_properties(plot_run_envelope PROPERTIES LABELS tools SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # Missing or malformed run outputs: exit code 2 and no PNG written.
 add_test(NAME plot_run_bad_input
