@@ -148,7 +148,9 @@ def read_envelope(summary, path):
               "clearance": number(o, "clearance", ctx),
               "z": number(o, "z", ctx) if shape == "sphere" else 0.0,
               "height": number(o, "height", ctx) if shape == "cylinder" else 0.0,
-              "breached": o.get("breached") is True}
+              "breached": o.get("breached") is True,
+              "closest_t": (float(o["min_margin_t"]) if _is_number(o.get("min_margin_t"))
+                            and o.get("min_margin") is not None else None)}
         m = o.get("motion", {"type": "static"})
         if not isinstance(m, dict) or m.get("type") not in MOTION_TYPES:
             raise InputError(f"{ctx}: 'motion' must be {{type: {' | '.join(MOTION_TYPES)}}}")
@@ -413,7 +415,9 @@ def obstacle_centres(np, ob, t):
 
 def obstacle_tracks(np, obstacles, t0, t1):
     """Per obstacle: where it is drawn. "start"/"end" (x, y) at t0 and t1, "path" (K, 2) of
-    its centre from t0 to t1 (None when it does not move)."""
+    its centre from t0 to t1 (None when it does not move), and for a moving one "closest"
+    (t, x, y) where it was when a body came closest (summary.json min_margin_t; None when
+    that is not strictly inside the run)."""
     out = []
     for ob in obstacles:
         m = ob["motion"]
@@ -425,8 +429,14 @@ def obstacle_tracks(np, obstacles, t0, t1):
         xs, ys = obstacle_centres(np, ob, ts)
         path = np.column_stack([xs, ys])
         moves = bool(np.ptp(path, axis=0).max() > 1e-9)
+        closest = None
+        tc = ob.get("closest_t")
+        if moves and tc is not None and t0 < tc < t1:
+            cx, cy = obstacle_centres(np, ob, np.array([tc]))
+            closest = (tc, float(cx[0]), float(cy[0]))
         out.append({"ob": ob, "start": (float(xs[0]), float(ys[0])),
-                    "end": (float(xs[-1]), float(ys[-1])), "path": path if moves else None})
+                    "end": (float(xs[-1]), float(ys[-1])), "path": path if moves else None,
+                    "closest": closest})
     return out
 
 
@@ -436,7 +446,7 @@ def obstacle_extent(np, tracks, with_clearance):
     for tr in tracks:
         ob = tr["ob"]
         r = ob["radius"] + (ob["clearance"] if with_clearance else 0.0)
-        centres = [tr["start"], tr["end"]]
+        centres = [tr["start"], tr["end"]] + ([tr["closest"][1:]] if tr["closest"] else [])
         if tr["path"] is not None:
             centres += [tuple(p) for p in tr["path"]]
         for cx, cy in centres:
@@ -526,57 +536,64 @@ def obstacle_label(ob, when=None):
     return text + (" breached" if ob["breached"] else "")
 
 
+def obstacle_instances(tr, t0, t1):
+    """Where one obstacle is drawn: (kind, t, (x, y)), kind "static", or for a moving one
+    "start" (t0), "closest" (a body's closest approach) and "end" (t1)."""
+    if tr["path"] is None:
+        return [("static", None, tr["end"])]
+    out = [("start", t0, tr["start"])]
+    if tr["closest"]:
+        out.append(("closest", tr["closest"][0], tr["closest"][1:]))
+    return out + [("end", t1, tr["end"])]
+
+
 def draw_obstacles_2d(ax, tracks, t0, t1, labels=True):
     """Top view: each obstacle as a filled circle (a sphere: its widest section) and its
-    clearance as a dashed ring; a moving one filled at t1, outlined (dotted) at t0, and the
-    path of its centre (dash-dot)."""
+    clearance as a dashed ring; a moving one filled at t1, outlined dotted at t0 and solid at
+    a body's closest approach, and the path of its centre (dash-dot)."""
     from matplotlib.patches import Circle
     for tr in tracks:
         ob = tr["ob"]
         st = OBSTACLE_STYLE[ob["shape"]]
         r, rc = ob["radius"], ob["radius"] + ob["clearance"]
         lc = "red" if ob["breached"] else st["edge"]
-        moving = tr["path"] is not None
-        if moving:
+        if tr["path"] is not None:
             ax.plot(tr["path"][:, 0], tr["path"][:, 1], "-.", color=st["edge"], lw=1.0,
                     zorder=1)
-            x, y = tr["start"]
-            ax.add_patch(Circle((x, y), r, fill=False, ls=":", lw=1.3, ec=st["edge"],
-                                zorder=1))
-            ax.add_patch(Circle((x, y), rc, fill=False, ls="--", lw=0.8, ec=lc, alpha=0.6,
-                                zorder=1))
+        for kind, when, (x, y) in obstacle_instances(tr, t0, t1):
+            solid = kind in ("static", "end")
+            if solid:
+                ax.add_patch(Circle((x, y), r, fc=st["face"] + (0.4,), ec=st["edge"], lw=1.0,
+                                    zorder=1))
+            else:
+                ax.add_patch(Circle((x, y), r, fill=False, ls=":" if kind == "start" else "-",
+                                    lw=1.3, ec=st["edge"], zorder=1))
+            ax.add_patch(Circle((x, y), rc, fill=False, ls="--", lw=1.0 if solid else 0.8,
+                                ec=lc, alpha=1.0 if solid else 0.7, zorder=1))
             if labels:
-                ax.annotate(obstacle_label(ob, t0), (x, y + rc), xytext=(0, 1),
-                            textcoords="offset points", ha="center", va="bottom", fontsize=7,
-                            color="0.35", zorder=1, annotation_clip=True)
-        x, y = tr["end"]
-        ax.add_patch(Circle((x, y), r, fc=st["face"] + (0.4,), ec=st["edge"], lw=1.0,
-                            zorder=1))
-        ax.add_patch(Circle((x, y), rc, fill=False, ls="--", lw=1.0, ec=lc, zorder=1))
-        if labels:
-            ax.annotate(obstacle_label(ob, t1 if moving else None), (x, y + rc),
-                        xytext=(0, 1), textcoords="offset points", ha="center", va="bottom",
-                        fontsize=8, color=lc if ob["breached"] else "0.1", zorder=7,
-                        annotation_clip=True)
+                text = obstacle_label(ob, when) + (" closest" if kind == "closest" else "")
+                ax.annotate(text, (x, y + rc), xytext=(0, 1), textcoords="offset points",
+                            ha="center", va="bottom", fontsize=8 if solid else 7,
+                            color=lc if ob["breached"] else ("0.1" if solid else "0.35"),
+                            zorder=7 if solid else 1, annotation_clip=True)
 
 
 def draw_obstacles_3d(ax, np, tracks, t0, t1):
     """3-D: cylinders (z 0..height) and spheres as translucent surfaces; a moving one solid
-    at t1, as a dotted wireframe at t0, and the path of its centre (dash-dot)."""
+    at t1, as a dotted wireframe at t0 and a solid one at a body's closest approach, and the
+    path of its centre (dash-dot)."""
     th = np.linspace(0, 2 * np.pi, 37)
     for tr in tracks:
         ob = tr["ob"]
         st = OBSTACLE_STYLE[ob["shape"]]
         r = ob["radius"]
-        moving = tr["path"] is not None
         zc = ob["z"] if ob["shape"] == "sphere" else 0.0
-        if moving:
+        if tr["path"] is not None:
             ax.plot(tr["path"][:, 0], tr["path"][:, 1], np.full(len(tr["path"]), zc), "-.",
                     color=st["edge"], lw=1.0)
-        for when, (cx, cy) in ((t0, tr["start"]), (t1, tr["end"])):
-            solid = when == t1 or not moving
-            if when == t0 and not moving:
-                continue
+        for kind, when, (cx, cy) in obstacle_instances(tr, t0, t1):
+            solid = kind in ("static", "end")
+            ls = ":" if kind == "start" else "-"
             if ob["shape"] == "cylinder":
                 h = ob["height"]
                 X = cx + r * np.cos(th)
@@ -585,7 +602,6 @@ def draw_obstacles_3d(ax, np, tracks, t0, t1):
                     ax.plot_surface(np.vstack([X, X]), np.vstack([Y, Y]),
                                     np.vstack([np.zeros_like(X), np.full_like(X, h)]),
                                     color=st["face"], alpha=0.22, linewidth=0, shade=False)
-                ls = "-" if solid else ":"
                 for z in (0.0, h):
                     ax.plot(X, Y, np.full_like(X, z), ls, color=st["edge"], lw=0.8)
                 if not solid:
@@ -603,11 +619,11 @@ def draw_obstacles_3d(ax, np, tracks, t0, t1):
                                     shade=False)
                 else:
                     ax.plot_wireframe(X, Y, Z, rstride=3, cstride=3, color=st["edge"],
-                                      lw=0.5, linestyles=":")
+                                      lw=0.5, linestyles=ls)
                 top = zc + r
-            ax.text(cx, cy, top * 1.02, obstacle_label(ob, when if moving else None),
-                    fontsize=8 if solid else 7, color="red" if ob["breached"] else "0.1",
-                    ha="center")
+            text = obstacle_label(ob, when) + (" closest" if kind == "closest" else "")
+            ax.text(cx, cy, top * 1.02, text, fontsize=8 if solid else 7,
+                    color="red" if ob["breached"] else "0.1", ha="center")
 
 
 def obstacle_handles(Line2D, Patch, tracks, t0, t1, clearance):
@@ -625,6 +641,9 @@ def obstacle_handles(Line2D, Patch, tracks, t0, t1, clearance):
     if any(tr["path"] is not None for tr in tracks):
         h.append(Patch(fill=False, ec="0.2", ls=":", lw=1.3,
                        label=f"moving: at t = {t0:g} s"))
+        if any(tr["closest"] for tr in tracks):
+            h.append(Patch(fill=False, ec="0.2", ls="-", lw=1.3,
+                           label="moving: at closest approach"))
         h.append(Patch(fc=(0.45, 0.45, 0.45, 0.4), ec="0.2",
                        label=f"moving: at t = {t1:g} s"))
         h.append(Line2D([], [], color="0.2", ls="-.", lw=1.0, label="moving: centre's path"))
@@ -1106,7 +1125,7 @@ def plot_limits(plt, mpl, np, run, summary, limits, params, params_known):
     mass = (f"m = {params['m']:g} kg, J = {params['J']:g} kg m² (replay.html)" if params_known
             else "m = J = 1 ASSUMED (no replay.html of this run to read m and J from)")
     how = ("u rebuilt from the recorded states: u1 = m Δv/Δt, u2 = J Δω/Δt, u3 = Δvz/Δt "
-           f"({mass})" + (f"; trajectory.csv holds every {every}th tick, so u is the mean over "
+           f"({mass})" + (f"; trajectory.csv holds 1 tick in {every}, so u is the mean over "
                           f"{every} ticks" if every > 1 else ""))
     fig.suptitle(title_for(summary, "vehicle limits (MODEL.md §11), bounds dashed") + "\n"
                  + subtitle_for(summary, run) + "\n" + how, fontsize=11)
