@@ -15,7 +15,8 @@ and writes into OUT_DIR:
 
 With obstacles (summary.json "envelope.obstacles") the 3-D and top views draw them: cylinders
 and spheres, in the top view with their clearance as a dashed ring; a moving obstacle at its
-position at the first and at the last recorded tick and the path of its centre in between.
+position at the first recorded tick, when a body came closest to it (min_margin_t) and at the
+last recorded tick, with the path of its centre in between.
 
 The inputs u are not in trajectory.csv: limits.png rebuilds them from the recorded states
 (the rate states integrate a held u exactly, MODEL.md section 11.1): u1 = m dv/dt,
@@ -1078,7 +1079,7 @@ def plot_limits(plt, mpl, np, run, summary, limits, params, params_known):
             seen_lo, seen_hi = lim["min"], lim["max"]
             note = f"every tick (summary.json): {seen_lo:.4g} to {seen_hi:.4g}"
             band = (f"band [{'-∞' if lo is None else f'{lo:g}'}, "
-                    f"{'∞' if hi is None else f'{hi:g}'}]")
+                    f"{'∞' if hi is None else f'{hi:g}'}]") if bounds else ""
             unbounded = "" if bounds else " (unbounded)"
         else:
             b = lim["bound"]
