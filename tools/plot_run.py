@@ -435,6 +435,10 @@ def obstacle_tracks(np, obstacles, t0, t1):
         if moves and tc is not None and t0 < tc < t1:
             cx, cy = obstacle_centres(np, ob, np.array([tc]))
             closest = (tc, float(cx[0]), float(cy[0]))
+            # Not drawn on top of the start or end drawing (it would hide nothing new).
+            if min(math.dist(closest[1:], (xs[0], ys[0])),
+                   math.dist(closest[1:], (xs[-1], ys[-1]))) < ob["radius"]:
+                closest = None
         out.append({"ob": ob, "start": (float(xs[0]), float(ys[0])),
                     "end": (float(xs[-1]), float(ys[-1])), "path": path if moves else None,
                     "closest": closest})
@@ -573,8 +577,12 @@ def draw_obstacles_2d(ax, tracks, t0, t1, labels=True):
                                 ec=lc, alpha=1.0 if solid else 0.7, zorder=1))
             if labels:
                 text = obstacle_label(ob, when) + (" closest" if kind == "closest" else "")
-                ax.annotate(text, (x, y + rc), xytext=(0, 1), textcoords="offset points",
-                            ha="center", va="bottom", fontsize=8 if solid else 7,
+                # The closest-approach label goes below its ring, the others above.
+                below = kind == "closest"
+                ax.annotate(text, (x, y - rc if below else y + rc),
+                            xytext=(0, -1 if below else 1), textcoords="offset points",
+                            ha="center", va="top" if below else "bottom",
+                            fontsize=8 if solid else 7,
                             color=lc if ob["breached"] else ("0.1" if solid else "0.35"),
                             zorder=7 if solid else 1, annotation_clip=True)
 
@@ -836,7 +844,10 @@ def plot_top(plt, mpl, np, run, summary, targets, idx, tracks=()):
         fig.subplots_adjust(left=0.05, right=0.83, top=0.87, bottom=0.08, wspace=0.18)
     else:
         fig.legend(handles=handles, loc="lower center", ncol=5, fontsize=8, framealpha=0.9)
-        fig.subplots_adjust(left=0.05, right=0.92, top=0.87, bottom=0.13, wspace=0.15)
+        # Obstacles add legend rows: keep them below the x labels.
+        rows = math.ceil(len(handles) / 5)
+        bottom = 0.13 + (0.025 * (rows - 2) if tracks and rows > 2 else 0.0)
+        fig.subplots_adjust(left=0.05, right=0.92, top=0.87, bottom=bottom, wspace=0.15)
         add_uav_colourbar(plt, mpl, fig, [ax_full, ax_zoom], colours, list(run.ids),
                           shrink=0.8, pad=0.02)
     return fig
