@@ -1135,22 +1135,23 @@ def plot_limits(plt, mpl, np, run, summary, limits, params, params_known):
             ax.set_xlabel("t [s]")
 
     mass = (f"m = {params['m']:g} kg, J = {params['J']:g} kg m² (replay.html)" if params_known
-            else "m = J = 1 ASSUMED (no replay.html of this run to read m and J from)")
+            else "m = J = 1 ASSUMED: no replay.html of this run to read them from")
     how = ("u rebuilt from the recorded states: u1 = m Δv/Δt, u2 = J Δω/Δt, u3 = Δvz/Δt "
-           f"({mass})" + (f"; trajectory.csv holds 1 tick in {every}, so u is the mean over "
-                          f"{every} ticks" if every > 1 else ""))
+           f"({mass})" + (f"\ntrajectory.csv holds 1 tick in {every}, so each u is the mean over "
+                          f"{every} held inputs" if every > 1 else ""))
     fig.suptitle(title_for(summary, "vehicle limits (MODEL.md §11), bounds dashed") + "\n"
                  + subtitle_for(summary, run) + "\n" + how, fontsize=11)
+    top = 0.86 if every == 1 else 0.845
     bound_h = Line2D([], [], color="red", ls="--", lw=1.2, label="bound (swarm-wide)")
     if N <= MANY_UAVS:
         handles = [Line2D([], [], color=colours[j], lw=2, label=f"UAV {run.ids[j]}")
                    for j in range(N)] + [bound_h]
         fig.legend(handles=handles, loc="center right", fontsize=9, framealpha=0.9)
-        fig.subplots_adjust(left=0.06, right=0.87, top=0.86, bottom=0.06, hspace=0.38,
+        fig.subplots_adjust(left=0.06, right=0.87, top=top, bottom=0.06, hspace=0.38,
                             wspace=0.16)
     else:
         fig.legend(handles=[bound_h], loc="lower center", fontsize=9, framealpha=0.9)
-        fig.subplots_adjust(left=0.06, right=0.9, top=0.86, bottom=0.08, hspace=0.38,
+        fig.subplots_adjust(left=0.06, right=0.9, top=top, bottom=0.08, hspace=0.38,
                             wspace=0.16)
         add_uav_colourbar(plt, mpl, fig, list(axes.ravel()), colours, list(run.ids),
                           shrink=0.8, pad=0.02)
