@@ -15,8 +15,7 @@ fi
 fail() { echo "FAIL: $*"; exit 1; }
 plots=(trajectories_3d.png top_view.png min_separation.png assignment.png)
 
-# The plots of `swarm run SCENARIO --plot` into $out exist and are PNGs; no temporary file.
-# Prints the run's output (the plot script's last line says what it drew).
+# check_pngs OUT FILE...: each FILE in OUT exists and is a PNG; no temporary file is left.
 check_pngs() {
   local out=$1 f
   shift
