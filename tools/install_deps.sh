@@ -20,7 +20,7 @@ build_packages=(
 test_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev fastdds-tools
   python3 python3-matplotlib
-  iproute2 tcpdump util-linux procps nftables
+  iproute2 tcpdump util-linux procps nftables nftables
 )
 viewer_packages=(chromium chromium-driver python3-selenium)
 fuzz_packages=(clang-14 libclang-rt-14-dev)

@@ -33,7 +33,7 @@ bool short_runs();
 /// every build tree that may run beside another, e.g. the asan preset) + `offset`, offset
 /// 0..kMaxDomainOffset. Each multi-process test has its own offset (the table in
 /// tests/integration/CMakeLists.txt), so no two tests — of one tree or of two — share one.
-inline constexpr int kMaxDomainOffset = 21;
+inline constexpr int kMaxDomainOffset = 24;
 int test_domain(int offset);
 
 /// The folder of one test's files: test_tmp_root() / name (tests/support/test_dir.hpp:

@@ -30,7 +30,7 @@ set_tests_properties(view_cli_test PROPERTIES LABELS viewer TIMEOUT 300)
 # cache variable is declared here too: this folder is configured first).
 if(SWARM_BUILD_DDS)
   set(SWARM_TEST_DOMAIN_BASE 1 CACHE STRING
-      "First DDS domain of the multi-process tests (the tests use BASE .. BASE + 22)")
+      "First DDS domain of the multi-process tests (the tests use BASE .. BASE + 24)")
   math(EXPR _live_domain_a "${SWARM_TEST_DOMAIN_BASE} + 21")
   math(EXPR _live_domain_b "${SWARM_TEST_DOMAIN_BASE} + 22")
   add_test(NAME live_browser_test

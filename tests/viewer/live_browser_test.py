@@ -130,9 +130,7 @@ def lockstep_part(swarm, work, domain):
         ticks_b = [s["tick"] for n, s in samples if n == "B"]
         check(len(set(ticks_a)) >= 3 and len(set(ticks_b)) >= 3 and ticks_a == sorted(ticks_a),
               f"both pages follow the running swarm (A ticks {ticks_a}, B ticks {ticks_b})")
-        first, last = samples[0][1], samples[-1][1]
-        moved = max(abs(u["x"] - v["x"]) + abs(u["y"] - v["y"]) for u, v in zip(first["uavs"], last["uavs"]))
-        check(moved > 1.0, f"the UAVs move on the page ({moved:.1f} m)")
+        last = samples[-1][1]
         check(len(last["uavs"]) == 3 and last["drawn"]["uavs"] == 3 and last["drawn"]["targets"] == 2,
               f"three UAVs and two targets drawn ({last['drawn']})")
         b.quit()  # a browser closed mid-run
@@ -148,6 +146,14 @@ def lockstep_part(swarm, work, domain):
         check(end["tick"] == 4000 and end["live"]["phase"] == "finished",
               f"browser A ends on the last tick, finished ({short(end)})")
         compare_state(end, traj, DT, "browser A after the run")
+        # The page holds the run from tick 0 (the browser may join after the UAVs settled):
+        # its first frame against its last one, and against trajectory.csv.
+        a.execute_script("window.swarmReplay.setFrame(0)")
+        first = state(a)
+        moved = max(abs(u["x"] - v["x"]) + abs(u["y"] - v["y"]) for u, v in zip(first["uavs"], end["uavs"]))
+        check(first["tick"] == 0 and moved > 1.0,
+              f"the UAVs move on the page: tick {first['tick']} to {end['tick']} ({moved:.1f} m)")
+        compare_state(first, traj, DT, "browser A at its first frame")
         no_console_error(a, "browser A")
         a.execute_script("window.swarmReplay.setFrame(Math.floor(window.swarmReplay.frameCount * 0.5))")
         shot = os.path.join(work, "live.png")

@@ -70,7 +70,12 @@ run=\$!
 for _ in \$(seq 100); do fetch http://127.0.0.1:18765/ "$work/sandbox_page.html" && break; sleep 0.1; done
 ss -Hltn "sport = :18765" >"$work/sandbox_listen.txt"
 for _ in \$(seq 100); do grep -q '"live"' "$work/sandbox_page.html" && break; sleep 0.1; fetch http://127.0.0.1:18765/ "$work/sandbox_page.html"; done
-fetch "http://127.0.0.1:18765/live.json?after=0&events=0" "$work/sandbox_poll.json"
+# live.json once the first telemetry sample is in (the swarm gathers first)
+for _ in \$(seq 100); do
+  fetch "http://127.0.0.1:18765/live.json?after=0&events=0" "$work/sandbox_poll.json" &&
+    grep -q '"samples":[1-9]' "$work/sandbox_poll.json" && break
+  sleep 0.1
+done
 wait \$run
 SH
 "$netsandbox" "bash $work/sandboxed.sh"
