@@ -28,8 +28,6 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
-# libcrypto: DDS-Security key material and its checks (middleware/security, swarm keys).
-find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 
 if(SWARM_BUILD_DDS)
   find_package(fastcdr REQUIRED)

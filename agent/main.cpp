@@ -33,14 +33,6 @@ int main(int argc, char** argv) {
   }
   spdlog::set_pattern("%H:%M:%S.%e %^%l%$ %v");
   options.transport.name_timeout_s = options.join_timeout_s;  // --dds-peer NAME: retried that long
-  // --keys: this agent's identity, its files checked before it joins (docs/security.md).
-  options.transport.security.identity = swarm::middleware::uav_identity(options.uav_id);
-  try {
-    swarm::middleware::validate_security(options.transport.security);
-  } catch (const swarm::middleware::SecurityError& e) {
-    spdlog::error("{}", e.what());
-    return swarm::kExitBadInput;
-  }
   swarm::middleware::SwarmAgent agent(options, swarm::middleware::stock_policy());
   g_agent = &agent;
   std::signal(SIGINT, on_signal);

@@ -356,9 +356,7 @@ std::optional<ExitCode> SwarmAgent::Impl::wait_for_scenario() {
 // The participant, the scenario, the policy and the protocol's own AgentCore.
 std::optional<ExitCode> SwarmAgent::Impl::join(const PolicyFactory& factory) {
   try {
-    TransportOptions transport = options.transport;
-    if (transport.security.identity.empty()) transport.security.identity = uav_identity(id);
-    node = std::make_unique<DdsNode>("swarm-agent-" + std::to_string(id), transport);
+    node = std::make_unique<DdsNode>("swarm-agent-" + std::to_string(id), options.transport);
   } catch (const std::exception& e) {
     log->error("cannot join the swarm: {}", e.what());
     return kExitFailure;
@@ -560,9 +558,6 @@ ExitCode SwarmAgent::Impl::finish(ExitCode code, const std::string& why) {
       "{} ticks announced by the own state, {} decided from an older state",
       st.tables.decisions, st.tables.incomplete, st.tables.rows, st.tables.age_max,
       st.ticks_from_state, st.stale_states_used);
-  if (node && node->secure()) {
-    log->info("secure mode: {} samples refused by the identity check", node->identity_refused());
-  }
   keeper.reset();
   return code;
 }

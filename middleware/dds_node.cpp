@@ -20,69 +20,22 @@ GuidPrefix_t handle_participant(const fdds::InstanceHandle_t& handle) {
   return guid.guidPrefix;
 }
 
-namespace {
-fdds::PartitionQosPolicy partition_policy(const std::vector<std::string>& partitions) {
-  fdds::PartitionQosPolicy policy;
-  for (const std::string& name : partitions) policy.push_back(name.c_str());
-  return policy;
-}
-
-// Written by agents (the topics the identity check covers), not by the sim.
-bool is_agent_topic(TopicId id) { return std::string(topic_spec(id).from) != "sim"; }
-}  // namespace
-
 DdsNode::DdsNode(const std::string& name, const TransportOptions& transport)
-    : identities_(transport.security.enabled() ? std::make_unique<WriterIdentities>() : nullptr),
-      own_uav_(uav_of_identity(transport.security.identity)),
-      participant_(create_participant(name, transport, identities_.get())) {
+    : participant_(create_participant(name, transport)) {
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     throw std::runtime_error("could not create DDS publisher/subscriber");
   }
-  if (!secure()) return;
-  identities_->set_self(guid_prefix(), own_uav_);
-  fdds::PublisherQos pub = fdds::PUBLISHER_QOS_DEFAULT;
-  pub.partition(partition_policy(writer_partitions(TopicId::kControl, {})));
-  identity_publisher_ = participant_->create_publisher(pub);
-  fdds::SubscriberQos sub = fdds::SUBSCRIBER_QOS_DEFAULT;
-  sub.partition(partition_policy({kIdentityReaderPartition}));
-  identity_subscriber_ = participant_->create_subscriber(sub);
-  if (identity_publisher_ == nullptr || identity_subscriber_ == nullptr) {
-    throw std::runtime_error("could not create the DDS publisher/subscriber of the identity partitions");
-  }
 }
 
 DdsNode::~DdsNode() = default;  // ParticipantDeleter: delete_contained_entities first
-
-std::vector<std::string> DdsNode::writer_partitions(TopicId id, std::vector<std::string> partitions) const {
-  if (secure() && is_agent_topic(id) && own_uav_) partitions.push_back(identity_partition(*own_uav_));
-  return partitions;
-}
-
-void DdsNode::gate(TopicId id, fdds::DataReaderListener* listener) {
-  if (!secure() || !is_agent_topic(id)) return;
-  auto* gated = dynamic_cast<IdentityGatedListener*>(listener);
-  if (gated == nullptr) {
-    throw std::logic_error(std::string("secure mode: the reader of ") + topic_name(id) +
-                           " needs an IdentityGatedListener (e.g. SampleListener)");
-  }
-  gated->set_identity_gate(identities_.get());
-  gated_.push_back(gated);
-}
-
-std::uint64_t DdsNode::identity_refused() const {
-  std::uint64_t n = 0;
-  for (const IdentityGatedListener* g : gated_) n += g->identity_refused();
-  return n;
-}
 
 GuidPrefix_t DdsNode::guid_prefix() const { return participant_->guid().guidPrefix; }
 
 fdds::DataWriter* DdsNode::make_writer(TopicId id, const QosSizing& sizing, fdds::Topic* topic) {
   if (topic == nullptr) topic = get_topic(*participant_, id, sizing);
-  fdds::Publisher* publisher = secure() && is_agent_topic(id) ? identity_publisher_ : publisher_;
-  fdds::DataWriter* w = publisher->create_datawriter(topic, writer_qos(id, sizing));
+  fdds::DataWriter* w = publisher_->create_datawriter(topic, writer_qos(id, sizing));
   if (w == nullptr) throw std::runtime_error(std::string("could not create writer for ") + topic_name(id));
   return w;
 }
@@ -91,25 +44,31 @@ fdds::DataReader* DdsNode::make_reader(TopicId id, const QosSizing& sizing,
                                        fdds::DataReaderListener* listener,
                                        fdds::TopicDescription* topic) {
   if (topic == nullptr) topic = get_topic(*participant_, id, sizing);
-  gate(id, listener);
-  fdds::Subscriber* subscriber = secure() && is_agent_topic(id) ? identity_subscriber_ : subscriber_;
-  fdds::DataReader* r = subscriber->create_datareader(topic, reader_qos(id, sizing), listener,
-                                                      fdds::StatusMask::all());
+  fdds::DataReader* r = subscriber_->create_datareader(topic, reader_qos(id, sizing), listener,
+                                                       fdds::StatusMask::all());
   if (r == nullptr) throw std::runtime_error(std::string("could not create reader for ") + topic_name(id));
   return r;
 }
+
+namespace {
+fdds::PartitionQosPolicy partition_policy(const std::vector<std::string>& partitions) {
+  fdds::PartitionQosPolicy policy;
+  for (const std::string& name : partitions) policy.push_back(name.c_str());
+  return policy;
+}
+}  // namespace
 
 fdds::DataWriter* DdsNode::make_partitioned_writer(TopicId id, const QosSizing& sizing,
                                                    const std::vector<std::string>& partitions,
                                                    fdds::Topic* topic) {
   fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
-  qos.partition(partition_policy(writer_partitions(id, partitions)));
+  qos.partition(partition_policy(partitions));
   fdds::Publisher* publisher = participant_->create_publisher(qos);
   if (publisher == nullptr) throw std::runtime_error("could not create a partitioned publisher");
   if (topic == nullptr) topic = get_topic(*participant_, id, sizing);
   fdds::DataWriter* w = publisher->create_datawriter(topic, writer_qos(id, sizing));
   if (w == nullptr) throw std::runtime_error(std::string("could not create writer for ") + topic_name(id));
-  partitioned_publishers_[w] = {publisher, id};
+  partitioned_publishers_[w] = publisher;
   return w;
 }
 
@@ -122,7 +81,6 @@ fdds::DataReader* DdsNode::make_partitioned_reader(TopicId id, const QosSizing& 
   fdds::Subscriber* subscriber = participant_->create_subscriber(qos);
   if (subscriber == nullptr) throw std::runtime_error("could not create a partitioned subscriber");
   if (topic == nullptr) topic = get_topic(*participant_, id, sizing);
-  gate(id, listener);
   fdds::DataReader* r = subscriber->create_datareader(topic, reader_qos(id, sizing), listener,
                                                       fdds::StatusMask::all());
   if (r == nullptr) throw std::runtime_error(std::string("could not create reader for ") + topic_name(id));
@@ -134,9 +92,9 @@ void DdsNode::set_partitions(fdds::DataWriter& writer, const std::vector<std::st
   if (it == partitioned_publishers_.end()) {
     throw std::logic_error("set_partitions: not a writer of make_partitioned_writer");
   }
-  fdds::Publisher* publisher = it->second.first;
+  fdds::Publisher* publisher = it->second;
   fdds::PublisherQos qos = publisher->get_qos();
-  qos.partition(partition_policy(writer_partitions(it->second.second, partitions)));
+  qos.partition(partition_policy(partitions));
   if (publisher->set_qos(qos) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("could not change the partitions of a " +
                              writer.get_topic()->get_name() + " writer");

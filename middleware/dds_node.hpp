@@ -11,47 +11,20 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/rtps/common/Guid.h>
-#include <atomic>
-#include <cstdint>
 #include <functional>
 #include <map>
-#include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "middleware/participant.hpp"
-#include "middleware/security_identity.hpp"
 #include "middleware/topics.hpp"
 
 namespace swarm::middleware {
 
-/// The identity check a secure DdsNode installs on its agent-topic readers: a sample whose
-/// writer may not speak for its uav_id (WriterIdentities::accepts) is dropped and counted.
-class IdentityGatedListener : public eprosima::fastdds::dds::DataReaderListener {
- public:
-  void set_identity_gate(const WriterIdentities* gate) { gate_ = gate; }
-  /// Samples dropped by the identity check so far.
-  std::uint64_t identity_refused() const { return refused_.load(); }
-
- protected:
-  // True if the sample may be delivered (always, without a gate).
-  bool pass_identity(const eprosima::fastdds::dds::SampleInfo& info, int uav_id) {
-    if (gate_ == nullptr || gate_->accepts(info.sample_identity.writer_guid(), uav_id)) return true;
-    refused_.fetch_add(1);
-    return false;
-  }
-
- private:
-  const WriterIdentities* gate_ = nullptr;
-  std::atomic<std::uint64_t> refused_{0};
-};
-
 /// Calls `on_sample` for every valid sample taken from the reader (on Fast DDS's listener
-/// thread) and `on_liveliness` when a matched writer's liveliness changes. In secure mode a
-/// sample of an agent topic reaches `on_sample` only past the identity check.
+/// thread) and `on_liveliness` when a matched writer's liveliness changes.
 template <class T>
-class SampleListener : public IdentityGatedListener {
+class SampleListener : public eprosima::fastdds::dds::DataReaderListener {
  public:
   std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)> on_sample;
   std::function<void(const eprosima::fastdds::dds::LivelinessChangedStatus&)> on_liveliness;
@@ -60,11 +33,7 @@ class SampleListener : public IdentityGatedListener {
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      if constexpr (requires { sample.uav_id(); }) {
-        if (!pass_identity(info, sample.uav_id())) continue;
-      }
-      if (on_sample) on_sample(sample, info);
+      if (info.valid_data && on_sample) on_sample(sample, info);
     }
   }
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
@@ -80,14 +49,9 @@ eprosima::fastrtps::rtps::GuidPrefix_t writer_participant(
 eprosima::fastrtps::rtps::GuidPrefix_t handle_participant(
     const eprosima::fastdds::dds::InstanceHandle_t& handle);
 
-/// In secure mode (transport.security enabled) the node also applies the per-UAV identity
-/// design (middleware/security_identity.hpp): writers of agent topics sit in the partition of
-/// the node's own UAV, readers of agent topics in kIdentityReaderPartition, and every such
-/// reader's listener (which must then be an IdentityGatedListener) checks the writer.
 class DdsNode {
  public:
-  /// Creates the participant (throws TransportError, SecurityError) and its publisher and
-  /// subscriber.
+  /// Creates the participant (throws TransportError) and its publisher and subscriber.
   DdsNode(const std::string& name, const TransportOptions& transport);
   ~DdsNode();  // deletes every entity, then the participant
   DdsNode(const DdsNode&) = delete;
@@ -121,26 +85,12 @@ class DdsNode {
   void set_partitions(eprosima::fastdds::dds::DataWriter& writer,
                       const std::vector<std::string>& partitions);
 
-  bool secure() const { return identities_ != nullptr; }
-  /// Agent-topic samples refused by the identity check, over every reader of this node.
-  std::uint64_t identity_refused() const;
-
  private:
-  // Secure mode: the partitions a writer / reader of `id` needs on top of `partitions`.
-  std::vector<std::string> writer_partitions(TopicId id, std::vector<std::string> partitions) const;
-  void gate(TopicId id, eprosima::fastdds::dds::DataReaderListener* listener);
-
-  std::unique_ptr<WriterIdentities> identities_;  // declared first: outlives the participant
-  std::optional<int> own_uav_;
-  std::vector<const IdentityGatedListener*> gated_;
-  eprosima::fastdds::dds::Publisher* identity_publisher_ = nullptr;    // secure: agent topics
-  eprosima::fastdds::dds::Subscriber* identity_subscriber_ = nullptr;  // secure: agent topics
   ParticipantPtr participant_;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
-  // Publisher and topic of each make_partitioned_writer writer (get_publisher is const).
-  std::map<const eprosima::fastdds::dds::DataWriter*,
-           std::pair<eprosima::fastdds::dds::Publisher*, TopicId>>
+  // Publisher of each make_partitioned_writer writer (DataWriter::get_publisher is const).
+  std::map<const eprosima::fastdds::dds::DataWriter*, eprosima::fastdds::dds::Publisher*>
       partitioned_publishers_;
 };
 

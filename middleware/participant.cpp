@@ -341,11 +341,6 @@ fdds::DomainParticipantQos make_participant_qos(std::string_view name,
       break;
   }
   qos.name(std::string(name));
-  // DDS Security: the builtin plugins, after the key files passed OpenSSL's checks (throws
-  // SecurityError naming the file otherwise; middleware/security.hpp).
-  for (auto& [key, value] : security_properties(options.security)) {
-    qos.properties().properties().emplace_back(key, value);
-  }
   require_not_every_interface(qos);
   if (options.mode == TransportMode::kLoopback) {
     const auto problems = loopback_problems(qos);
@@ -357,8 +352,7 @@ fdds::DomainParticipantQos make_participant_qos(std::string_view name,
   return qos;
 }
 
-ParticipantPtr create_participant(std::string_view name, const TransportOptions& given,
-                                  fdds::DomainParticipantListener* listener) {
+ParticipantPtr create_participant(std::string_view name, const TransportOptions& given) {
   TransportOptions options = given;
   if (has_names(given)) {  // --dds-peer NAME, --dds-interface CIDR
     RetryPolicy policy;
@@ -373,7 +367,7 @@ ParticipantPtr create_participant(std::string_view name, const TransportOptions&
   }
   const auto qos = make_participant_qos(name, options);
   auto* p = fdds::DomainParticipantFactory::get_instance()->create_participant(
-      static_cast<fdds::DomainId_t>(options.domain_id), qos, listener, fdds::StatusMask::none());
+      static_cast<fdds::DomainId_t>(options.domain_id), qos);
   if (p == nullptr) {
     throw TransportError("Fast DDS could not create participant '" + std::string(name) +
                          "' on domain " + std::to_string(options.domain_id) + " (" +

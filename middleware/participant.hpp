@@ -10,7 +10,6 @@
 #include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include "middleware/transport_options.hpp"
@@ -33,19 +32,16 @@ inline constexpr double kParticipantAnnouncementS = 3.0;   ///< [s]
 /// Builds (and validates) the participant QoS for `options`; no participant is created.
 /// kXmlProfile loads the file into the DomainParticipantFactory (a side effect). Loopback
 /// mode also refuses a non-loopback ROS_DISCOVERY_SERVER. Throws TransportError on invalid
-/// options, names not yet resolved (resolve_names), or an unsafe result. With
-/// options.security enabled, the DDS-Security properties are added after validate_security
-/// (throws SecurityError naming the bad file).
+/// options, names not yet resolved (resolve_names), or an unsafe result.
 eprosima::fastdds::dds::DomainParticipantQos make_participant_qos(
     std::string_view name, const TransportOptions& options);
 
 /// Names in `options` (--dds-peer NAME, --dds-interface CIDR) resolved first, retried for
 /// options.name_timeout_s (peer_resolution.hpp; blocks that long at most, logging once what
-/// it waits for), then make_participant_qos + DomainParticipantFactory::create_participant,
-/// with `listener` (may be null; must outlive the participant) for discovery callbacks only
-/// (StatusMask::none()). Never returns null: throws TransportError (with the reason) instead.
-ParticipantPtr create_participant(std::string_view name, const TransportOptions& options,
-                                  eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
+/// it waits for), then make_participant_qos + DomainParticipantFactory::create_participant.
+/// Never returns null:
+/// throws TransportError (with the reason) instead.
+ParticipantPtr create_participant(std::string_view name, const TransportOptions& options);
 
 /// Reasons why `qos` would use EVERY network interface (empty = none): builtin transports
 /// on, a socket transport (also under a chaining transport) with an empty or wildcard

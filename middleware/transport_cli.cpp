@@ -85,12 +85,8 @@ std::vector<CLI::Option*> add_transport_options(CLI::App& app, TransportOptions&
   auto* socket_buffer = app.add_option("--dds-socket-buffer", options.socket_buffer_bytes,
                                        "UDP socket send/receive buffer [bytes] (0 = OS default; "
                                        "capped by net.core.rmem_max)");
-  auto* keys = app.add_option("--keys", options.security.keys_dir,
-                              "DDS Security: key directory of `swarm keys` (CA, governance, this "
-                              "process's certificate, key and permissions; docs/security.md)")
-                  ->check(CLI::ExistingDirectory);
   return {domain,           iface,     profile,      profile_name, peer, shm,
-          max_participants, discovery, socket_buffer, keys};
+          max_participants, discovery, socket_buffer};
 }
 
 }  // namespace swarm::middleware

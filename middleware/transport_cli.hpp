@@ -1,8 +1,7 @@
 #pragma once
 // THE command-line definition of the transport options (swarm-sim, swarm-agent, custom agents,
 // `swarm run`, `swarm compose`): --domain, --dds-interface, --dds-peer, --dds-profile,
-// --dds-profile-name, --dds-shm, --dds-max-participants, --dds-discovery, --dds-socket-buffer,
-// --keys (DDS Security).
+// --dds-profile-name, --dds-shm, --dds-max-participants, --dds-discovery, --dds-socket-buffer.
 // TransportOptions::to_args() writes the same flags.
 
 #include <CLI/CLI.hpp>

@@ -133,7 +133,6 @@ std::vector<std::string> TransportOptions::to_args() const {
   if (socket_buffer_bytes != 0) {
     a.insert(a.end(), {"--dds-socket-buffer", std::to_string(socket_buffer_bytes)});
   }
-  if (security.enabled()) a.insert(a.end(), {"--keys", security.keys_dir});
   return a;
 }
 

@@ -10,8 +10,6 @@
 #include <string_view>
 #include <vector>
 
-#include "middleware/security.hpp"
-
 namespace swarm::middleware {
 
 /// Highest DDS domain id: with the full peer range, domain 232's probed ports exceed 65535.
@@ -67,12 +65,10 @@ struct TransportOptions {
   /// [s] how long create_participant retries names that do not resolve yet (no flag:
   /// swarm-sim and swarm-agent set their --join-timeout).
   double name_timeout_s = 30.0;
-  /// DDS Security (--keys DIR; the identity is set by the process): middleware/security.hpp.
-  SecurityOptions security;
 
   /// The command-line flags (transport_cli.hpp) that give these options, "--domain N" first;
-  /// options at their default are left out. host_discovery_server, name_timeout_s and
-  /// security.identity have no flag (not included).
+  /// options at their default are left out. host_discovery_server and name_timeout_s have no
+  /// flag (not included).
   std::vector<std::string> to_args() const;
 };
 

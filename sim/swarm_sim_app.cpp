@@ -265,7 +265,6 @@ std::optional<ExitCode> SwarmSimApp::Impl::start_dds() {
   try {
     TransportOptions transport = options.transport;
     transport.host_discovery_server = true;  // the sim hosts it when discovery is kServer
-    transport.security.identity = kSimIdentity;
     node = std::make_unique<DdsNode>("swarm-sim", transport);
     status_listener.on_sample = [this](const msgs::AgentStatus& st, const fdds::SampleInfo& i) {
       on_status(st, i);
@@ -593,10 +592,6 @@ std::optional<ExitCode> SwarmSimApp::Impl::finish() {
     stats.rejected_controls = rejected;
     extra["mode"] = std::string(to_string(options.mode));
     extra["distributed"] = distributed_summary(stats);
-    if (node->secure()) {  // docs/security.md
-      extra["security"] = {{"identity", std::string(kSimIdentity)},
-                           {"identity_refused", node->identity_refused()}};
-    }
   }
   try {
     recorder->finish(extra);

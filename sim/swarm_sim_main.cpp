@@ -60,14 +60,6 @@ int main(int argc, char** argv) {
   options.mode = swarm::middleware::parse_run_mode(mode);
   spdlog::set_pattern("%H:%M:%S.%e %^%l%$ %v");
   options.transport.name_timeout_s = options.join_timeout_s;  // --dds-peer NAME: retried that long
-  // --keys: the sim's identity, its files checked before anything starts (docs/security.md).
-  options.transport.security.identity = swarm::middleware::kSimIdentity;
-  try {
-    swarm::middleware::validate_security(options.transport.security);
-  } catch (const swarm::middleware::SecurityError& e) {
-    spdlog::error("{}", e.what());
-    return swarm::kExitBadInput;
-  }
   swarm::middleware::SwarmSimApp sim(options);
   g_app = &sim;
   std::signal(SIGINT, on_signal);

@@ -9,17 +9,9 @@ target_include_directories(swarm_compose PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_compose PUBLIC swarm_scenario swarm_output_folder swarm_transport_options)
 swarm_warnings(swarm_compose)
 
-# `swarm keys` (DDS-Security CA, certificates, signed governance and permissions): a library
-# for its unit test (tests/security/).
-add_library(swarm_keys STATIC swarm/keys.cpp)
-target_include_directories(swarm_keys PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_keys PUBLIC swarm_security swarm_topic_table swarm_transport_options
-  PRIVATE OpenSSL::Crypto)
-swarm_warnings(swarm_keys)
-
 add_executable(swarm swarm/main.cpp swarm/commands.cpp swarm/launcher.cpp swarm/log.cpp)
 target_include_directories(swarm PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm PRIVATE swarm_keys swarm_compose swarm_in_process_run swarm_scenario swarm_process
+target_link_libraries(swarm PRIVATE swarm_compose swarm_in_process_run swarm_scenario swarm_process
   swarm_sim_progress swarm_transport_cli swarm_topic_table swarm_replay CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(swarm PRIVATE
   SWARM_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plot_run.py"

@@ -16,10 +16,9 @@
 #   12 stalled tick  13 tick 0 waits  14 realtime held controls      (faults_test)
 #   15 wire_input  16 two swarms on one domain  17 custom_agent
 #   18 network_hygiene (its own network namespace)  19 docker compose (own subnets)
-#   20 process negatives (swarm-sim / swarm-agent refusing bad input; also tests/security's
-#      bad key material, refused before any participant exists)
+#   20 process negatives (swarm-sim / swarm-agent refusing bad input)
 #   21, 22 the live view (tests/viewer: live_browser_test, live_cli_test)
-#   23 secure swarm (tests/security: DDS Security, a stranger and an impostor)
+#   23 reserved: the secure swarm (DDS Security; not in the suite yet)
 #   24 the stranger in default mode (forged sim and agent samples)
 set(SWARM_TEST_DOMAIN_BASE 1 CACHE STRING
     "First DDS domain of the multi-process tests (the tests use BASE .. BASE + 24)")

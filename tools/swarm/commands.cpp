@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -16,7 +15,6 @@
 #include "common/scenario.hpp"
 #include "sim/in_process_run.hpp"
 #include "tools/process/process.hpp"
-#include "tools/swarm/keys.hpp"
 #include "tools/swarm/launcher.hpp"
 #include "tools/swarm/log.hpp"
 #include "tools/swarm/watch.hpp"
@@ -160,40 +158,8 @@ int view_command(const std::string& out_dir, const std::string& scenario_arg,
 
 namespace {
 
-// --secure / --keys: the run's key directory (made in OUT/keys unless --keys names one, then
-// absolute), every process's files checked before anything starts. Exit status or nullopt.
-std::optional<int> prepare_keys(RunOptions& options, const Scenario& scenario,
-                                const std::filesystem::path& out) {
-  auto& security = options.transport.security;
-  if (!options.secure && !security.enabled()) return std::nullopt;
-  std::vector<int> ids;
-  for (const UavSpec& u : scenario.uavs) ids.push_back(u.id);
-  try {
-    if (!security.enabled()) {
-      make_run_keys(out / "keys", ids, KeyOptions{});
-      security.keys_dir = (out / "keys").string();
-    }
-    security.keys_dir = std::filesystem::absolute(security.keys_dir).string();
-    middleware::SecurityOptions check = security;
-    check.identity = middleware::kSimIdentity;
-    middleware::validate_security(check);
-    for (int id : ids) {
-      check.identity = middleware::uav_identity(id);
-      middleware::validate_security(check);
-    }
-  } catch (const middleware::SecurityError& e) {
-    log().error("{}", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    log().error("cannot make the run's keys: {}", e.what());
-    return kExitFailure;
-  }
-  return std::nullopt;
-}
-
-int run_distributed(RunOptions options, const Scenario& scenario,
+int run_distributed(const RunOptions& options, const Scenario& scenario,
                     const std::filesystem::path& out, const std::atomic<bool>& stop) {
-  if (auto rc = prepare_keys(options, scenario, out)) return *rc;
   LaunchOptions launch;
   launch.scenario = options.scenario.empty() ? std::string(kDefaultScenario) : options.scenario;
   launch.sets = options.sets;

@@ -38,8 +38,6 @@ struct RunOptions {
   double max_rate = 0.0;            ///< > 0: lockstep at most this many ticks/s (swarm-sim --max-rate)
   bool view = false;                ///< serve the live view (tools/swarm/watch.hpp) during the run
   int view_port = 0;                ///< its port on 127.0.0.1; 0 = a free one
-  /// DDS Security with a fresh CA and keys in OUT/keys (or transport.security.keys_dir if set)
-  bool secure = false;
 };
 
 /// [s] How long `swarm run --view` keeps serving after the run, so that open pages fetch

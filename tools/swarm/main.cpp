@@ -14,7 +14,6 @@
 #include "tools/swarm/commands.hpp"
 #include "tools/swarm/compose.hpp"
 #include "tools/swarm/watch.hpp"
-#include "tools/swarm/keys.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -62,11 +61,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--port", run.view_port, "Port of --view on 127.0.0.1 (default 0: a free one)")
       ->check(CLI::Range(0, 65535))
       ->needs(view);
-  auto* secure = run_cmd->add_flag(
-      "--secure", run.secure,
-      "DDS Security: a new CA and every process's certificate, key and permissions in OUT/keys "
-      "(or use --keys DIR of `swarm keys`; docs/security.md)");
-  distributed_only.insert(distributed_only.end(), {join, max_rate, secure});
+  distributed_only.insert(distributed_only.end(), {join, max_rate});
   for (CLI::Option* option : distributed_only) in_process->excludes(option);
 
   std::string validate_scenario;
@@ -134,24 +129,6 @@ int main(int argc, char** argv) {
                         "Exit this many seconds after the run ends (default: serve until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   watch_cmd->add_flag("--quiet,-q", watch.quiet, "Only the URL and errors");
-  swarm::cli::KeyOptions key_options;
-  std::string keys_dir, protection = "sign";
-  std::vector<std::string> identities;
-  auto* keys_cmd = app.add_subcommand("keys", "DDS-Security key material for swarm-sim / swarm-agent --keys (docs/security.md)");
-  keys_cmd->require_subcommand(1);
-  auto* keys_init = keys_cmd->add_subcommand("init", "Create DIR with a new CA (ECDSA P-256) and the signed governance");
-  keys_init->add_option("dir", keys_dir, "Key directory (created; must not hold a CA yet)")->required();
-  keys_init->add_option("--protection", protection,
-                        "Discovery, liveliness and data protection: sign (default) or encrypt")
-      ->check(CLI::IsMember({"sign", "encrypt"}));
-  keys_init->add_option("--org", key_options.organization, "O= of every subject (default dds-swarm)");
-  keys_init->add_option("--country", key_options.country, "C= of every subject, two letters (default ZZ)");
-  auto* keys_issue = keys_cmd->add_subcommand("issue", "Issue certificate, key and signed permissions of each NAME from DIR's CA");
-  keys_issue->add_option("dir", keys_dir, "Key directory of `swarm keys init`")->required()->check(CLI::ExistingDirectory);
-  keys_issue->add_option("name", identities, "sim or uav-<id> (repeatable)")->required();
-  for (CLI::App* sub : {keys_init, keys_issue}) {
-    sub->add_option("--days", key_options.days, "Validity in days (default 30)")->check(CLI::PositiveNumber);
-  }
 
   std::string plot_dir;
   auto* plot_cmd = app.add_subcommand("plot", "Draw the PNG plots of a finished run");
@@ -204,10 +181,6 @@ int main(int argc, char** argv) {
   }
   if (*plot_cmd) return swarm::cli::plot_command(plot_dir);
   if (*watch_cmd) return swarm::cli::watch_command(watch, g_stop);
-  if (*keys_cmd) {
-    key_options.protection = swarm::cli::parse_protection(protection);
-    return swarm::cli::keys_command(static_cast<bool>(*keys_init), keys_dir, identities, key_options);
-  }
   if (*compose_cmd) {
     compose.domain = static_cast<int>(compose_transport.domain_id);
     return swarm::cli::compose_command(compose, compose_output);
