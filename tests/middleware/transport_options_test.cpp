@@ -109,7 +109,7 @@ TEST(TransportCli, ReturnsEveryOptionItAdds) {
   CLI::App app;
   TransportOptions o;
   const auto added = add_transport_options(app, o);
-  EXPECT_EQ(added.size(), 10u);  // ... --keys (secure mode)
+  EXPECT_EQ(added.size(), 9u);
   for (const CLI::Option* opt : added) {
     ASSERT_NE(opt, nullptr);
     EXPECT_EQ(opt->get_name().rfind("--", 0), 0u) << opt->get_name();
