@@ -100,8 +100,14 @@ TEST_F(Loss, LockstepWithFivePercentLossIsTheLosslessTrajectory) {
 
 TEST_F(Loss, RealtimeWithTenPercentLossKeepsEveryVehicleSafe) {
   const std::string t_end = short_runs() ? "10" : "40";
+  // Inside vehicle limits (MODEL.md §11): without them the linear law flies this lattice at
+  // 110 m/s even in process, and an assignment that flips on an incomplete table makes a
+  // 60 m reference jump that runs away (fault_diverged) — a vehicle without limits.
+  const std::vector<std::string> sets{"t_end=" + t_end,      "limits.v_min=0",     "limits.v_max=25",
+                                      "limits.omega_max=1.5", "limits.vz_max=5",    "limits.u1_max=10",
+                                      "limits.u2_max=5",      "limits.u3_max=5"};
   const LossyRun r = run_lossy(dir_, 10, std::string(SWARM_SOURCE_DIR) + "/bench/scenarios/lattice_10.yaml",
-                               "realtime", {"t_end=" + t_end}, 240s);
+                               "realtime", sets, 240s);
   ASSERT_EQ(r.exit_status, 0);
   EXPECT_GT(r.dropped, 0);
   const nlohmann::json& s = r.summary;
