@@ -5,7 +5,6 @@ namespace swarm::middleware {
 DuplicateVerdict judge_duplicate(const DuplicateEvidence& e, const DuplicateDeadlines& d,
                                  DuplicateDeadlines::Clock::time_point now) {
   using Kind = DuplicateVerdict::Kind;
-  if (e.ready_seen) return {Kind::kRefuse, "its AgentStatus is READY"};
   if (now < d.check_until) return {Kind::kWait, {}};
   switch (e.phase) {
     case RunPhaseSeen::kNone:

@@ -3,14 +3,14 @@
 //
 // A second agent with a live agent's uav id must refuse to run (exit 3); an agent restarted
 // after a crash must wait until the sim has dropped its dead predecessor, then rejoin.
-// Two pieces of evidence reach a joining agent, each once discovery has matched it with
-// the right writer (measured: seconds on a loaded 2-core host):
-//   (a) the other agent's AgentStatus READY for this id (TRANSIENT_LOCAL);
-//   (b) the sim's RunStatus (TRANSIENT_LOCAL, written whenever it changes): the phase of
-//       the run and the UAVs whose agent the sim counts as live. The sim writes one before
-//       anything else, so every joiner eventually holds one: until it does, it knows
-//       nothing and waits (absence of evidence is not evidence — a duplicate on a loaded CI
-//       host once matched no writer within a fixed 1 s wait and flew beside the first).
+// The evidence is the sim's RunStatus (TRANSIENT_LOCAL, written whenever it changes; from the
+// pinned sim only), once discovery has matched its writer (measured: seconds on a loaded
+// 2-core host): the phase of the run and the UAVs whose agent the sim counts as live, with
+// their participants. Another participant's READY decides nothing (a stranger's READY must
+// not make the real agent exit: docs/trust.md). The sim writes one before anything else, so
+// every joiner eventually holds one: until it does, it knows nothing and waits (absence of
+// evidence is not evidence — a duplicate on a loaded CI host once matched no writer within a
+// fixed 1 s wait and flew beside the first).
 // An id the sim still counts as live is taken only once the sim would have dropped a dead
 // agent (lease + its 0.6-lease confirmation after this agent started, + delivery margin).
 //
@@ -25,14 +25,14 @@ enum class RunPhaseSeen { kNone, kGathering, kRunning, kFinished };
 
 struct DuplicateEvidence {
   int uav_id = 0;
-  bool ready_seen = false;                   ///< another participant's READY for this id
   RunPhaseSeen phase = RunPhaseSeen::kNone;  ///< the sim's latest RunStatus (kNone: none yet)
-  bool live_in_status = false;               ///< uav_id is among its live UAVs
+  bool live_in_status = false;               ///< uav_id is among its live UAVs, owned by another
+                                             ///< participant
 };
 
 struct DuplicateDeadlines {
   using Clock = std::chrono::steady_clock;
-  Clock::time_point check_until;      ///< look for (a) at least this long
+  Clock::time_point check_until;      ///< look this long at least
   Clock::time_point dead_dropped_by;  ///< a dead predecessor is out of RunStatus by then
   Clock::time_point join_until;       ///< stop waiting for a RunStatus (the tick protocol
                                       ///< then reports the unreachable sim)

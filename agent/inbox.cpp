@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <type_traits>
+#include <utility>
 
 namespace swarm::middleware {
 
@@ -17,6 +19,9 @@ void push_bounded(std::vector<Sample>& kept, Sample sample, std::size_t max) {
   if (kept.size() >= max) kept.erase(kept.begin());
   kept.push_back(std::move(sample));
 }
+
+int uav_of(const RowSample& s) { return s.row.uav_id; }
+int uav_of(const PoseSample& s) { return s.body.id; }
 
 }  // namespace
 
@@ -66,9 +71,55 @@ Decision Inbox::check_tick(std::int64_t tick) const {
   return {Verdict::kRefused, Reason::kInvalidTick};
 }
 
-bool Inbox::owned_by_other(int uav, const SenderKey& from) const {
+// From the owner: accept. Else hold it (for a sender that may yet become the owner),
+// counted as not_owner now if another participant owns the UAV.
+Decision Inbox::check_owner(const char* topic, int uav, std::int64_t tick, const SenderKey& from) {
   const auto it = owners_.find(uav);
-  return it != owners_.end() && it->second != from;
+  if (it != owners_.end() && it->second == from) return {Verdict::kAccepted, Reason::kNone};
+  if (it != owners_.end()) refuse(topic, uav, tick, Reason::kNotOwner);
+  return {Verdict::kHeldForOwner, Reason::kNotOwner};
+}
+
+// Keeps a sample for its sender (bounded: per sender, and in senders); a sample dropped that
+// was not counted when held is counted now.
+template <class Sample>
+void Inbox::hold(HeldMap<Sample>& held, const char* topic, const Sample& s, const SenderKey& from,
+                 bool counted) {
+  auto it = held.find(from);
+  if (it == held.end()) {
+    if (held.size() >= kMaxHeldSenders) {
+      if (!counted) refuse(topic, uav_of(s), s.tick, Reason::kNotOwner);
+      return;
+    }
+    it = held.emplace(from, std::vector<Held<Sample>>{}).first;
+  }
+  std::vector<Held<Sample>>& kept = it->second;
+  if (kept.size() >= kMaxHeldPerSender) {
+    const Held<Sample>& oldest = kept.front();
+    if (!oldest.counted) refuse(topic, uav_of(oldest.sample), oldest.sample.tick, Reason::kNotOwner);
+    kept.erase(kept.begin());
+  }
+  kept.push_back(Held<Sample>{s, counted});
+}
+
+// Offers again what `who` sent for `uav` (it owns it now); returns how many were accepted.
+template <class Sample>
+std::size_t Inbox::retry_held(HeldMap<Sample>& held, int uav, const SenderKey& who) {
+  const auto it = held.find(who);
+  if (it == held.end()) return 0;
+  std::vector<Held<Sample>> kept = std::move(it->second);
+  held.erase(it);
+  std::size_t taken = 0;
+  for (const Held<Sample>& h : kept) {
+    if (uav_of(h.sample) != uav) {
+      held[who].push_back(h);
+    } else if constexpr (std::is_same_v<Sample, RowSample>) {
+      taken += offer_row(h.sample, who).verdict == Verdict::kAccepted ? 1 : 0;
+    } else {
+      taken += offer_pose(h.sample, who).verdict == Verdict::kAccepted ? 1 : 0;
+    }
+  }
+  return taken;
 }
 
 // Content and sender checks of a row; kAccepted means "store it".
@@ -90,11 +141,7 @@ Decision Inbox::check_row(const RowSample& s, const SenderKey& from) {
   if (tick.verdict == Verdict::kRefused) return no(tick.reason);
   if (tick.verdict == Verdict::kKeptEarly) return tick;
   if (r.uav_id == config_.self_id) return no(Reason::kNotOwner);  // someone speaking for us
-  if (owned_by_other(r.uav_id, from)) {
-    no(Reason::kNotOwner);
-    return {Verdict::kHeldForOwner, Reason::kNotOwner};
-  }
-  return {Verdict::kAccepted, Reason::kNone};
+  return check_owner(topic, r.uav_id, s.tick, from);
 }
 
 Decision Inbox::check_pose(const PoseSample& s, const SenderKey& from) {
@@ -118,14 +165,11 @@ Decision Inbox::check_pose(const PoseSample& s, const SenderKey& from) {
   const Decision tick = check_tick(s.tick);
   if (tick.verdict == Verdict::kRefused) return no(tick.reason);
   if (tick.verdict == Verdict::kKeptEarly) return tick;
-  if (owned_by_other(b.id, from)) {
-    no(Reason::kNotOwner);
-    return {Verdict::kHeldForOwner, Reason::kNotOwner};
-  }
-  return {Verdict::kAccepted, Reason::kNone};
+  return check_owner(topic, b.id, s.tick, from);
 }
 
 Decision Inbox::offer_row(const RowSample& s, const SenderKey& from) {
+  const bool owned = owners_.count(s.row.uav_id) != 0;  // before: check_row does not change it
   const Decision d = check_row(s, from);
   switch (d.verdict) {
     case Verdict::kAccepted: {
@@ -145,7 +189,7 @@ Decision Inbox::offer_row(const RowSample& s, const SenderKey& from) {
       }
       push_bounded(early_rows_, Kept<RowSample>{s, from}, kMaxEarly);
       break;
-    case Verdict::kHeldForOwner: push_bounded(held_rows_[from], s, kMaxHeldPerSender); break;
+    case Verdict::kHeldForOwner: hold(held_rows_, "TargetDistances", s, from, owned); break;
     case Verdict::kReplay:
     case Verdict::kRefused: break;
   }
@@ -153,6 +197,7 @@ Decision Inbox::offer_row(const RowSample& s, const SenderKey& from) {
 }
 
 Decision Inbox::offer_pose(const PoseSample& s, const SenderKey& from) {
+  const bool owned = owners_.count(s.body.id) != 0;
   const Decision d = check_pose(s, from);
   switch (d.verdict) {
     case Verdict::kAccepted: {
@@ -172,7 +217,7 @@ Decision Inbox::offer_pose(const PoseSample& s, const SenderKey& from) {
       }
       push_bounded(early_poses_, Kept<PoseSample>{s, from}, kMaxEarly);
       break;
-    case Verdict::kHeldForOwner: push_bounded(held_poses_[from], s, kMaxHeldPerSender); break;
+    case Verdict::kHeldForOwner: hold(held_poses_, "Pose", s, from, owned); break;
     case Verdict::kReplay:
     case Verdict::kRefused: break;
   }
@@ -208,30 +253,18 @@ void Inbox::retry_early() {
   }
 }
 
-std::size_t Inbox::owner_ready(int uav, const SenderKey& who) {
+std::size_t Inbox::set_owner(int uav, const SenderKey& who) {
   owners_[uav] = who;
+  return retry_held(held_rows_, uav, who) + retry_held(held_poses_, uav, who);
+}
+
+std::size_t Inbox::set_owners(const std::map<int, SenderKey>& owners) {
+  const std::map<int, SenderKey> old = std::exchange(owners_, owners);
   std::size_t taken = 0;
-  if (auto it = held_rows_.find(who); it != held_rows_.end()) {
-    std::vector<RowSample> held = std::move(it->second);
-    held_rows_.erase(it);
-    for (const RowSample& r : held) {
-      if (r.row.uav_id == uav) {
-        taken += offer_row(r, who).verdict == Verdict::kAccepted ? 1 : 0;
-      } else {
-        push_bounded(held_rows_[who], r, kMaxHeldPerSender);
-      }
-    }
-  }
-  if (auto it = held_poses_.find(who); it != held_poses_.end()) {
-    std::vector<PoseSample> held = std::move(it->second);
-    held_poses_.erase(it);
-    for (const PoseSample& p : held) {
-      if (p.body.id == uav) {
-        taken += offer_pose(p, who).verdict == Verdict::kAccepted ? 1 : 0;
-      } else {
-        push_bounded(held_poses_[who], p, kMaxHeldPerSender);
-      }
-    }
+  for (const auto& [uav, who] : owners_) {
+    const auto it = old.find(uav);
+    if (it != old.end() && it->second == who) continue;
+    taken += retry_held(held_rows_, uav, who) + retry_held(held_poses_, uav, who);
   }
   return taken;
 }

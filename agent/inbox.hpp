@@ -7,9 +7,12 @@
 //   kKeptEarly     ahead of the newest announced tick (TickWindow kEarly): kept and offered
 //                  again by announce() once the sim announces its tick (topics are not
 //                  ordered: a row can overtake the TickInfo of its tick);
-//   kHeldForOwner  another participant is that UAV's READY agent: kept (a few per sender)
-//                  and offered again by owner_ready() should the sender's READY arrive (a
-//                  restarted agent's first row can overtake its AgentStatus);
+//   kHeldForOwner  not from the UAV's owner as the sim's RunStatus names it (set_owners):
+//                  kept (a few per sender, from a bounded number of senders) and offered
+//                  again should the sender become the owner (a restarted agent's first row
+//                  can overtake the RunStatus naming it). Counted as not_owner at once when
+//                  another participant owns the UAV; when no owner is known yet (the
+//                  RunStatus not here yet) only if it is dropped unclaimed;
 //   kReplay        a lockstep pose of an older tick from its owner (a TRANSIENT_LOCAL
 //                  history resent on a new match): ignored, counted, not an error;
 //   kRefused       never used; `reason` says why (counted in stats()).
@@ -101,6 +104,7 @@ class Inbox {
   };
   static constexpr std::size_t kMaxEarly = 512;         ///< per kind; the oldest is dropped
   static constexpr std::size_t kMaxHeldPerSender = 8;   ///< per kind; the oldest is dropped
+  static constexpr std::size_t kMaxHeldSenders = 64;    ///< per kind; more: refused at once
 
   explicit Inbox(Config config);
 
@@ -110,9 +114,12 @@ class Inbox {
   /// The sim announced tick `tick` (a TickInfo not marking the end). If newer than the newest
   /// announced one, kept-early samples now in the window are offered again.
   void announce(std::int64_t tick);
-  /// `who` announced itself READY as `uav`'s agent: it owns `uav` from now on, and what it
-  /// sent for `uav` before (held) is offered again. Returns how many were accepted.
-  std::size_t owner_ready(int uav, const SenderKey& who);
+  /// `who` owns `uav` from now on, and what it sent for `uav` before (held) is offered
+  /// again. Returns how many were accepted.
+  std::size_t set_owner(int uav, const SenderKey& who);
+  /// The sim's owner table (RunStatus): exactly these UAVs have an owner from now on; held
+  /// samples of new owners are offered again. Returns how many were accepted.
+  std::size_t set_owners(const std::map<int, SenderKey>& owners);
   /// The agent works on tick k now: rows and poses of older ticks are forgotten.
   void begin_tick(std::int64_t k);
   /// The agent is in tick k's roster (TickWindow::in_swarm from then on).
@@ -139,26 +146,38 @@ class Inbox {
     Sample sample;
     SenderKey from;
   };
+  template <class Sample>
+  struct Held {
+    Sample sample;
+    bool counted;  // counted as not_owner when held (another participant owned the UAV)
+  };
+  template <class Sample>
+  using HeldMap = std::map<SenderKey, std::vector<Held<Sample>>>;
 
   Decision check_row(const RowSample& s, const SenderKey& from);
   Decision check_pose(const PoseSample& s, const SenderKey& from);
   Decision check_tick(std::int64_t tick) const;
-  bool owned_by_other(int uav, const SenderKey& from) const;
+  Decision check_owner(const char* topic, int uav, std::int64_t tick, const SenderKey& from);
+  template <class Sample>
+  void hold(HeldMap<Sample>& held, const char* topic, const Sample& s, const SenderKey& from,
+            bool counted);
+  template <class Sample>
+  std::size_t retry_held(HeldMap<Sample>& held, int uav, const SenderKey& who);
   Decision refuse(const char* topic, int uav, std::int64_t tick, Reason reason);
   void retry_early();
 
   Config config_;
   TickWindow window_;
   InboxStats stats_;
-  std::map<int, SenderKey> owners_;  // uav id -> participant of its latest READY agent
+  std::map<int, SenderKey> owners_;  // uav id -> its agent's participant (the sim's RunStatus)
   std::map<std::int64_t, std::map<int, DistanceRow>> rows_;     // lockstep
   std::map<std::int64_t, std::map<int, NeighbourBody>> poses_;  // lockstep
   std::map<int, std::pair<std::int64_t, DistanceRow>> latest_rows_;     // realtime
   std::map<int, std::pair<std::int64_t, NeighbourBody>> latest_poses_;  // realtime
   std::vector<Kept<RowSample>> early_rows_;
   std::vector<Kept<PoseSample>> early_poses_;
-  std::map<SenderKey, std::vector<RowSample>> held_rows_;
-  std::map<SenderKey, std::vector<PoseSample>> held_poses_;
+  HeldMap<RowSample> held_rows_;
+  HeldMap<PoseSample> held_poses_;
   std::function<void(const Refusal&)> observer_;
 };
 

@@ -7,6 +7,7 @@
 #include <csignal>
 
 #include "agent/swarm_agent.hpp"
+#include "middleware/conversions.hpp"
 #include "middleware/transport_cli.hpp"
 
 namespace {
@@ -25,8 +26,16 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--sim-timeout", options.sim_timeout_s, "Seconds of sim silence before leaving")
       ->check(CLI::PositiveNumber);
+  std::string run_id;
+  app.add_option("--run-id", run_id,
+                 "Join only the run with this id (hex, as the sim logs it; swarm run passes it). "
+                 "Default: the first sim heard");
   try {
     app.parse(argc, argv);
+    if (!run_id.empty()) {
+      options.expected_run_id = swarm::middleware::parse_run_id(run_id);
+      if (!options.expected_run_id) throw CLI::ValidationError("--run-id", "must be 1-16 hex digits, not 0");
+    }
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : swarm::kExitBadInput;

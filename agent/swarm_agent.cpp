@@ -11,6 +11,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "agent/duplicate_check.hpp"
@@ -47,6 +48,8 @@ namespace {
 constexpr double kSimGraceLeases = 2.0;
 constexpr auto kInboxPoll = std::chrono::milliseconds(100);
 constexpr std::uint64_t kMaxRejectionsLogged = 20;
+// Ticks of TickInfo and own UavState kept ahead of the one worked on (the oldest go first).
+constexpr std::size_t kMaxPendingTicks = TickWindow::kEarlyWindowTicks;
 // Realtime: how long into a tick (fraction of dt, from the moment the agent takes it up) it
 // waits for its own state of that tick before deciding from its newest older one.
 constexpr double kStateGraceFraction = 0.3;
@@ -83,7 +86,8 @@ std::shared_ptr<spdlog::logger> make_logger(int id) {
 
 struct SwarmAgent::Impl {
   Impl(const AgentOptions& o, const std::atomic<bool>& stop_flag)
-      : options(o), id(o.uav_id), stop(stop_flag), log(make_logger(o.uav_id)) {}
+      : options(o), id(o.uav_id), stop(stop_flag), log(make_logger(o.uav_id)),
+        pin(o.expected_run_id) {}
 
   const AgentOptions& options;
   const int id;
@@ -94,14 +98,12 @@ struct SwarmAgent::Impl {
 
   // ---- received (guarded by m) ----
   std::optional<msgs::ScenarioInfo> scenario_info;
-  GuidPrefix_t scenario_from;                     // the participant that wrote scenario_info
+  SimPin pin;  // the run's sim participant: the only source of the sim's topics
   std::map<std::int64_t, TickAnnouncement> ticks;  // latest round of each tick
   std::map<std::int64_t, UavStateSample> states;
   std::optional<Inbox> inbox;  // rows and poses; exists once the scenario is known
   std::optional<Clock::time_point> sim_not_alive_since;  // TickInfo writer's lease expired
-  bool duplicate_seen = false;
-  std::optional<msgs::RunStatus> run_status;  // the sim's latest (the duplicate check)
-  GuidPrefix_t sim_participant;               // the writer of the ScenarioInfo joined
+  std::optional<msgs::RunStatus> run_status;  // the sim's latest (owners, the duplicate check)
   AgentStats counters;  // what the inbox does not count
   // Realtime (MODEL.md §9): the newest TickInfo's roster and tick, and the newest own state,
   // so that a tick whose TickInfo or UavState was lost is still decided.
@@ -117,6 +119,8 @@ struct SwarmAgent::Impl {
   // ---- run constants (set by join(), before the tick endpoints exist) ----
   std::uint64_t run_id = 0;
   std::optional<RunDescription> run;
+  std::set<int> known_ids;       // the scenario's UAV ids (rosters are checked against them)
+  std::int64_t last_tick = 0;    // num_steps + 1: the tick of the final TickInfo
   GuidPrefix_t self;
   QosSizing sizing;
   Policy policy;
@@ -130,7 +134,6 @@ struct SwarmAgent::Impl {
   SampleListener<msgs::UavState> state_listener;
   SampleListener<msgs::TargetDistances> distances_listener;
   SampleListener<msgs::Pose> pose_listener;
-  SampleListener<msgs::AgentStatus> status_listener;
   SampleListener<msgs::RunStatus> run_status_listener;
   std::unique_ptr<DdsNode> node;
   std::unique_ptr<LivelinessKeeper> keeper;
@@ -196,11 +199,13 @@ struct SwarmAgent::Impl {
 
   // ---- listeners (Fast DDS threads) ----
   void on_scenario(const msgs::ScenarioInfo& info, const fdds::SampleInfo& si);
-  void on_status(const msgs::AgentStatus& st, const fdds::SampleInfo& si);
   void on_run_status(const msgs::RunStatus& st, const fdds::SampleInfo& si);
-  void on_tick(const msgs::TickInfo& s);
+  void on_tick(const msgs::TickInfo& s, const fdds::SampleInfo& si);
   void on_tick_liveliness(const fdds::LivelinessChangedStatus& st);
-  void on_state(const msgs::UavState& s);
+  void on_state(const msgs::UavState& s, const fdds::SampleInfo& si);
+  bool from_sim(std::uint64_t run, const fdds::SampleInfo& si, std::uint64_t SimTopicCounts::*count,
+                const char* topic, int uav, std::int64_t tick);
+  const char* tick_refusal(const TickAnnouncement& t) const;
   void on_distances(const msgs::TargetDistances& s, const fdds::SampleInfo& info);
   void on_pose(const msgs::Pose& s, const fdds::SampleInfo& info);
 
@@ -217,65 +222,104 @@ struct SwarmAgent::Impl {
 
 // ---------------------------------------------------------------- listeners
 
+// The first ScenarioInfo of the expected run (any run without --run-id) pins its writer as
+// the run's sim (agent/sim_trust.hpp); every other one is ignored (another run) or rejected.
 void SwarmAgent::Impl::on_scenario(const msgs::ScenarioInfo& info, const fdds::SampleInfo& si) {
   std::lock_guard lock(m);
-  scenario_info = info;
-  scenario_from = writer_participant(si);
-  cv.notify_all();
-}
-
-void SwarmAgent::Impl::on_status(const msgs::AgentStatus& st, const fdds::SampleInfo& si) {
-  std::lock_guard lock(m);
-  if (st.run_id() != run_id || st.state() != msgs::AGENT_READY) return;
-  const GuidPrefix_t from = writer_participant(si);
-  // The latest READY agent of that UAV owns it; what it sent before its READY is taken now.
-  if (const std::size_t taken = inbox->owner_ready(st.uav_id(), sender_key(from)); taken > 0) {
-    log->info("took {} sample(s) uav {}'s new agent sent before its READY", taken, st.uav_id());
-    cv.notify_all();
-  }
-  if (st.uav_id() == id && from != self && si.instance_state == fdds::ALIVE_INSTANCE_STATE) {
-    duplicate_seen = true;
-    cv.notify_all();
+  const SenderKey from = sender_key(writer_participant(si));
+  const bool first = !pin.pinned();
+  switch (pin.offer_scenario(info.run_id(), from)) {
+    case SimSource::kAccepted:
+      if (!first) return;  // the pinned sim's ScenarioInfo again
+      scenario_info = info;
+      log->info("pinned the sim of run {:x}: participant {}{}", info.run_id(), describe(from),
+                options.expected_run_id ? " (the run it was told to join)" : " (the first sim it heard)");
+      cv.notify_all();
+      return;
+    case SimSource::kOtherRun: ++counters.other_run.scenario_info; return;
+    case SimSource::kNotSim:
+      ++counters.rejected_not_sim.scenario_info;
+      log_rejection("ScenarioInfo", -1, -1, "not from the run's sim");
+      return;
   }
 }
 
+// A sample of a sim topic is used only if it is the pinned sim's, of its run; counted apart
+// otherwise (agent/sim_trust.hpp). Caller holds m.
+bool SwarmAgent::Impl::from_sim(std::uint64_t run, const fdds::SampleInfo& si,
+                                std::uint64_t SimTopicCounts::*count, const char* topic, int uav,
+                                std::int64_t tick) {
+  switch (pin.check(run, sender_key(writer_participant(si)))) {
+    case SimSource::kAccepted: return true;
+    case SimSource::kOtherRun: ++(counters.other_run.*count); return false;
+    case SimSource::kNotSim:
+      ++(counters.rejected_not_sim.*count);
+      log_rejection(topic, uav, tick, "not from the run's sim");
+      return false;
+  }
+  return false;
+}
+
+// The sim's owner table: rows and poses of UAV j only from the participant it names.
 void SwarmAgent::Impl::on_run_status(const msgs::RunStatus& st, const fdds::SampleInfo& si) {
   std::lock_guard lock(m);
-  if (st.run_id() != run_id || writer_participant(si) != sim_participant) return;
-  run_status = st;  // only the sim of this run may say which UAVs are live
+  if (!from_sim(st.run_id(), si, &SimTopicCounts::run_status, "RunStatus", -1, st.tick())) return;
+  run_status = st;
+  if (const std::size_t taken = inbox->set_owners(owners_from_msg(st)); taken > 0) {
+    log->info("took {} held sample(s) of UAVs whose owner the sim named", taken);
+  }
   cv.notify_all();
 }
 
-void SwarmAgent::Impl::on_tick(const msgs::TickInfo& s) {
+// Why a TickInfo of the sim is unusable (nullptr: it is usable): a tick outside the run, or a
+// roster that is not a strictly increasing list of the scenario's UAVs.
+const char* SwarmAgent::Impl::tick_refusal(const TickAnnouncement& t) const {
+  if (t.tick < 0 || t.tick > last_tick) return "tick outside the run";
+  const RosterCheck roster = check_roster(t.roster, known_ids);
+  return roster == RosterCheck::kOk ? nullptr : to_string(roster);
+}
+
+void SwarmAgent::Impl::on_tick(const msgs::TickInfo& s, const fdds::SampleInfo& si) {
   std::lock_guard lock(m);
-  if (s.run_id() != run_id) return;
+  if (!from_sim(s.run_id(), si, &SimTopicCounts::tick_info, "TickInfo", -1, s.tick())) return;
+  const TickAnnouncement t = from_msg(s);
+  if (const char* why = tick_refusal(t)) {
+    ++counters.rejected_malformed;
+    log_rejection("TickInfo", -1, t.tick, why);
+    return;
+  }
   last_sim_activity = Clock::now();
   ++counters.tick_infos_received;
-  if (!s.finished()) inbox->announce(s.tick());  // kept-early rows of that tick are due
-  if (!s.finished() && s.tick() > last_announced) {
-    last_announced = s.tick();
-    last_roster.assign(s.roster().begin(), s.roster().end());
+  if (!t.finished) inbox->announce(t.tick);  // kept-early rows of that tick are due
+  if (!t.finished && t.tick > last_announced) {
+    last_announced = t.tick;
+    last_roster = t.roster;
   }
-  auto it = ticks.find(s.tick());
-  if (it == ticks.end() || s.round() > it->second.round || s.finished()) ticks[s.tick()] = from_msg(s);
+  auto it = ticks.find(t.tick);
+  if (it == ticks.end() || t.round > it->second.round || t.finished) ticks[t.tick] = t;
+  while (ticks.size() > kMaxPendingTicks) ticks.erase(ticks.begin());
   cv.notify_all();
 }
 
 // A lease that expires and does not come back within kSimGraceLeases means the sim is gone.
 // (A starved but living sim — 25 processes discovering each other on 2 cores — renews it.)
+// Only the pinned sim's TickInfo writer counts (a stranger's writer may live or die).
 void SwarmAgent::Impl::on_tick_liveliness(const fdds::LivelinessChangedStatus& st) {
   std::lock_guard lock(m);
-  if (st.alive_count == 0 && st.not_alive_count_change > 0) {
+  if (!pin.pinned() || sender_key(handle_participant(st.last_publication_handle)) != pin.sim()) return;
+  const bool gone = st.not_alive_count_change > 0 ||
+                    (st.alive_count_change < 0 && st.not_alive_count_change == 0);  // expired / deleted
+  if (gone && !sim_not_alive_since) {
     sim_not_alive_since = Clock::now();
-  } else if (st.alive_count > 0) {
+  } else if (st.alive_count_change > 0) {
     sim_not_alive_since.reset();
   }
   cv.notify_all();
 }
 
-void SwarmAgent::Impl::on_state(const msgs::UavState& s) {
+void SwarmAgent::Impl::on_state(const msgs::UavState& s, const fdds::SampleInfo& si) {
   std::lock_guard lock(m);
-  if (s.run_id() != run_id) return;
+  if (!from_sim(s.run_id(), si, &SimTopicCounts::uav_state, "UavState", s.uav_id(), s.tick())) return;
   const UavStateSample state = from_msg(s);
   if (state.uav_id != id) {
     ++counters.rejected_malformed;
@@ -287,9 +331,15 @@ void SwarmAgent::Impl::on_state(const msgs::UavState& s) {
     log_rejection("UavState", state.uav_id, state.tick, "non-finite value");
     return;
   }
+  if (state.tick < 0 || state.tick > last_tick) {
+    ++counters.rejected_malformed;
+    log_rejection("UavState", state.uav_id, state.tick, "tick outside the run");
+    return;
+  }
   last_sim_activity = Clock::now();
   ++counters.states_received;
   states[state.tick] = state;
+  while (states.size() > kMaxPendingTicks) states.erase(states.begin());  // future ticks bounded
   if (!newest_state || state.tick > newest_state->tick) newest_state = state;
   cv.notify_all();
 }
@@ -342,7 +392,6 @@ std::optional<ExitCode> SwarmAgent::Impl::wait_for_scenario() {
       return kExitFailure;
     }
     info = *scenario_info;
-    sim_participant = scenario_from;  // the sim of that run (its RunStatus counts)
   }
   try {
     run = from_scenario_info(info);
@@ -384,6 +433,8 @@ std::optional<ExitCode> SwarmAgent::Impl::join(const PolicyFactory& factory) {
   {
     std::lock_guard lock(m);
     run_id = run->run_id;
+    known_ids = config.known_ids;
+    last_tick = scenario.params.num_steps() + 1;
     inbox.emplace(std::move(config));
     inbox->set_refusal_observer([this](const Refusal& r) {
       log_rejection(r.topic, r.uav_id, r.tick, to_string(r.reason));
@@ -395,24 +446,20 @@ std::optional<ExitCode> SwarmAgent::Impl::join(const PolicyFactory& factory) {
   return std::nullopt;
 }
 
-// Is an agent with this id already live? agent/duplicate_check.hpp: (a) another
-// participant's READY for this id, or (b) the sim's RunStatus still counting a live agent for
-// it once a dead one would have been dropped. A restarted agent whose predecessor died waits
-// here until the sim has declared that one lost. TickInfo is read from here on: it matches
-// while the check runs.
+// Is an agent with this id already live? agent/duplicate_check.hpp: the sim's RunStatus
+// still naming another participant the owner of this id once a dead one would have been
+// dropped (a READY from anyone else decides nothing: docs/trust.md). A restarted agent whose
+// predecessor died waits here until the sim has declared that one lost. TickInfo is read
+// from here on: it matches while the check runs.
 std::optional<ExitCode> SwarmAgent::Impl::check_duplicate() {
-  status_listener.on_sample = [this](const msgs::AgentStatus& st, const fdds::SampleInfo& si) {
-    on_status(st, si);
-  };
   run_status_listener.on_sample = [this](const msgs::RunStatus& st, const fdds::SampleInfo& si) {
     on_run_status(st, si);
   };
-  tick_listener.on_sample = [this](const msgs::TickInfo& t, const fdds::SampleInfo&) { on_tick(t); };
+  tick_listener.on_sample = [this](const msgs::TickInfo& t, const fdds::SampleInfo& si) { on_tick(t, si); };
   tick_listener.on_liveliness = [this](const fdds::LivelinessChangedStatus& st) {
     on_tick_liveliness(st);
   };
   try {
-    node->make_reader(TopicId::kAgentStatus, sizing, &status_listener);
     node->make_reader(TopicId::kRunStatus, QosSizing{1, RunMode::kLockstep, 8}, &run_status_listener);
     node->make_reader(TopicId::kTickInfo, sizing, &tick_listener);
   } catch (const std::exception& e) {
@@ -429,11 +476,11 @@ std::optional<ExitCode> SwarmAgent::Impl::check_duplicate() {
   while (!stop.load()) {
     DuplicateEvidence evidence;
     evidence.uav_id = id;
-    evidence.ready_seen = duplicate_seen;
     if (run_status) {
       evidence.phase = from_msg(run_status->phase());
-      const auto& live = run_status->live_uavs();
-      evidence.live_in_status = std::find(live.begin(), live.end(), id) != live.end();
+      const auto owners = owners_from_msg(*run_status);
+      const auto owner = owners.find(id);
+      evidence.live_in_status = owner != owners.end() && owner->second != sender_key(self);
     }
     verdict = judge_duplicate(evidence, deadlines, Clock::now());
     if (verdict.kind != DuplicateVerdict::Kind::kWait) break;
@@ -452,7 +499,7 @@ std::optional<ExitCode> SwarmAgent::Impl::check_duplicate() {
 // The endpoints of the tick protocol, the liveliness keeper, then READY.
 std::optional<ExitCode> SwarmAgent::Impl::make_endpoints() {
   fdds::DataReader* state_reader = nullptr;
-  state_listener.on_sample = [this](const msgs::UavState& t, const fdds::SampleInfo&) { on_state(t); };
+  state_listener.on_sample = [this](const msgs::UavState& t, const fdds::SampleInfo& i) { on_state(t, i); };
   distances_listener.on_sample = [this](const msgs::TargetDistances& t, const fdds::SampleInfo& i) {
     on_distances(t, i);
   };
@@ -547,9 +594,18 @@ ExitCode SwarmAgent::Impl::finish(ExitCode code, const std::string& why) {
   }
   log->info(
       "{}: {} ticks, rejected {} (nonfinite {}, unknown id {}, stale tick {}, future tick {}, "
-      "malformed {}, not owner {})",
+      "malformed {}, not owner {}, not sim {})",
       why, st.ticks, st.rejected_total(), st.rejected_nonfinite, st.rejected_unknown_id,
-      st.rejected_stale_tick, st.rejected_future_tick, st.rejected_malformed, st.rejected_not_owner);
+      st.rejected_stale_tick, st.rejected_future_tick, st.rejected_malformed, st.rejected_not_owner,
+      st.rejected_not_sim.total());
+  const SimTopicCounts& ns = st.rejected_not_sim;
+  const SimTopicCounts& other = st.other_run;
+  log->info(
+      "sim topics: not from the run's sim (rejected): scenario info {}, run status {}, tick info "
+      "{}, uav state {}; of other runs (ignored): scenario info {}, run status {}, tick info {}, "
+      "uav state {}",
+      ns.scenario_info, ns.run_status, ns.tick_info, ns.uav_state, other.scenario_info,
+      other.run_status, other.tick_info, other.uav_state);
   log->info(
       "received: tick infos {}, states {}, rows {}, poses {} (+{} replayed); poses needed {}; "
       "pose recipient changes {}",

@@ -16,10 +16,12 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 
 #include "agent/agent_core.hpp"
+#include "agent/sim_trust.hpp"
 #include "allocator/assignment_digest.hpp"
 #include "common/link_metrics.hpp"
 #include "common/exit_code.hpp"
@@ -38,6 +40,9 @@ struct AgentOptions {
   /// legitimately wait longer, e.g. for a lost peer to be dropped.)
   double sim_timeout_s = 60.0;
   double duplicate_check_s = 1.0;   ///< [s] look for a live agent with the same id first
+  /// The run to join (`swarm run` passes the run id it chose: --run-id). Without one the agent
+  /// joins — and pins — the first sim it hears (docs/trust.md).
+  std::optional<std::uint64_t> expected_run_id;
 };
 
 /// What a policy sees at one tick. Everything here crossed DDS (or is the agent's own state).
@@ -75,6 +80,11 @@ struct AgentStats {
   std::uint64_t rejected_future_tick = 0;
   std::uint64_t rejected_malformed = 0;  ///< e.g. wrong number of distances
   std::uint64_t rejected_not_owner = 0;  ///< from a participant that is not that UAV's agent
+  /// The sim's topics: this run's samples from a participant that is not the run's sim
+  /// (rejected), and samples of another run (ignored, not rejected: another swarm on the
+  /// domain). docs/trust.md.
+  SimTopicCounts rejected_not_sim;
+  SimTopicCounts other_run;
   std::uint64_t tick_infos_received = 0;  ///< TickInfo samples of this run
   std::uint64_t states_received = 0;     ///< own UavState samples accepted
   std::uint64_t rows_received = 0;       ///< TargetDistances rows of other UAVs accepted
@@ -89,7 +99,7 @@ struct AgentStats {
   TableAges tables;  ///< this agent's decisions: incomplete tables, row ages
   std::uint64_t rejected_total() const {
     return rejected_nonfinite + rejected_unknown_id + rejected_stale_tick + rejected_future_tick +
-           rejected_malformed + rejected_not_owner;
+           rejected_malformed + rejected_not_owner + rejected_not_sim.total();
   }
 };
 

@@ -70,7 +70,7 @@ void offer(const Sample& sample) {
         (void)inbox.offer_pose(sample, from);
       }
     }
-    (void)inbox.owner_ready(2, kOwner);
+    (void)inbox.set_owner(2, kOwner);
     inbox.begin_tick(sample.tick);
     (void)inbox.row(sample.tick, 2);
     (void)inbox.pose(sample.tick, 2);
@@ -84,7 +84,7 @@ void validate(const AgentStatus& s) {
   for (bool lockstep : {true, false}) {
     mw::Inbox inbox = make_inbox(lockstep);
     (void)inbox.offer_row(mw::RowSample{0, {s.uav_id(), true, Eigen::Vector3d::Zero(), {1.0, 2.0, 3.0, 4.0}}}, kOwner);
-    (void)inbox.owner_ready(s.uav_id(), kOwner);
+    (void)inbox.set_owner(s.uav_id(), kOwner);
   }
 }
 

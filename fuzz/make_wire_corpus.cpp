@@ -79,7 +79,14 @@ void run_statuses() {
   s.run_id(7);
   s.phase(RUN_RUNNING);
   s.tick(120);
-  s.live_uavs({1, 2, 3, 4});
+  std::vector<LiveUav> live;
+  for (int id : {1, 2, 3, 4}) {
+    LiveUav l;
+    l.uav_id(id);
+    l.participant()[0] = static_cast<std::uint8_t>(id);
+    live.push_back(l);
+  }
+  s.live_uavs(live);
   emit<RunStatusPubSubType>(WireType::kRunStatus, "running", s);
   s.phase(RUN_GATHERING);
   s.tick(-1);

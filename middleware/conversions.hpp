@@ -7,6 +7,8 @@
 #include <fastdds/rtps/common/GuidPrefix_t.hpp>
 
 #include <cstdint>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -82,6 +84,15 @@ RunPhaseSeen from_msg(msgs::RunPhase phase);
 
 /// The inbox's key of a participant (its GUID prefix bytes).
 SenderKey sender_key(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix);
+
+/// A run id as `swarm run` passes it (--run-id): 1 to 16 hexadecimal digits, not zero (the
+/// form the processes log it in). nullopt: not one.
+std::optional<std::uint64_t> parse_run_id(const std::string& text);
+
+/// One entry of RunStatus.live_uavs: a UAV and its agent's participant (its owner).
+msgs::LiveUav to_live_uav(int uav_id, const SenderKey& owner);
+/// RunStatus.live_uavs as the owner table: uav id -> its agent's participant.
+std::map<int, SenderKey> owners_from_msg(const msgs::RunStatus& st);
 
 /// The ScenarioInfo of a run (the scenario as YAML, overrides applied).
 msgs::ScenarioInfo to_scenario_info(std::uint64_t run_id, const Scenario& scenario, RunMode mode,

@@ -64,7 +64,11 @@ nlohmann::json distributed_summary(const DistributedRunStats& s) {
         {"unknown_id", s.rejected_controls.unknown_id},
         {"not_owner", s.rejected_controls.not_owner},
         {"future", s.rejected_controls.future},
-        {"malformed", s.rejected_controls.malformed}}}};
+        {"malformed", s.rejected_controls.malformed}}},
+      {"rejected_claims",
+       {{"unknown_id", s.rejected_claims.unknown_id},
+        {"taken", s.rejected_claims.taken},
+        {"second_seat", s.rejected_claims.second_seat}}}};
 }
 
 }  // namespace swarm

@@ -61,6 +61,11 @@ struct DistributedRunStats {
   struct Rejected {
     std::uint64_t nonfinite = 0, unknown_id = 0, not_owner = 0, future = 0, malformed = 0;
   } rejected_controls;
+  /// AgentStatus READY samples refused: an unknown uav id, a seat another participant holds,
+  /// a participant that already holds a seat (one seat per participant: docs/trust.md).
+  struct RejectedClaims {
+    std::uint64_t unknown_id = 0, taken = 0, second_seat = 0;
+  } rejected_claims;
 };
 
 /// summary.json's "distributed" object: the fields above, tick latency as p50 / p99 (of the

@@ -10,12 +10,14 @@ Seats::Seats(std::size_t count, double loss_confirm_s)
 Seats::Event Seats::on_ready(std::size_t i, const OwnerKey& who, Clock::time_point now) {
   Seat& seat = seats_[i];
   if (seat.ready) return who != seat.owner ? Event::kSecondClaim : Event::kNone;
+  if (holds_other_seat(i, who)) return Event::kOtherSeat;
   const bool was_owned = seat.owner != OwnerKey{};
   seat.ready = true;
   seat.lost_by_lease = false;
   seat.lease_expired_at.reset();
   seat.owner = who;
-  seat.rejoin_pending = was_owned;
+  seat.rejoin_pending = was_owned && !seat.lost_pending;  // a loss not yet applied: none
+  seat.lost_pending = false;
   seat.last_control = now;
   return Event::kReady;
 }
@@ -34,7 +36,8 @@ std::vector<Seats::SeatEvent> Seats::on_lease_change(const OwnerKey& who, int no
   for (std::size_t i = 0; i < seats_.size(); ++i) {
     Seat& seat = seats_[i];
     if (seat.owner != who) continue;
-    if (not_alive_count_change > 0 && seat.ready) {
+    const bool gone = not_alive_count_change > 0 || (alive_count_change < 0 && not_alive_count_change == 0);
+    if (gone && seat.ready) {
       if (!seat.lease_expired_at) seat.lease_expired_at = now;
     } else if (alive_count_change > 0 && seat.lease_expired_at) {
       // Back before the loss was confirmed: a starved process, not a dead one.
@@ -94,6 +97,16 @@ std::vector<std::size_t> Seats::take_rejoins() {
     rejoined.push_back(i);
   }
   return rejoined;
+}
+
+// A participant flies one UAV: it holds a seat it is the ready owner of, or one lost by its
+// lease (which may come back).
+bool Seats::holds_other_seat(std::size_t i, const OwnerKey& who) const {
+  for (std::size_t j = 0; j < seats_.size(); ++j) {
+    const Seat& s = seats_[j];
+    if (j != i && s.owner == who && (s.ready || s.lost_by_lease)) return true;
+  }
+  return false;
 }
 
 bool Seats::all_ready() const {

@@ -2,9 +2,12 @@
 // Seats: the sim's bookkeeping of which agent flies which UAV — pure logic, no DDS, not
 // thread-safe (the caller serialises calls). One seat per scenario UAV (index = plant index).
 //
-// An agent takes a seat with READY (its participant becomes the owner) and leaves it with
-// LEAVING or when its Control liveliness lease expires and stays expired for loss_confirm_s
-// (a lease that comes back sooner is a "flap": a starved process, not a dead one). A lost
+// An agent takes a seat with READY (its participant becomes the owner; one seat per
+// participant) and leaves it with LEAVING, or when the liveliness of one of its writers
+// (Control, AgentStatus) expires — or the writer goes, with its participant — and stays so
+// for loss_confirm_s (a lease that comes back sooner is a "flap": a starved process, not a
+// dead one). A seat lost before the sim applied the loss (e.g. while gathering) and taken
+// by a new READY is as if never lost. A lost
 // seat's vehicle is frozen; a new READY (or the old owner's lease coming back) rejoins it.
 // Losses and rejoins are pending until the sim applies them at a tick (take_losses,
 // take_rejoins). Times are steady_clock time points passed in; nothing here reads a clock.
@@ -30,6 +33,7 @@ class Seats {
     kNone,
     kReady,        ///< a READY agent took the seat (first join or rejoin)
     kSecondClaim,  ///< READY from another participant while the seat is owned: refused
+    kOtherSeat,    ///< READY from a participant that holds another seat: refused
     kLeaving,      ///< the owner said LEAVING: lost (pending)
     kLeaseFlap,    ///< the owner's lease expired and came back before the loss was confirmed
     kAliveAgain,   ///< the owner's lease came back after the loss: it flies again
@@ -48,8 +52,9 @@ class Seats {
 
   Event on_ready(std::size_t seat, const OwnerKey& who, Clock::time_point now);
   Event on_leaving(std::size_t seat, const OwnerKey& who);
-  /// A Control liveliness change of participant `who` (Fast DDS LivelinessChangedStatus
-  /// counts): events of the seats it owns.
+  /// A liveliness change of a writer (Control, AgentStatus) of participant `who` (Fast DDS
+  /// LivelinessChangedStatus counts; a writer that goes while alive: alive -1, not alive 0):
+  /// events of the seats it owns.
   std::vector<SeatEvent> on_lease_change(const OwnerKey& who, int not_alive_count_change,
                                          int alive_count_change, Clock::time_point now);
   /// Lease expiries older than loss_confirm_s become losses (events kLost).
@@ -71,6 +76,8 @@ class Seats {
     return seats_[seat].ready && seats_[seat].owner == who;
   }
   bool all_ready() const;
+  /// The seat's owner (all zero: never taken).
+  const OwnerKey& owner(std::size_t seat) const { return seats_[seat].owner; }
   std::uint64_t lease_flaps() const { return lease_flaps_; }
 
  private:
@@ -83,6 +90,8 @@ class Seats {
     std::optional<Clock::time_point> lease_expired_at;  // expired and not back since
     Clock::time_point last_control{};
   };
+  bool holds_other_seat(std::size_t seat, const OwnerKey& who) const;
+
   std::vector<Seat> seats_;
   double loss_confirm_s_;
   std::uint64_t lease_flaps_ = 0;

@@ -100,6 +100,7 @@ struct SwarmSimApp::Impl {
   std::int64_t current_tick = 0;
   std::int32_t current_round = 0;
   DistributedRunStats::Rejected rejected;
+  DistributedRunStats::RejectedClaims rejected_claims;
   std::uint64_t late_controls = 0;
 
   SampleListener<msgs::Control> control_listener;
@@ -148,7 +149,7 @@ struct SwarmSimApp::Impl {
   // ---- listeners (Fast DDS threads) ----
   void on_status(const msgs::AgentStatus& st, const fdds::SampleInfo& info);
   void on_control(const msgs::Control& c, const fdds::SampleInfo& info);
-  void on_control_liveliness(const fdds::LivelinessChangedStatus& st);
+  void on_agent_liveliness(const fdds::LivelinessChangedStatus& st);
   void log_seat_events(const std::vector<Seats::SeatEvent>& events);  // caller holds m
 
   bool roster_complete(const std::vector<int>& roster) const {
@@ -178,7 +179,7 @@ void SwarmSimApp::Impl::on_status(const msgs::AgentStatus& st, const fdds::Sampl
   if (st.run_id() != run_id) return;
   const auto it = index_of.find(st.uav_id());
   if (it == index_of.end()) {
-    ++rejected.unknown_id;
+    ++rejected_claims.unknown_id;
     return;
   }
   const OwnerKey who = sender_key(writer_participant(info));
@@ -188,7 +189,15 @@ void SwarmSimApp::Impl::on_status(const msgs::AgentStatus& st, const fdds::Sampl
         log->info("agent {} ready (pid {})", st.uav_id(), st.pid());
         progress->joined(st.uav_id(), st.pid());
         break;
-      case Seats::Event::kSecondClaim: ++rejected.not_owner; break;  // it refuses itself too
+      case Seats::Event::kSecondClaim:  // a real duplicate refuses itself too
+        ++rejected_claims.taken;
+        log->warn("refused a READY for uav {} (pid {}): another participant flies it", st.uav_id(), st.pid());
+        break;
+      case Seats::Event::kOtherSeat:
+        ++rejected_claims.second_seat;
+        log->warn("refused a READY for uav {} (pid {}): its participant flies another UAV",
+                  st.uav_id(), st.pid());
+        break;
       default: break;
     }
   } else if (st.state() == msgs::AGENT_LEAVING &&
@@ -198,7 +207,8 @@ void SwarmSimApp::Impl::on_status(const msgs::AgentStatus& st, const fdds::Sampl
   cv.notify_all();
 }
 
-void SwarmSimApp::Impl::on_control_liveliness(const fdds::LivelinessChangedStatus& st) {
+// A Control or AgentStatus writer's liveliness changed (expired, back, or the writer went).
+void SwarmSimApp::Impl::on_agent_liveliness(const fdds::LivelinessChangedStatus& st) {
   const OwnerKey who = sender_key(handle_participant(st.last_publication_handle));
   std::lock_guard lock(m);
   log_seat_events(seats->on_lease_change(who, st.not_alive_count_change, st.alive_count_change,
@@ -250,8 +260,9 @@ std::optional<ExitCode> SwarmSimApp::Impl::load() {
     return kExitBadInput;
   }
   for (std::size_t i = 0; i < scenario.uavs.size(); ++i) index_of[scenario.uavs[i].id] = i;
-  run_id = std::random_device{}() * 0x100000001ull ^
-           static_cast<std::uint64_t>(Clock::now().time_since_epoch().count());
+  run_id = options.run_id != 0 ? options.run_id
+                                : std::random_device{}() * 0x100000001ull ^
+                                      static_cast<std::uint64_t>(Clock::now().time_since_epoch().count());
   const int n = static_cast<int>(scenario.uavs.size());
   lease_s = liveliness_lease_for(n);
   sizing = QosSizing{n, options.mode, 8};
@@ -274,7 +285,10 @@ std::optional<ExitCode> SwarmSimApp::Impl::start_dds() {
       on_control(c, i);
     };
     control_listener.on_liveliness = [this](const fdds::LivelinessChangedStatus& st) {
-      on_control_liveliness(st);
+      on_agent_liveliness(st);
+    };
+    status_listener.on_liveliness = [this](const fdds::LivelinessChangedStatus& st) {
+      on_agent_liveliness(st);
     };
     scenario_writer = node->make_writer(TopicId::kScenarioInfo, QosSizing{1, options.mode, 8});
     run_status_writer = node->make_writer(TopicId::kRunStatus, QosSizing{1, options.mode, 8});
@@ -314,14 +328,15 @@ std::optional<ExitCode> SwarmSimApp::Impl::start_dds() {
 // RunStatus: the phase and the UAVs with a live agent, written whenever either changes
 // (idl/swarm_msgs.idl), so that a joiner can tell whether its id is taken.
 void SwarmSimApp::Impl::publish_status(msgs::RunPhase phase, std::int64_t k) {
-  std::vector<std::int32_t> live;
+  std::vector<msgs::LiveUav> live;  // with their owners: agents accept rows and poses by them
   {
     std::lock_guard lock(m);
     for (std::size_t i = 0; i < seats->size(); ++i) {
-      if (seats->ready(i)) live.push_back(scenario.uavs[i].id);
+      if (seats->ready(i)) live.push_back(to_live_uav(scenario.uavs[i].id, seats->owner(i)));
     }
   }
-  std::sort(live.begin(), live.end());
+  std::sort(live.begin(), live.end(),
+            [](const msgs::LiveUav& a, const msgs::LiveUav& b) { return a.uav_id() < b.uav_id(); });
   if (status_written && phase == status.phase() && live == status.live_uavs()) return;
   status.phase(phase);
   status.tick(k);
@@ -338,6 +353,7 @@ std::optional<ExitCode> SwarmSimApp::Impl::gather_agents() {
     const auto deadline = after(join_start, options.join_timeout_s);
     while (!seats->all_ready() && !stop.load() && Clock::now() < deadline) {
       cv.wait_for(lock, std::chrono::milliseconds(50));
+      log_seat_events(seats->confirm_losses(Clock::now()));  // a claim that lapsed frees its seat
       lock.unlock();
       publish_status(msgs::RUN_GATHERING, -1);
       lock.lock();
@@ -591,6 +607,7 @@ std::optional<ExitCode> SwarmSimApp::Impl::finish() {
     stats.late_controls = late_controls;
     stats.lease_flaps = seats->lease_flaps();
     stats.rejected_controls = rejected;
+    stats.rejected_claims = rejected_claims;
     extra["mode"] = std::string(to_string(options.mode));
     extra["distributed"] = distributed_summary(stats);
     if (node->secure()) {  // docs/security.md

@@ -29,6 +29,8 @@ struct SimOptions {
                                        ///< (tick 0: at least join_timeout_s)
   double max_rate = 0.0;               ///< [ticks/s] lockstep: tick k starts no earlier than
                                        ///< k / max_rate s after tick 0 (0 = no cap)
+  std::uint64_t run_id = 0;            ///< 0: random; else this run id (`swarm run` chooses it
+                                       ///< and tells the agents: docs/trust.md)
   bool quiet = false;
   int progress_fd = -1;                ///< >= 0: JSON-lines progress here (sim/progress.hpp)
 };

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 
+#include "middleware/conversions.hpp"
 #include "middleware/transport_cli.hpp"
 #include "sim/progress.hpp"
 #include "sim/swarm_sim_app.hpp"
@@ -41,8 +42,15 @@ int main(int argc, char** argv) {
   app.add_option("--progress-fd", options.progress_fd,
                  "Write JSON-lines progress to this open file descriptor (sim/progress.hpp)")
       ->check(CLI::Range(3, 1 << 20));
+  std::string run_id;
+  app.add_option("--run-id", run_id, "Run id (hex; default random): swarm run chooses it and tells the agents");
   try {
     app.parse(argc, argv);
+    if (!run_id.empty()) {
+      const auto id = swarm::middleware::parse_run_id(run_id);
+      if (!id) throw CLI::ValidationError("--run-id", "must be 1-16 hex digits, not 0");
+      options.run_id = *id;
+    }
     for (const std::string& s : sets) options.sets.push_back(swarm::parse_override(s));
     if (options.max_rate > 0.0 && mode == "realtime") {
       throw CLI::ValidationError("--max-rate", "is a lockstep option (realtime runs at 1 / dt)");

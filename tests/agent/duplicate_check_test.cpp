@@ -27,14 +27,6 @@ Kind at(const DuplicateEvidence& e, int ms, const DuplicateDeadlines& d = kDeadl
   return judge_duplicate(e, d, t0 + milliseconds(ms)).kind;
 }
 
-TEST(DuplicateCheck, AReadyAgentWithTheIdIsRefusedAtOnce) {
-  DuplicateEvidence e = in_phase(RunPhaseSeen::kNone, false);
-  e.ready_seen = true;
-  const auto v = judge_duplicate(e, kDeadlines, t0 + milliseconds(5));
-  EXPECT_EQ(v.kind, Kind::kRefuse);
-  EXPECT_NE(v.why.find("READY"), std::string::npos);
-}
-
 TEST(DuplicateCheck, AFreeIdJoinsAfterTheCheckPeriod) {
   for (RunPhaseSeen phase : {RunPhaseSeen::kGathering, RunPhaseSeen::kRunning}) {
     const DuplicateEvidence e = in_phase(phase, false);

@@ -44,7 +44,7 @@ PoseSample pose(int uav, std::int64_t tick) {
 // An inbox at tick k (announced, in the roster), with kB owning UAV 2.
 Inbox running_at(std::int64_t k, bool lockstep = true) {
   Inbox in(config(lockstep));
-  in.owner_ready(2, kB);
+  in.set_owner(2, kB);
   in.announce(k);
   in.begin_tick(k);
   in.joined_roster();
@@ -110,23 +110,47 @@ TEST(Inbox, DropsTheOldestKeptEarlySampleAsFutureWhenFull) {
   EXPECT_EQ(in.stats().rejected_future_tick, 1u);
 }
 
-TEST(Inbox, HoldsARowFromANewSenderUntilItsReadyArrives) {
+TEST(Inbox, HoldsARowFromANewSenderUntilTheSimNamesItTheOwner) {
   Inbox in = running_at(10);
   const Decision d = in.offer_row(row(2, 10), kC);  // kB owns 2; kC is its restarted agent
   EXPECT_EQ(d.verdict, Verdict::kHeldForOwner);
   EXPECT_EQ(d.reason, Reason::kNotOwner);
   EXPECT_EQ(in.stats().rejected_not_owner, 1u);
   EXPECT_EQ(in.row(10, 2), nullptr);
-  EXPECT_EQ(in.owner_ready(2, kC), 1u);
+  EXPECT_EQ(in.set_owners({{2, kC}}), 1u);  // the sim's RunStatus names kC
   EXPECT_NE(in.row(10, 2), nullptr);
   // The old owner is refused (and held) from now on.
   EXPECT_EQ(in.offer_row(row(2, 11), kB).verdict, Verdict::kHeldForOwner);
+  EXPECT_EQ(in.stats().rejected_not_owner, 2u);
 }
 
-TEST(Inbox, AcceptsFromAnyoneWhileNoReadyWasSeen) {
+// Before the sim's RunStatus names an owner nothing of that UAV is used, and nothing is
+// counted: a row may overtake the RunStatus. Held samples never claimed are counted once
+// they are dropped (bounded per sender, and in senders).
+TEST(Inbox, HoldsUncountedWhileNoOwnerIsKnownAndCountsWhatIsDropped) {
   Inbox in(config());
-  EXPECT_EQ(in.offer_row(row(3, 0), kA).verdict, Verdict::kAccepted);
-  EXPECT_EQ(in.offer_pose(pose(3, 0), kA).verdict, Verdict::kAccepted);
+  EXPECT_EQ(in.offer_row(row(3, 0), kA).verdict, Verdict::kHeldForOwner);
+  EXPECT_EQ(in.offer_pose(pose(3, 0), kA).verdict, Verdict::kHeldForOwner);
+  EXPECT_EQ(in.row(0, 3), nullptr);
+  EXPECT_EQ(in.stats().rejected_not_owner, 0u);
+  EXPECT_EQ(in.set_owners({{2, kB}, {3, kA}}), 2u);
+  EXPECT_NE(in.row(0, 3), nullptr);
+  EXPECT_NE(in.pose(0, 3), nullptr);
+
+  Inbox lost(config());  // UAV 3 has no owner (its agent lost): a stranger's rows pile up
+  for (std::size_t i = 0; i < Inbox::kMaxHeldPerSender + 2; ++i) lost.offer_row(row(3, 0), kC);
+  EXPECT_EQ(lost.stats().rejected_not_owner, 2u);
+  for (std::size_t b = 10; b < 10 + Inbox::kMaxHeldSenders; ++b) lost.offer_row(row(3, 0), SenderKey{static_cast<std::uint8_t>(b)});
+  EXPECT_EQ(lost.stats().rejected_not_owner, 3u);  // kC and 63 more held, the 65th refused
+}
+
+TEST(Inbox, OwnersAreExactlyTheSimsTable) {
+  Inbox in = running_at(10);
+  in.set_owners({{3, kC}});  // UAV 2's agent lost: no owner of 2 any more
+  EXPECT_EQ(in.offer_row(row(2, 10), kB).verdict, Verdict::kHeldForOwner);
+  EXPECT_EQ(in.offer_row(row(3, 10), kC).verdict, Verdict::kAccepted);
+  EXPECT_EQ(in.offer_row(row(3, 10), kB).verdict, Verdict::kHeldForOwner);
+  EXPECT_EQ(in.stats().rejected_not_owner, 1u);  // only the one for an owned UAV
 }
 
 TEST(Inbox, PosesOfAnOlderTickFromTheirOwnerAreAReplay) {

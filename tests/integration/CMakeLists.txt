@@ -2,12 +2,12 @@
 # its own domain (loopback only), every wait bounded, every child reaped. RUN_SERIAL: two
 # swarms of up to 25 processes at once on CI's 2 cores starve each other's liveliness.
 #
-# DDS domains: SWARM_TEST_DOMAIN_BASE + an offset 0..23 per test, so that two build trees
+# DDS domains: SWARM_TEST_DOMAIN_BASE + an offset 0..24 per test, so that two build trees
 # (the default and the asan preset: 1 and 22) run side by side without talking to each
-# other — except the default tree's offsets 21..23 (domains 22..24), which are the asan
-# tree's offsets 0..2: the two trees' suites run one after the other (tools/test.sh) or under
-# the lock. Both spans stay inside 1..45: clear of domain 0 (a user's default), of the
-# benchmarks' 43..99 (but for the asan tree's offsets 21..23 = 43..45; benchmarks run in the
+# other — except the default tree's offsets 21..24 (domains 22..25), which are the asan
+# tree's offsets 0..3: the two trees' suites run one after the other (tools/test.sh) or under
+# the lock. Both spans stay inside 1..46: clear of domain 0 (a user's default), of the
+# benchmarks' 43..99 (but for the asan tree's offsets 21..24 = 43..46; benchmarks run in the
 # default tree only) and 150, and of Linux's ephemeral ports (domains 0..100, see
 # ephemeral_port_warning). Offsets:
 #   0-5 lockstep_equality (fig2 fig3 fig4 fig5 moving_targets swarm_24x4; obstacles_static 4,
@@ -20,10 +20,11 @@
 #      bad key material, refused before any participant exists)
 #   21, 22 the live view (tests/viewer: live_browser_test, live_cli_test)
 #   23 secure swarm (tests/security: DDS Security, a stranger and an impostor)
+#   24 trust: a stranger speaking for the sim and for other UAVs (trust_test)
 set(SWARM_TEST_DOMAIN_BASE 1 CACHE STRING
-    "First DDS domain of the multi-process tests (the tests use BASE .. BASE + 23)")
-if(NOT SWARM_TEST_DOMAIN_BASE MATCHES "^[0-9]+$" OR SWARM_TEST_DOMAIN_BASE GREATER 208)
-  message(FATAL_ERROR "SWARM_TEST_DOMAIN_BASE must be 0..208 (domains up to BASE + 23 <= 231)")
+    "First DDS domain of the multi-process tests (the tests use BASE .. BASE + 24)")
+if(NOT SWARM_TEST_DOMAIN_BASE MATCHES "^[0-9]+$" OR SWARM_TEST_DOMAIN_BASE GREATER 207)
+  message(FATAL_ERROR "SWARM_TEST_DOMAIN_BASE must be 0..207 (domains up to BASE + 24 <= 231)")
 endif()
 
 add_library(swarm_test_support STATIC child_process.cpp swarm_test_support.cpp)
@@ -54,6 +55,7 @@ endfunction()
 swarm_add_integration_test(lockstep_equality_test)
 swarm_add_integration_test(faults_test swarm_test_probe)
 swarm_add_integration_test(wire_input_test swarm_test_probe)
+swarm_add_integration_test(trust_test swarm_test_probe)
 swarm_add_integration_test(custom_agent_test)
 add_dependencies(custom_agent_test custom_agent)
 swarm_add_integration_test(process_negatives_test)

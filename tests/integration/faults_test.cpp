@@ -67,10 +67,14 @@ class RunStatusObserver {
     std::unique_lock lock(m_);
     return cv_.wait_for(lock, timeout, [&] {
       return std::any_of(seen_.begin(), seen_.end(), [&](const msgs::RunStatus& st) {
-        return st.phase() == phase &&
-               std::vector<int>(st.live_uavs().begin(), st.live_uavs().end()) == live;
+        return st.phase() == phase && ids(st) == live;
       });
     });
+  }
+  static std::vector<int> ids(const msgs::RunStatus& st) {
+    std::vector<int> out;
+    for (const msgs::LiveUav& live : st.live_uavs()) out.push_back(live.uav_id());
+    return out;
   }
   std::string dump() {
     std::lock_guard lock(m_);
@@ -78,7 +82,7 @@ class RunStatusObserver {
     for (const auto& st : seen_) {
       out += "phase " + std::to_string(static_cast<int>(st.phase())) + " tick " +
              std::to_string(st.tick()) + " live";
-      for (int id : st.live_uavs()) out += " " + std::to_string(id);
+      for (int id : ids(st)) out += " " + std::to_string(id);
       out += "\n";
     }
     return out;

@@ -79,9 +79,11 @@ std::filesystem::path LocalSwarm::agent_log(int id, const std::string& suffix) c
   return dir_ / "logs" / ("agent_" + std::to_string(id) + suffix + ".log");
 }
 
-void LocalSwarm::start_agent(int id, const std::string& binary, const std::string& log_suffix) {
+void LocalSwarm::start_agent(int id, const std::string& binary, const std::string& log_suffix,
+                             const std::vector<std::string>& extra) {
   std::vector<std::string> argv{(bin_dir() / binary).string(), "--id", std::to_string(id),
                                 "--domain", std::to_string(domain_)};
+  argv.insert(argv.end(), extra.begin(), extra.end());
   if (auto it = agents_.find(id); it != agents_.end()) {
     retired_.push_back(std::move(it->second));
     agents_.erase(it);
@@ -127,11 +129,25 @@ nlohmann::json run_in_process_reference(const std::string& scenario,
 std::map<std::string, long> agent_rejections(const std::filesystem::path& log) {
   std::map<std::string, long> out;
   const std::string text = read_file(log);
-  const std::regex line(R"(rejected (\d+) \(nonfinite (\d+), unknown id (\d+), stale tick (\d+), future tick (\d+), malformed (\d+), not owner (\d+)\))");
+  const std::regex line(R"(rejected (\d+) \(nonfinite (\d+), unknown id (\d+), stale tick (\d+), future tick (\d+), malformed (\d+), not owner (\d+), not sim (\d+)\))");
   std::smatch m;
   if (std::regex_search(text, m, line)) {
-    const char* names[] = {"total", "nonfinite", "unknown_id", "stale", "future", "malformed", "not_owner"};
-    for (int i = 0; i < 7; ++i) out[names[i]] = std::stol(m[i + 1]);
+    const char* names[] = {"total", "nonfinite", "unknown_id", "stale", "future", "malformed", "not_owner", "not_sim"};
+    for (int i = 0; i < 8; ++i) out[names[i]] = std::stol(m[i + 1]);
+  }
+  return out;
+}
+
+std::map<std::string, long> agent_sim_topic_counts(const std::filesystem::path& log) {
+  std::map<std::string, long> out;
+  const std::string text = read_file(log);
+  const std::regex line(R"(sim topics: not from the run's sim \(rejected\): scenario info (\d+), run status (\d+), tick info (\d+), uav state (\d+); of other runs \(ignored\): scenario info (\d+), run status (\d+), tick info (\d+), uav state (\d+))");
+  std::smatch m;
+  if (std::regex_search(text, m, line)) {
+    const char* names[] = {"not_sim.scenario_info", "not_sim.run_status", "not_sim.tick_info",
+                           "not_sim.uav_state", "other_run.scenario_info", "other_run.run_status",
+                           "other_run.tick_info", "other_run.uav_state"};
+    for (int i = 0; i < 8; ++i) out[names[i]] = std::stol(m[i + 1]);
   }
   return out;
 }

@@ -33,7 +33,7 @@ bool short_runs();
 /// every build tree that may run beside another, e.g. the asan preset) + `offset`, offset
 /// 0..kMaxDomainOffset. Each multi-process test has its own offset (the table in
 /// tests/integration/CMakeLists.txt), so no two tests — of one tree or of two — share one.
-inline constexpr int kMaxDomainOffset = 21;
+inline constexpr int kMaxDomainOffset = 24;
 int test_domain(int offset);
 
 /// The folder of one test's files: test_tmp_root() / name (tests/support/test_dir.hpp:
@@ -55,7 +55,7 @@ class LocalSwarm {
   void start_sim(const std::string& scenario, const std::vector<std::string>& sets = {},
                  const std::vector<std::string>& extra = {});
   void start_agent(int id, const std::string& binary = "swarm-agent",
-                   const std::string& log_suffix = "");
+                   const std::string& log_suffix = "", const std::vector<std::string>& extra = {});
   ChildProcess& sim() { return *sim_; }
   ChildProcess& agent(int id) { return agents_.at(id); }
   std::filesystem::path agent_log(int id, const std::string& suffix = "") const;
@@ -79,7 +79,11 @@ nlohmann::json run_in_process_reference(const std::string& scenario,
                                         const std::vector<std::string>& sets,
                                         const std::filesystem::path& out);
 
-/// Parses an agent's final "rejected N (...)" line into {reason: count}.
+/// Parses an agent's final "rejected N (...)" line into {reason: count} ("total",
+/// "nonfinite", ..., "not_owner", "not_sim").
 std::map<std::string, long> agent_rejections(const std::filesystem::path& log);
+/// Parses an agent's final "sim topics: ..." line: {"not_sim.<topic>", "other_run.<topic>"}
+/// for topic scenario_info, run_status, tick_info, uav_state.
+std::map<std::string, long> agent_sim_topic_counts(const std::filesystem::path& log);
 
 }  // namespace swarm::testing

@@ -41,6 +41,44 @@ TEST(Seats, ASecondClaimOnAnOwnedSeatIsRefused) {
   EXPECT_TRUE(s.owned_by(0, kA));
 }
 
+// A participant flies one UAV: a stranger cannot take every free seat (docs/trust.md).
+TEST(Seats, OneSeatPerParticipant) {
+  Seats s(3, 0.3);
+  EXPECT_EQ(s.on_ready(0, kA, t0), Seats::Event::kReady);
+  EXPECT_EQ(s.on_ready(1, kA, t0), Seats::Event::kOtherSeat);
+  EXPECT_FALSE(s.ready(1));
+  EXPECT_EQ(s.on_ready(1, kB, t0), Seats::Event::kReady);
+  // Lost by its lease it may come back: still its one seat.
+  s.on_lease_change(kA, 1, 0, t0 + 1s);
+  s.confirm_losses(t0 + 2s);
+  EXPECT_EQ(s.on_ready(2, kA, t0 + 2s), Seats::Event::kOtherSeat);
+  EXPECT_EQ(s.owner(1), kB);
+}
+
+// A writer deleted while alive (its participant left) counts as an expiry (alive -1,
+// not alive 0); one that goes after it expired changes nothing more.
+TEST(Seats, AWriterThatGoesWhileAliveIsALossOnceConfirmed) {
+  Seats s(1, 0.3);
+  s.on_ready(0, kA, t0);
+  EXPECT_TRUE(s.on_lease_change(kA, 0, -1, t0 + 1s).empty());
+  EXPECT_EQ(lost_seats(s.confirm_losses(t0 + 1s + 300ms)), std::vector<std::size_t>{0});
+  EXPECT_TRUE(s.on_lease_change(kA, -1, 0, t0 + 2s).empty());
+  EXPECT_FALSE(s.ready(0));
+}
+
+// A claim that lapsed before tick 0 (a stranger's READY, then silence): the seat is free for
+// the real agent, and the run records neither a loss nor a rejoin.
+TEST(Seats, ASeatLostAndRetakenBeforeTheLossIsAppliedIsNoLoss) {
+  Seats s(1, 0.3);
+  s.on_ready(0, kA, t0);
+  s.on_lease_change(kA, 1, 0, t0 + 1s);
+  EXPECT_EQ(lost_seats(s.confirm_losses(t0 + 2s)), std::vector<std::size_t>{0});
+  EXPECT_EQ(s.on_ready(0, kB, t0 + 3s), Seats::Event::kReady);
+  EXPECT_TRUE(s.take_losses().empty());
+  EXPECT_TRUE(s.take_rejoins().empty());
+  EXPECT_TRUE(s.owned_by(0, kB));
+}
+
 TEST(Seats, LeavingIsAPendingLossAndANewAgentRejoins) {
   Seats s(1, 0.3);
   s.on_ready(0, kA, t0);
