@@ -137,5 +137,25 @@ TEST(Conversions, ScenarioInfoRefusesWhatTheWireCannotCarry) {
   EXPECT_EQ(refused_key(s), "");
 }
 
+// The owner table crosses the wire in RunStatus: uav id and participant, in id order.
+TEST(Conversions, OwnersRoundTripThroughRunStatus) {
+  const SenderKey a{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+  const SenderKey b{0xff};
+  msgs::RunStatus st;
+  st.live_uavs({to_live_uav(2, a), to_live_uav(5, b), to_live_uav(2, b)});  // 2 repeated
+  const std::map<int, SenderKey> owners = owners_from_msg(st);
+  EXPECT_EQ(owners, (std::map<int, SenderKey>{{2, a}, {5, b}}));  // the first of a repeat
+  EXPECT_TRUE(owners_from_msg(msgs::RunStatus{}).empty());
+}
+
+TEST(Conversions, RunIdsAreOneToSixteenHexDigitsNotZero) {
+  EXPECT_EQ(parse_run_id("5eed0f7e57"), 0x5eed0f7e57u);
+  EXPECT_EQ(parse_run_id("FFFFFFFFFFFFFFFF"), 0xffffffffffffffffu);
+  EXPECT_EQ(parse_run_id("1"), 1u);
+  for (const char* bad : {"", "0", "000", "12345678901234567", "0x12", "12g", "-1", " 1"}) {
+    EXPECT_EQ(parse_run_id(bad), std::nullopt) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace swarm::middleware

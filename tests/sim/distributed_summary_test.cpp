@@ -19,6 +19,7 @@ TEST(DistributedSummary, LatencyPercentilesMissedControlsAndCounters) {
   s.losses.push_back({1, 4, 0.04, 0.8});
   s.missed_controls = {{1, 3}, {2, 0}};
   s.rejected_controls.future = 5;
+  s.rejected_claims.second_seat = 2;
   const nlohmann::json j = distributed_summary(s);
   EXPECT_EQ(j["run_id"], 0xabc);
   EXPECT_EQ(j["domain"], 7);
@@ -34,6 +35,7 @@ TEST(DistributedSummary, LatencyPercentilesMissedControlsAndCounters) {
   EXPECT_DOUBLE_EQ(j["missed_fraction"].get<double>(), 3.0 / 20.0);
   EXPECT_EQ(j["rejected_controls"]["future"], 5);
   EXPECT_EQ(j["rejected_controls"]["nonfinite"], 0);
+  EXPECT_EQ(j["rejected_claims"], (nlohmann::json{{"unknown_id", 0}, {"taken", 0}, {"second_seat", 2}}));
 }
 
 TEST(DistributedSummary, TablesCountIncompleteDecisionsAndRowAges) {
