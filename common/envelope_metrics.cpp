@@ -8,6 +8,16 @@ namespace swarm {
 EnvelopeMetrics::EnvelopeMetrics(const Scenario& scenario)
     : scenario_(scenario), limits_(VehicleLimits::from_params(scenario.params)) {
   active_ = limits_.active || !scenario.obstacles.empty();
+  own_.resize(scenario.uavs.size());
+  own_extremes_.resize(scenario.uavs.size());
+  for (std::size_t i = 0; i < scenario.uavs.size(); ++i) {
+    if (!scenario.uavs[i].limits.any()) continue;
+    const VehicleLimits l = VehicleLimits::for_uav(scenario.params, scenario.uavs[i]);
+    if (l == limits_) continue;
+    own_[i] = l;
+    any_own_ = true;
+    active_ = active_ || l.active;
+  }
   trackers_.resize(scenario.uavs.size());
   clearance_.resize(scenario.obstacles.size());
 }
@@ -40,13 +50,7 @@ void EnvelopeMetrics::observe(double t, bool final_tick, const std::vector<Envel
   for (std::size_t i = 0; i < samples.size() && i < trackers_.size(); ++i) {
     const EnvelopeSample& s = samples[i];
     if (!s.active) continue;
-    const double v = s.x[kV];
-    max_v_ = seen_ ? std::max(max_v_, v) : v;
-    min_v_ = seen_ ? std::min(min_v_, v) : v;
-    max_omega_ = std::max(max_omega_, std::abs(s.x[kOmega]));
-    max_vz_ = std::max(max_vz_, std::abs(s.x[kVz]));
-    if (!final_tick) max_u_ = max_u_.cwiseMax(s.u.cwiseAbs());
-    seen_ = true;
+    (own_[i] ? own_extremes_[i] : swarm_).observe(s, final_tick);
     observe_stuck(t, s, trackers_[i], events);
     for (std::size_t o = 0; o < obstacles.size(); ++o) {
       const double h = clearance_margin(obstacles[o], body_position(s.x));
@@ -60,17 +64,41 @@ void EnvelopeMetrics::observe(double t, bool final_tick, const std::vector<Envel
   }
 }
 
-nlohmann::json EnvelopeMetrics::summary() const {
+void EnvelopeMetrics::Extremes::observe(const EnvelopeSample& s, bool final_tick) {
+  const double v = s.x[kV];
+  max_v = seen ? std::max(max_v, v) : v;
+  min_v = seen ? std::min(min_v, v) : v;
+  max_omega = std::max(max_omega, std::abs(s.x[kOmega]));
+  max_vz = std::max(max_vz, std::abs(s.x[kVz]));
+  if (!final_tick) max_u = max_u.cwiseMax(s.u.cwiseAbs());
+  seen = true;
+}
+
+nlohmann::json EnvelopeMetrics::Extremes::summary(const VehicleLimits& l) const {
   using nlohmann::json;
   const auto bound = [](double b) { return std::isfinite(b) ? json(b) : json(nullptr); };
+  return {{"v", {{"min", min_v}, {"max", max_v}, {"band", {bound(l.v_min), bound(l.v_max)}}}},
+          {"omega", {{"max_abs", max_omega}, {"bound", bound(l.omega_max)}}},
+          {"vz", {{"max_abs", max_vz}, {"bound", bound(l.vz_max)}}},
+          {"u1", {{"max_abs", max_u[0]}, {"bound", bound(l.u1_max)}}},
+          {"u2", {{"max_abs", max_u[1]}, {"bound", bound(l.u2_max)}}},
+          {"u3", {{"max_abs", max_u[2]}, {"bound", bound(l.u3_max)}}}};
+}
+
+nlohmann::json EnvelopeMetrics::summary() const {
+  using nlohmann::json;
   json out;
-  out["limits"] = {
-      {"v", {{"min", min_v_}, {"max", max_v_}, {"band", {bound(limits_.v_min), bound(limits_.v_max)}}}},
-      {"omega", {{"max_abs", max_omega_}, {"bound", bound(limits_.omega_max)}}},
-      {"vz", {{"max_abs", max_vz_}, {"bound", bound(limits_.vz_max)}}},
-      {"u1", {{"max_abs", max_u_[0]}, {"bound", bound(limits_.u1_max)}}},
-      {"u2", {{"max_abs", max_u_[1]}, {"bound", bound(limits_.u2_max)}}},
-      {"u3", {{"max_abs", max_u_[2]}, {"bound", bound(limits_.u3_max)}}}};
+  out["limits"] = swarm_.summary(limits_);
+  if (any_own_) {
+    json own = json::array();
+    for (std::size_t i = 0; i < own_.size(); ++i) {
+      if (!own_[i]) continue;
+      json j = own_extremes_[i].summary(*own_[i]);
+      j["uav"] = scenario_.uavs[i].id;
+      own.push_back(std::move(j));
+    }
+    out["uav_limits"] = std::move(own);
+  }
   json obstacles = json::array();
   for (std::size_t o = 0; o < scenario_.obstacles.size(); ++o) {
     const ObstacleSpec& spec = scenario_.obstacles[o];

@@ -64,14 +64,25 @@ class EnvelopeMetrics {
   void observe_stuck(double t, const EnvelopeSample& s, Tracker& tr,
                      std::vector<EnvelopeEvent>& events) const;
 
+  /// The extremes seen over the UAVs that fly one limit set.
+  struct Extremes {
+    double max_v = 0.0, min_v = 0.0, max_omega = 0.0, max_vz = 0.0;
+    InputVector max_u = InputVector::Zero();
+    bool seen = false;
+    void observe(const EnvelopeSample& s, bool final_tick);
+    nlohmann::json summary(const VehicleLimits& l) const;
+  };
+
   const Scenario& scenario_;
   bool active_ = false;
-  VehicleLimits limits_;
+  VehicleLimits limits_;                    ///< the swarm-wide set (params.limits)
   std::vector<Tracker> trackers_;
   std::vector<Clearance> clearance_;  ///< by obstacle (id order)
-  double max_v_ = 0.0, min_v_ = 0.0, max_omega_ = 0.0, max_vz_ = 0.0;
-  InputVector max_u_ = InputVector::Zero();
-  bool seen_ = false;
+  Extremes swarm_;                          ///< over the UAVs that fly limits_
+  /// By UAV (scenario order): its own set when it differs from limits_, else nullopt.
+  std::vector<std::optional<VehicleLimits>> own_;
+  std::vector<Extremes> own_extremes_;      ///< by UAV, used where own_ is set
+  bool any_own_ = false;
 };
 
 }  // namespace swarm

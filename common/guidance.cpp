@@ -1,5 +1,6 @@
 #include "common/guidance.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace swarm {
@@ -17,10 +18,33 @@ GuidanceConfig GuidanceConfig::from_scenario(const Scenario& scenario) {
   c.num_targets = static_cast<int>(scenario.targets.size());
   c.limits = VehicleLimits::from_params(p);
   c.governor = governor_radii(c.limits, p.k1, p.k2);
+  for (const UavSpec& u : scenario.uavs) {  // sorted by id
+    if (!u.limits.any()) continue;
+    const VehicleLimits own = VehicleLimits::for_uav(p, u);
+    if (own == c.limits) continue;
+    c.uav_limits.push_back(UavLimitSet{u.id, own, governor_radii(own, p.k1, p.k2)});
+  }
   c.obstacles = scenario.obstacles;
   c.obstacle_repulsion = ObstacleRepulsionParams{p.obstacle_kappa, p.obstacle_rs};
   c.dt = p.dt;
   return c;
+}
+
+const UavLimitSet* GuidanceConfig::own_limits(int uav_id) const {
+  if (uav_limits.empty()) return nullptr;
+  const auto it = std::lower_bound(uav_limits.begin(), uav_limits.end(), uav_id,
+                                   [](const UavLimitSet& s, int id) { return s.id < id; });
+  return it != uav_limits.end() && it->id == uav_id ? &*it : nullptr;
+}
+
+const VehicleLimits& GuidanceConfig::limits_for(int uav_id) const {
+  const UavLimitSet* own = own_limits(uav_id);
+  return own != nullptr ? own->limits : limits;
+}
+
+const GovernorRadii& GuidanceConfig::governor_for(int uav_id) const {
+  const UavLimitSet* own = own_limits(uav_id);
+  return own != nullptr ? own->governor : governor;
 }
 
 double footprint_distance(const Eigen::Vector3d& gamma, const TargetKinematics& target) {
@@ -53,7 +77,8 @@ GuidanceResult compute_guidance(int uav_id, double altitude_cmd, const StateVect
   out.target_index = target_index;
   out.ref = reference_for(field, target_index, altitude_cmd);
   out.Fr = repulsion_force(as_neighbour(uav_id, x, config.sensor), neighbours, config.repulsion);
-  if (config.obstacles.empty() && !config.limits.active) {
+  const VehicleLimits& limits = config.limits_for(uav_id);
+  if (config.obstacles.empty() && !limits.active) {
     out.control = compute_control(x, out.ref, out.Fr, config.sensor, config.vehicle, config.gains,
                                   config.rz_min);
     return out;
@@ -65,9 +90,9 @@ GuidanceResult compute_guidance(int uav_id, double altitude_cmd, const StateVect
     out.Fr += obstacle_repulsion(body_position(x), now, config.obstacle_repulsion);
   }
   out.control = governed_control(x, out.ref, out.Fr, config.sensor, config.vehicle, config.gains,
-                                 config.rz_min, config.limits, config.governor, config.dt);
+                                 config.rz_min, limits, config.governor_for(uav_id), config.dt);
   if (!next.empty() && out.control.status == ControlStatus::kOk) {
-    out.control.u = barrier_filter(x, out.control.u, now, next, config.limits, config.vehicle,
+    out.control.u = barrier_filter(x, out.control.u, now, next, limits, config.vehicle,
                                    config.dt, config.rz_min);
   }
   return out;

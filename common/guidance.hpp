@@ -18,6 +18,13 @@
 
 namespace swarm {
 
+/// A UAV whose resolved limits (VehicleLimits::for_uav) differ from the swarm-wide set.
+struct UavLimitSet {
+  int id = 0;
+  VehicleLimits limits;
+  GovernorRadii governor;
+};
+
 /// Everything constant over a run that the guidance needs, derived from a Scenario.
 struct GuidanceConfig {
   SensorGeometry sensor;
@@ -28,14 +35,25 @@ struct GuidanceConfig {
   AssignmentMethod assignment = AssignmentMethod::kGreedy;
   int num_targets = 0;
   // MODEL.md §11-§12 (inactive limits and no obstacles: the law of §3 unchanged).
-  VehicleLimits limits;
-  GovernorRadii governor;
+  VehicleLimits limits;   ///< the swarm-wide set (params.limits)
+  GovernorRadii governor;  ///< its governor radii
+  /// The UAVs with limits of their own that differ from `limits`, sorted by id (empty
+  /// without per-UAV limits: every UAV flies `limits`).
+  std::vector<UavLimitSet> uav_limits;
   std::vector<ObstacleSpec> obstacles;
   ObstacleRepulsionParams obstacle_repulsion;
   double dt = 0.01;  ///< [s]
 
   /// Throws std::invalid_argument if the scenario's φ is out of range (the loader checks).
   static GuidanceConfig from_scenario(const Scenario& scenario);
+
+  /// UAV uav_id's resolved limits and governor radii: its entry of uav_limits, else the
+  /// swarm-wide `limits` and `governor`.
+  const VehicleLimits& limits_for(int uav_id) const;
+  const GovernorRadii& governor_for(int uav_id) const;
+
+ private:
+  const UavLimitSet* own_limits(int uav_id) const;
 };
 
 /// Footprint-to-target xy distance [m]: sqrt(dx² + dy²).
@@ -61,7 +79,8 @@ struct GuidanceResult {
 /// field, and its neighbours (sorted by id; any superset of those in range). Never throws
 /// for finite inputs; a vehicle below the floor gets status kBelowAltitudeFloor and u = 0.
 /// With obstacles, Fr includes their repulsion (obstacle_repulsion at field.t) and the control
-/// passes the barrier filter; with limits the law is governed_control (MODEL.md §11-§12).
+/// passes the barrier filter; with limits the law is governed_control (MODEL.md §11-§12),
+/// each with this UAV's own limits (config.limits_for(uav_id)).
 GuidanceResult compute_guidance(int uav_id, double altitude_cmd, const StateVector& x,
                                 int target_index, const TargetField& field,
                                 std::span<const NeighbourBody> neighbours,

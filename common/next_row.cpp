@@ -12,7 +12,7 @@ std::optional<DistanceReport> predict_next_row(int uav_id, const StateVector& x,
                                                std::int64_t k) {
   const ScenarioParams& p = scenario.params;
   const VehicleStepResult next = step_vehicle(x, u, p.dt, VehicleParams{p.m, p.J}, p.rz_min,
-                                              VehicleLimits::from_params(p));
+                                              limits_of(scenario, uav_id));
   if (next.status != VehicleStatus::kActive) return std::nullopt;
   // t_{k+1} = (k + 1) dt, formed as the plant forms it (never accumulated).
   const double t_next = static_cast<double>(k + 1) * p.dt;

@@ -13,8 +13,8 @@
 namespace swarm {
 
 /// Row of UAV `uav_id` at tick k + 1, predicted at tick k from its state x (at t_k) and the
-/// control u it holds over the step: x' = step_vehicle(x, u, dt, {m, J}, rz_min, limits) of
-/// the scenario, then make_distance_report(uav_id, footprint of x', targets at t = (k + 1) dt).
+/// control u it holds over the step: x' = step_vehicle(x, u, dt, {m, J}, rz_min, limits) with
+/// the UAV's own resolved limits (limits_of), then make_distance_report(uav_id, footprint of x', targets at t = (k + 1) dt).
 /// nullopt if the step faults the vehicle (it then leaves the table at k + 1). Bit for bit
 /// the row the plant's state gives at k + 1 when the plant steps the same x and u (lockstep).
 /// Throws std::invalid_argument if the scenario's φ is out of range (the loader checks).

@@ -147,8 +147,8 @@ std::string suggestion(std::string_view name, std::span<const std::string_view> 
 constexpr std::string_view kTopKeys[] = {"name", "description", "params", "uavs", "targets",
                                          "links", "obstacles"};
 constexpr std::string_view kLinkKeys[] = {"loss", "delay_ticks", "range_m", "seed"};
-constexpr std::string_view kUavKeys[] = {"id", "x", "y", "z", "theta_deg",
-                                         "v",  "omega", "vz", "altitude_cmd"};
+constexpr std::string_view kUavKeys[] = {"id", "x",  "y",     "z",  "theta_deg",
+                                         "v",  "omega", "vz", "altitude_cmd", "limits"};
 constexpr std::string_view kTargetKeys[] = {"id", "x", "y", "z", "motion"};
 constexpr std::string_view kMotionKeys[] = {"type", "vx", "vy", "radius", "omega", "phase_deg"};
 constexpr std::string_view kStaticKeys[] = {"type"};
@@ -568,6 +568,8 @@ void check_hurwitz(const Context& ctx, const Field& f, const Eigen::Matrix3d& K)
   }
 }
 
+void check_number_rule(const Context& ctx, const Field& f, const ParamDescriptor& d, double v);
+
 /// The check of `d`'s rule on its value alone, e.g. "must be > 0 kg, got 0".
 void check_rule(const Context& ctx, const ParsedParams& pp, const ParamDescriptor& d) {
   const ScenarioParams& p = pp.params;
@@ -578,6 +580,12 @@ void check_rule(const Context& ctx, const ParsedParams& pp, const ParamDescripto
   }
   if (d.type == ParamType::kOptionalNumber && !(p.*d.optional_number)) return;
   const double v = d.type == ParamType::kOptionalNumber ? *(p.*d.optional_number) : p.*d.number;
+  check_number_rule(ctx, pp.at(d.key), d, v);
+}
+
+/// The check of number rule `d.rule` (not kAny, not kHurwitz) on value v given at f.
+void check_number_rule(const Context& ctx, const Field& f, const ParamDescriptor& d, double v) {
+  if (d.rule == ParamRule::kAny || d.rule == ParamRule::kHurwitz) return;
   const bool ok = d.rule == ParamRule::kPositive         ? v > 0.0
                   : d.rule == ParamRule::kNonNegative    ? v >= 0.0
                   : d.rule == ParamRule::kLeftOpenRange  ? (v > d.lo && v <= d.hi)
@@ -585,7 +593,7 @@ void check_rule(const Context& ctx, const ParsedParams& pp, const ParamDescripto
   if (ok) return;
   const std::string unit = d.unit == "deg" ? "degrees" : std::string(d.unit);
   const bool range = d.rule == ParamRule::kOpenRange || d.rule == ParamRule::kLeftOpenRange;
-  ctx.fail(pp.at(d.key), std::string(range ? "must lie in " : "must be ") +
+  ctx.fail(f, std::string(range ? "must lie in " : "must be ") +
                              param_rule_text(d) + (unit.empty() ? "" : " " + unit) +
                              std::string(d.why) + ", got " + shortest_number(v));
 }
@@ -649,13 +657,61 @@ Field require_list(const Context& ctx, const MapReader& root, std::string_view k
   return f;
 }
 
+/// One UAV as written (file order), for the checks after parsing: its mapping, its resolved
+/// limits (VehicleLimits::for_uav) and where its own `limits:` keys are.
+struct UavSource {
+  Field self;
+  UavSpec spec;
+  VehicleLimits limits;
+  std::map<std::string, Field, std::less<>> limit_fields;  ///< by key ("v_max")
+
+  /// The field of its own limits.KEY, or nullptr when params.limits gives that value.
+  const Field* own(std::string_view key) const {
+    const auto it = limit_fields.find(key);
+    return it == limit_fields.end() ? nullptr : &it->second;
+  }
+};
+
+/// A UAV's `limits:` mapping: the keys of params.limits, each with its table row's rule.
+UavLimitSpec parse_uav_limits(const Context& ctx, const Field& f, UavSource& src) {
+  static const std::vector<std::string_view> keys = param_keys_under("limits");
+  const MapReader m(ctx, f, keys, "limits (" + join(keys) + ")");
+  UavLimitSpec out;
+  for (const LimitKey& k : limit_keys()) {
+    const std::optional<Field> kf = m.get(k.key);
+    if (!kf) continue;
+    const double v = ctx.number(*kf);
+    const ParamDescriptor* d = find_param("limits." + std::string(k.key));
+    if (d != nullptr) check_number_rule(ctx, *kf, *d, v);
+    set_optional(out.*k.member, v);
+    src.limit_fields.emplace(std::string(k.key), *kf);
+  }
+  return out;
+}
+
+/// The resolved speed band of a UAV with its own v_min or v_max is not empty.
+void check_uav_band(const Context& ctx, const UavSource& src) {
+  const VehicleLimits& l = src.limits;
+  const Field* v_min = src.own("v_min");
+  const Field* v_max = src.own("v_max");
+  if ((v_min == nullptr && v_max == nullptr) || l.v_min <= l.v_max) return;
+  ctx.fail(v_min != nullptr ? *v_min : *v_max,
+           "the speed band is empty: v_min = " + shortest_number(l.v_min) + " m/s" +
+               (v_min == nullptr ? " (params.limits)" : "") + " exceeds v_max = " +
+               shortest_number(l.v_max) + " m/s" + (v_max == nullptr ? " (params.limits)" : ""));
+}
+
 std::vector<UavSpec> parse_uavs(const Context& ctx, const MapReader& root,
-                                const ScenarioParams& p) {
+                                const ScenarioParams& p, std::vector<UavSource>& sources) {
   const Field list = require_list(ctx, root, "uavs", "UAV", "UAVs");
   std::vector<UavSpec> uavs;
   std::map<int, Field> ids;
+  sources.clear();
+  sources.reserve(list.node.size());
   for (std::size_t i = 0; i < list.node.size(); ++i) {
-    const MapReader m(ctx, element(list, i), kUavKeys, "UAV fields");
+    UavSource src;
+    src.self = element(list, i);
+    const MapReader m(ctx, src.self, kUavKeys, "UAV fields");
     UavSpec u;
     const Field id = m.require("id");
     u.id = ctx.integer(id);
@@ -684,7 +740,12 @@ std::vector<UavSpec> parse_uavs(const Context& ctx, const MapReader& root,
                        it->second.path.substr(0, it->second.path.rfind('.')) + " on line " +
                        std::to_string(it->second.line) + ")");
     }
+    if (auto f = m.get("limits")) u.limits = parse_uav_limits(ctx, *f, src);
+    src.spec = u;
+    src.limits = VehicleLimits::for_uav(p, u);
+    check_uav_band(ctx, src);
     uavs.push_back(u);
+    sources.push_back(std::move(src));
   }
   std::stable_sort(uavs.begin(), uavs.end(),
                    [](const UavSpec& a, const UavSpec& b) { return a.id < b.id; });
@@ -771,27 +832,38 @@ constexpr std::string_view kObstacleKeys[] = {"id",     "shape",  "x",         "
 constexpr std::pair<std::string_view, ObstacleSpec::Shape> kShapeNames[] = {
     {"cylinder", ObstacleSpec::Shape::kCylinder}, {"sphere", ObstacleSpec::Shape::kSphere}};
 
-/// Cross-checks of params.limits: a non-empty speed band; the governor needs K = −k2 I.
-void validate_limits(const Context& ctx, const ParsedParams& pp) {
+/// Cross-checks of params.limits: a non-empty speed band; the governor needs K = −k2 I (with
+/// params.limits or any UAV's own limits).
+void validate_limits(const Context& ctx, const ParsedParams& pp,
+                     const std::vector<UavSource>& sources) {
   const ScenarioParams& p = pp.params;
   if (p.limit_v_min && p.limit_v_max && !(*p.limit_v_min <= *p.limit_v_max)) {
     ctx.fail(blame(ctx, pp, "limits.v_min", "limits.v_max"),
              "the speed band is empty: v_min = " + shortest_number(*p.limit_v_min) +
                  " m/s exceeds v_max = " + shortest_number(*p.limit_v_max) + " m/s");
   }
-  if (p.K && VehicleLimits::from_params(p).active) {
+  if (!p.K) return;
+  if (VehicleLimits::from_params(p).active) {
     ctx.fail(pp.at("K"), "the limited controller's governor (MODEL.md §11.2) is stated for "
                          "K = −k2 I: leave K out when params.limits is given");
   }
+  for (const UavSource& src : sources) {
+    if (!src.limits.active) continue;
+    ctx.fail(pp.at("K"), "the limited controller's governor (MODEL.md §11.2) is stated for "
+                         "K = −k2 I: leave K out when a UAV has limits (" + src.self.path +
+                         ".limits)");
+  }
 }
 
-/// Every UAV starts inside the limits (file order, so the message names the UAV as written).
-void check_starts_in_limits(const Context& ctx, const MapReader& root, const ScenarioParams& p) {
-  const VehicleLimits l = VehicleLimits::from_params(p);
-  if (!l.active) return;
-  const Field list = root.require("uavs");
-  for (std::size_t i = 0; i < list.node.size(); ++i) {
-    const Field uav = element(list, i);
+/// Every UAV starts inside its resolved limits (file order, so the message names the UAV as
+/// written).
+void check_starts_in_limits(const Context& ctx, const std::vector<UavSource>& sources) {
+  for (const UavSource& src : sources) {
+    const VehicleLimits& l = src.limits;
+    if (!l.active) continue;
+    const Field& uav = src.self;
+    const std::string of = src.spec.limits.any() ? uav.path + ".limits over params.limits"
+                                                 : std::string("params.limits");
     const MapReader m(ctx, uav, kUavKeys, "UAV fields");
     const auto check = [&](std::string_view key, double lo, double hi, const char* what) {
       const std::optional<Field> f = m.get(key);
@@ -800,7 +872,7 @@ void check_starts_in_limits(const Context& ctx, const MapReader& root, const Sce
       ctx.fail(f ? *f : Field{YAML::Node(), child_path(uav.path, key), uav.line},
                std::string("initial ") + what + " " + shortest_number(value) +
                    " lies outside the band [" + shortest_number(lo) + ", " + shortest_number(hi) +
-                   "] of params.limits");
+                   "] of " + of);
     };
     check("v", l.v_min, l.v_max, "speed");
     check("omega", -l.omega_max, l.omega_max, "yaw rate");
@@ -808,20 +880,38 @@ void check_starts_in_limits(const Context& ctx, const MapReader& root, const Sce
   }
 }
 
-/// What the barrier of MODEL.md §12.3 needs: finite u1_max and u3_max, v_min <= 0.
-void check_barrier_limits(const Context& ctx, const ParsedParams& pp) {
-  const ScenarioParams& p = pp.params;
-  if (!p.limit_u1_max) {
+/// What the barrier of MODEL.md §12.3 needs of every UAV's resolved limits: finite u1_max
+/// and u3_max, v_min <= 0. A missing bound is blamed on params.limits (the default every
+/// UAV falls back to), a v_min > 0 on where it is written.
+void check_barrier_limits(const Context& ctx, const ParsedParams& pp,
+                          const std::vector<UavSource>& sources) {
+  // A resolved bound is infinite exactly when neither params.limits nor the UAV gives it.
+  const auto lacking = [&](double VehicleLimits::* bound) -> const UavSource* {
+    for (const UavSource& src : sources) {
+      if (!std::isfinite(src.limits.*bound)) return &src;
+    }
+    return nullptr;
+  };
+  const auto which = [&](const UavSource* src) {
+    bool own = false;
+    for (const UavSource& s : sources) own = own || s.spec.limits.any();
+    return own ? " (UAV " + std::to_string(src->spec.id) + " has none of its own)" : std::string();
+  };
+  if (const UavSource* src = lacking(&VehicleLimits::u1_max)) {
     ctx.fail(pp.at("limits.u1_max"),
-             "obstacles need a thrust bound: the barrier (MODEL.md §12.3) brakes with u1_max");
+             "obstacles need a thrust bound: the barrier (MODEL.md §12.3) brakes with u1_max" +
+                 which(src));
   }
-  if (!p.limit_u3_max) {
+  if (const UavSource* src = lacking(&VehicleLimits::u3_max)) {
     ctx.fail(pp.at("limits.u3_max"), "obstacles need a vertical acceleration bound: the "
-                                     "barrier (MODEL.md §12.3) brakes with u3_max");
+                                     "barrier (MODEL.md §12.3) brakes with u3_max" + which(src));
   }
-  if (p.limit_v_min && *p.limit_v_min > 0.0) {
-    ctx.fail(pp.at("limits.v_min"), "must be <= 0 m/s with obstacles (the barrier brakes to a "
-                                    "stop), got " + shortest_number(*p.limit_v_min));
+  for (const UavSource& src : sources) {
+    if (!(src.limits.v_min > 0.0)) continue;
+    const Field* own = src.own("v_min");
+    ctx.fail(own != nullptr ? *own : pp.at("limits.v_min"),
+             "must be <= 0 m/s with obstacles (the barrier brakes to a stop), got " +
+                 shortest_number(src.limits.v_min));
   }
 }
 
@@ -844,9 +934,9 @@ ObstacleState obstacle_at_start(const ObstacleSpec& o) {
 /// No UAV starts inside an obstacle's clearance plus its own braking distance (§12.3).
 void check_starts_clear(const Context& ctx, const Field& f, const ObstacleSpec& o,
                         const std::vector<UavSpec>& uavs, const ScenarioParams& p) {
-  const VehicleLimits l = VehicleLimits::from_params(p);
   const ObstacleState st = obstacle_at_start(o);
   for (const UavSpec& u : uavs) {
+    const VehicleLimits l = VehicleLimits::for_uav(p, u);
     const double h = clearance_margin(st, Eigen::Vector3d(u.x, u.y, u.z));
     const double stop =
         braking_distance(u.v, l.u1_max / p.m, p.dt) + braking_distance(u.vz, l.u3_max, p.dt);
@@ -890,12 +980,13 @@ ObstacleSpec parse_obstacle(const Context& ctx, const Field& field, const Scenar
 
 /// The `obstacles:` list (may be empty), sorted by id; every start checked against each.
 std::vector<ObstacleSpec> parse_obstacles(const Context& ctx, const Field& list,
-                                          const ParsedParams& pp, const std::vector<UavSpec>& uavs) {
+                                          const ParsedParams& pp, const std::vector<UavSpec>& uavs,
+                                          const std::vector<UavSource>& sources) {
   if (list.node.IsNull()) return {};
   if (!list.node.IsSequence()) {
     ctx.fail(list, "expected a sequence of obstacles, got " + describe(list.node));
   }
-  if (list.node.size() > 0) check_barrier_limits(ctx, pp);
+  if (list.node.size() > 0) check_barrier_limits(ctx, pp, sources);
   std::vector<ObstacleSpec> out;
   std::map<int, Field> ids;
   for (std::size_t i = 0; i < list.node.size(); ++i) {
@@ -1128,12 +1219,13 @@ Scenario parse_scenario(const std::string& text, const std::string& source,
   const ParsedParams pp = parse_params(ctx, top.get("params"));
   validate_params(ctx, pp);
   s.params = pp.params;
-  s.uavs = parse_uavs(ctx, top, s.params);
+  std::vector<UavSource> sources;
+  s.uavs = parse_uavs(ctx, top, s.params, sources);
   s.targets = parse_targets(ctx, top);
   if (auto f = top.get("links")) s.links = parse_links(ctx, *f, s.params);
-  validate_limits(ctx, pp);
-  check_starts_in_limits(ctx, top, s.params);
-  if (auto f = top.get("obstacles")) s.obstacles = parse_obstacles(ctx, *f, pp, s.uavs);
+  validate_limits(ctx, pp, sources);
+  check_starts_in_limits(ctx, sources);
+  if (auto f = top.get("obstacles")) s.obstacles = parse_obstacles(ctx, *f, pp, s.uavs, sources);
   return s;
 }
 

@@ -36,6 +36,22 @@ struct TargetSpec {
   TargetMotionSpec motion;
 };
 
+/// A UAV's own `limits:` (MODEL.md §11): the keys of params.limits, each unset unless given.
+/// A set key overrides the swarm-wide value of params.limits for this UAV alone.
+struct UavLimitSpec {
+  std::optional<double> v_min, v_max;  ///< [m/s] planar speed band
+  std::optional<double> omega_max;     ///< [rad/s] |ω| bound
+  std::optional<double> vz_max;        ///< [m/s] |vz| bound
+  std::optional<double> u1_max;        ///< [N] |u1| bound
+  std::optional<double> u2_max;        ///< [N m] |u2| bound
+  std::optional<double> u3_max;        ///< [m/s^2] |u3| bound
+  std::optional<double> governor;      ///< η of the error governor
+  /// True when some key is given.
+  bool any() const {
+    return v_min || v_max || omega_max || vz_max || u1_max || u2_max || u3_max || governor;
+  }
+};
+
 struct UavSpec {
   int id = 0;
   double x = 0.0, y = 0.0, z = 0.0;  ///< [m] initial body position (z = altitude)
@@ -44,6 +60,7 @@ struct UavSpec {
   double omega = 0.0;                ///< [rad/s] initial yaw rate
   double vz = 0.0;                   ///< [m/s] initial climb rate
   double altitude_cmd = 0.0;         ///< [m] commanded altitude (defaults to params.altitude)
+  UavLimitSpec limits;               ///< its own `limits:` (none: params.limits alone)
 };
 
 /// A static or moving obstacle (MODEL.md §12). A cylinder stands on the ground: its axis is

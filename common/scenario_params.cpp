@@ -118,7 +118,9 @@ const ParamDescriptor kTable[] = {
      .number = &P::row_age_limit},
     {.key = "limits.v_min", .type = T::kOptionalNumber, .unit = "m/s",
      .also = "<= limits.v_max; <= 0 with obstacles",
-     .description = "speed band: lowest planar speed (MODEL.md §11); unset: unbounded",
+     .description = "speed band: lowest planar speed (MODEL.md §11); unset: unbounded. "
+                    "Every `limits.*` key is the swarm-wide default: a UAV's own `limits:` "
+                    "overrides it for that UAV",
      .optional_number = &P::limit_v_min},
     {.key = "limits.v_max", .type = T::kOptionalNumber, .unit = "m/s", .rule = R::kPositive,
      .description = "speed band: highest planar speed", .optional_number = &P::limit_v_max},

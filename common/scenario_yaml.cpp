@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/scenario_params.hpp"
+#include "common/vehicle_limits.hpp"
 
 namespace swarm {
 namespace {
@@ -69,7 +70,17 @@ std::string scenario_to_yaml(const Scenario& s) {
   for (const UavSpec& u : s.uavs) {
     y << "  - {id: " << u.id << ", x: " << num(u.x) << ", y: " << num(u.y) << ", z: " << num(u.z)
       << ", theta_deg: " << num(u.theta_deg) << ", v: " << num(u.v) << ", omega: " << num(u.omega)
-      << ", vz: " << num(u.vz) << ", altitude_cmd: " << num(u.altitude_cmd) << "}\n";
+      << ", vz: " << num(u.vz) << ", altitude_cmd: " << num(u.altitude_cmd);
+    if (u.limits.any()) {  // only the keys it gives: the rest still come from params.limits
+      std::string own;
+      for (const LimitKey& k : limit_keys()) {
+        if (const std::optional<double>& value = u.limits.*k.member) {
+          own += (own.empty() ? "" : ", ") + std::string(k.key) + ": " + num(*value);
+        }
+      }
+      y << ", limits: {" << own << "}";
+    }
+    y << "}\n";
   }
   y << "targets:\n";
   for (const TargetSpec& t : s.targets) {

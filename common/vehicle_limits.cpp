@@ -42,6 +42,49 @@ VehicleLimits VehicleLimits::from_params(const ScenarioParams& p) {
   return l;
 }
 
+std::span<const LimitKey> limit_keys() {
+  static constexpr LimitKey kKeys[] = {
+      {"v_min", &UavLimitSpec::v_min},         {"v_max", &UavLimitSpec::v_max},
+      {"omega_max", &UavLimitSpec::omega_max}, {"vz_max", &UavLimitSpec::vz_max},
+      {"u1_max", &UavLimitSpec::u1_max},       {"u2_max", &UavLimitSpec::u2_max},
+      {"u3_max", &UavLimitSpec::u3_max},       {"governor", &UavLimitSpec::governor}};
+  return kKeys;
+}
+
+VehicleLimits VehicleLimits::for_uav(const ScenarioParams& p, const UavSpec& u) {
+  VehicleLimits l = from_params(p);
+  const UavLimitSpec& own = u.limits;
+  if (!own.any()) return l;
+  const auto take = [&l](const std::optional<double>& value, double& into) {
+    if (!value) return;
+    into = *value;
+    l.active = true;
+  };
+  take(own.v_min, l.v_min);
+  take(own.v_max, l.v_max);
+  take(own.omega_max, l.omega_max);
+  take(own.vz_max, l.vz_max);
+  take(own.u1_max, l.u1_max);
+  take(own.u2_max, l.u2_max);
+  take(own.u3_max, l.u3_max);
+  if (own.governor) l.governor = *own.governor;
+  return l;
+}
+
+VehicleLimits limits_of(const Scenario& scenario, int uav_id) {
+  const auto it = std::lower_bound(scenario.uavs.begin(), scenario.uavs.end(), uav_id,
+                                   [](const UavSpec& u, int id) { return u.id < id; });
+  if (it == scenario.uavs.end() || it->id != uav_id) return VehicleLimits::from_params(scenario.params);
+  return VehicleLimits::for_uav(scenario.params, *it);
+}
+
+std::vector<VehicleLimits> uav_limits(const Scenario& scenario) {
+  std::vector<VehicleLimits> out;
+  out.reserve(scenario.uavs.size());
+  for (const UavSpec& u : scenario.uavs) out.push_back(VehicleLimits::for_uav(scenario.params, u));
+  return out;
+}
+
 InputBox feasible_inputs(const StateVector& x, const VehicleLimits& l, const VehicleParams& p,
                          double dt) {
   InputBox box;

@@ -3,8 +3,13 @@
 // and the two maps that keep a vehicle inside them: the feasible input box of one held step
 // and the state envelope the plant enforces. Without limits (VehicleLimits::active false)
 // nothing here is used and every run is bit-identical to one without a `limits` group.
+// Limits are resolved per UAV: a UAV's own `limits:` overrides params.limits key by key.
 
 #include <limits>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
 
 #include "common/scenario.hpp"
 #include "common/vehicle_state.hpp"
@@ -24,7 +29,27 @@ struct VehicleLimits {
 
   /// The `params.limits.*` values of a scenario (unset = unbounded; governor 0.8).
   static VehicleLimits from_params(const ScenarioParams& p);
+  /// UAV u's resolved limits: from_params(p) with every key u.limits sets replaced by its
+  /// value; active when either gives a limit. Without u.limits: from_params(p), bit for bit.
+  static VehicleLimits for_uav(const ScenarioParams& p, const UavSpec& u);
+
+  bool operator==(const VehicleLimits&) const = default;
 };
+
+/// The keys of a `limits:` mapping (params.limits and a UAV's own) in the parameter table's
+/// order, each with its UavLimitSpec member.
+struct LimitKey {
+  std::string_view key;                             ///< "v_min", ... ("limits." + key: table row)
+  std::optional<double> UavLimitSpec::* member = nullptr;
+};
+std::span<const LimitKey> limit_keys();
+
+/// Resolved limits of the scenario's UAV `uav_id` (for_uav of its UavSpec); an id that is
+/// not in scenario.uavs (sorted by id) gets from_params.
+VehicleLimits limits_of(const Scenario& scenario, int uav_id);
+
+/// Every UAV's resolved limits, index-aligned with scenario.uavs.
+std::vector<VehicleLimits> uav_limits(const Scenario& scenario);
 
 /// Component-wise lower and upper bounds of u.
 struct InputBox {

@@ -12,7 +12,7 @@ Plant::Plant(const Scenario& scenario)
       failsafe_ticks_(failsafe_.timeout_ticks(scenario.params.dt)),
       dt_(scenario.params.dt),
       rz_min_(scenario.params.rz_min),
-      limits_(VehicleLimits::from_params(scenario.params)) {
+      limits_(uav_limits(scenario)) {
   vehicles_.reserve(scenario.uavs.size());
   for (const UavSpec& u : scenario.uavs) {
     PlantVehicle v;
@@ -32,7 +32,7 @@ void Plant::step(std::span<const InputVector> controls, WorkerPool* pool) {
       PlantVehicle& v = vehicles_[i];
       if (v.status != VehicleStatus::kActive) continue;
       v.watch.resolve(controls[i], v.x, v.altitude_cmd, failsafe_, params_, failsafe_ticks_);
-      advance(v, controls[i]);
+      advance(i, controls[i]);
     }
   });
   ++tick_;
@@ -47,7 +47,7 @@ void Plant::step(std::span<const std::optional<InputVector>> controls) {
     if (v.status != VehicleStatus::kActive) continue;
     const InputVector u =
         v.watch.resolve(controls[i], v.x, v.altitude_cmd, failsafe_, params_, failsafe_ticks_);
-    advance(v, u);
+    advance(i, u);
   }
   ++tick_;
 }
@@ -58,8 +58,9 @@ InputVector Plant::control_for(std::size_t i, const std::optional<InputVector>& 
   return watch.resolve(control, v.x, v.altitude_cmd, failsafe_, params_, failsafe_ticks_);
 }
 
-void Plant::advance(PlantVehicle& v, const InputVector& u) {
-  const VehicleStepResult next = step_vehicle(v.x, u, dt_, params_, rz_min_, limits_);
+void Plant::advance(std::size_t i, const InputVector& u) {
+  PlantVehicle& v = vehicles_[i];
+  const VehicleStepResult next = step_vehicle(v.x, u, dt_, params_, rz_min_, limits_[i]);
   v.applied_u = next.u;
   v.x = next.x;
   v.status = next.status;

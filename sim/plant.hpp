@@ -60,7 +60,8 @@ class Plant {
   InputVector control_for(std::size_t i, const std::optional<InputVector>& control) const;
 
  private:
-  void advance(PlantVehicle& v, const InputVector& u);
+  /// Steps vehicles_[i] with u held, inside limits_[i].
+  void advance(std::size_t i, const InputVector& u);
 
   std::vector<PlantVehicle> vehicles_;
   VehicleParams params_;
@@ -68,7 +69,7 @@ class Plant {
   std::int64_t failsafe_ticks_;
   double dt_;
   double rz_min_;
-  VehicleLimits limits_;
+  std::vector<VehicleLimits> limits_;  ///< each vehicle's resolved limits (MODEL.md §11)
   std::int64_t tick_ = 0;
 };
 

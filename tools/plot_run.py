@@ -117,7 +117,9 @@ def read_summary(path):
 
 def read_envelope(summary, path):
     """summary.json's "envelope" (docs/outputs.md; only with limits or obstacles) as
-    {"obstacles": [...], "limits": {...} or None}; limits None when no bound is set."""
+    {"obstacles": [...], "limits": {...} or None}; limits None when no bound is set.
+    limits["own"] lists the UAVs with limits of their own (envelope.uav_limits), each a
+    set like limits with its "uav" id; empty without per-UAV limits."""
     env = summary.get("envelope")
     if env is None:
         return {"obstacles": [], "limits": None}
@@ -167,14 +169,12 @@ def read_envelope(summary, path):
             ob["motion"] = {"type": "static"}
         obstacles.append(ob)
 
-    limits = None
-    lim = env.get("limits")
-    if lim is not None:
+    def limit_set(lim, ctx0):
         if not isinstance(lim, dict):
-            raise InputError(f"{where}: 'limits' must be an object")
-        limits = {}
+            raise InputError(f"{ctx0}: expected an object")
+        out = {}
         for key in ("v", "omega", "vz", "u1", "u2", "u3"):
-            ctx = f"{where}.limits.{key}"
+            ctx = f"{ctx0}.{key}"
             d = lim.get(key)
             if not isinstance(d, dict):
                 raise InputError(f"{ctx}: expected an object")
@@ -184,15 +184,39 @@ def read_envelope(summary, path):
                     raise InputError(f"{ctx}: 'band' must be [v_min, v_max]")
                 lo, hi = (None if b is None else number({"b": b}, "b", f"{ctx}.band", True)
                           for b in band)
-                limits[key] = {"min": number(d, "min", ctx), "max": number(d, "max", ctx),
-                               "bounds": (lo, hi)}
+                out[key] = {"min": number(d, "min", ctx), "max": number(d, "max", ctx),
+                            "bounds": (lo, hi)}
             else:
-                limits[key] = {"max_abs": number(d, "max_abs", ctx),
-                               "bound": number(d, "bound", ctx, nullable=True)}
-        bounded = (any(b is not None for b in limits["v"]["bounds"])
-                   or any(limits[k]["bound"] is not None
-                          for k in ("omega", "vz", "u1", "u2", "u3")))
-        if not bounded:
+                out[key] = {"max_abs": number(d, "max_abs", ctx),
+                            "bound": number(d, "bound", ctx, nullable=True)}
+        return out
+
+    def bounded(ls):
+        return (any(b is not None for b in ls["v"]["bounds"])
+                or any(ls[k]["bound"] is not None for k in ("omega", "vz", "u1", "u2", "u3")))
+
+    limits = None
+    lim = env.get("limits")
+    if lim is not None:
+        if not isinstance(lim, dict):
+            raise InputError(f"{where}: 'limits' must be an object")
+        limits = limit_set(lim, f"{where}.limits")
+        # Per-UAV limits (MODEL.md §11): the UAVs whose own bounds differ, each with its
+        # own bounds and extremes; absent without per-UAV limits.
+        own = []
+        raw_own = env.get("uav_limits", [])
+        if not isinstance(raw_own, list):
+            raise InputError(f"{where}: 'uav_limits' must be a list")
+        for i, entry in enumerate(raw_own):
+            ctx = f"{where}.uav_limits[{i}]"
+            ls = limit_set(entry, ctx)
+            uav = entry.get("uav")
+            if not isinstance(uav, int) or isinstance(uav, bool):
+                raise InputError(f"{ctx}: 'uav' must be an integer")
+            ls["uav"] = uav
+            own.append(ls)
+        limits["own"] = own
+        if not bounded(limits) and not any(bounded(ls) for ls in own):
             limits = None
     return {"obstacles": obstacles, "limits": limits}
 
@@ -1082,6 +1106,8 @@ def plot_limits(plt, mpl, np, run, summary, limits, params, params_known):
             tt, yy = minmax_decimate(np, t, y[:, j], MAX_DRAWN_TICKS)
             ax.plot(tt, yy, "-", color=colours[j], lw=1.1 if N <= MANY_UAVS else 0.7)
         lim = limits[key]
+        own = limits.get("own", [])
+        swarm_flown = len(own) < N  # some UAV flies the swarm-wide set
         if key == "v":
             lo, hi = lim["bounds"]
             bounds = [(b, f"{name} = {b:g}", up)
@@ -1103,6 +1129,52 @@ def plot_limits(plt, mpl, np, run, summary, limits, params, params_known):
             note = f"every tick (summary.json): max {lim['max_abs']:.4g}"
             band = f"bound {b:g}" if b is not None else ""
             unbounded = "" if b is not None else " (unbounded)"
+        own_lines = []
+        if own:
+            # Each UAV's own bounds (envelope.uav_limits), one dashed line per distinct value
+            # in the colour of its first UAV; a value equal to a drawn swarm-wide bound is
+            # that line already. The extremes are over every UAV, each set's own.
+            if not swarm_flown:
+                bounds = []
+                band = ""
+            drawn = {round(bv, 12) for bv, _, _ in bounds}
+            by_value = {}
+            for ls in own:
+                if key == "v":
+                    lo_o, hi_o = ls["v"]["bounds"]
+                    vals_o = [(lo_o, "v_min", False), (hi_o, "v_max", True)]
+                else:
+                    bo = ls[key]["bound"]
+                    vals_o = [] if bo is None else (
+                        [(bo, sym, True)] + ([(-bo, sym, False)] if signed else []))
+                for value, name, upper in vals_o:
+                    if value is None or round(value, 12) in drawn:
+                        continue
+                    by_value.setdefault((value, name, upper), []).append(ls["uav"])
+            index = {uid: j for j, uid in enumerate(run.ids)}
+            for (value, name, upper), uids in sorted(by_value.items(), key=lambda kv: kv[0][0]):
+                colour = colours[index[uids[0]]] if uids[0] in index else "black"
+                label = (f"{name} = {value:g} (UAV {', '.join(str(u) for u in uids)})"
+                         if upper or not signed or key == "v" else None)
+                own_lines.append((value, label, colour))
+            sets = ([lim] if swarm_flown else []) + [ls[key] for ls in own]
+            if key == "v":
+                seen_lo = min(d["min"] for d in sets)
+                seen_hi = max(d["max"] for d in sets)
+                note = f"every tick (summary.json): {seen_lo:.4g} to {seen_hi:.4g}"
+            else:
+                m_all = max(d["max_abs"] for d in sets)
+                seen_lo, seen_hi = (-m_all, m_all) if signed else (0.0, m_all)
+                note = f"every tick (summary.json): max {m_all:.4g}"
+            if own_lines:
+                unbounded = ""
+                band = (band + "; " if band else "") + "own bounds dashed in the UAV's colour"
+        for value, label, colour in own_lines:
+            ax.axhline(value, color=colour, ls="--", lw=1.2, zorder=5)
+            if label:
+                ax.annotate(label, (0.0, value), xycoords=("axes fraction", "data"),
+                            xytext=(4, 3), textcoords="offset points", ha="left",
+                            va="bottom", fontsize=8, color=colour)
         for value, label, _ in bounds:
             ax.axhline(value, color="red", ls="--", lw=1.2, zorder=5)
             if label:
@@ -1111,7 +1183,7 @@ def plot_limits(plt, mpl, np, run, summary, limits, params, params_known):
                             va="bottom", fontsize=8, color="red")
         good = y[np.isfinite(y)]
         vals = [float(good.min()), float(good.max())] if good.size else []
-        vals += [seen_lo, seen_hi] + [b for b, _, _ in bounds]
+        vals += [seen_lo, seen_hi] + [b for b, _, _ in bounds] + [b for b, _, _ in own_lines]
         lo_y, hi_y = min(vals), max(vals)
         if not signed:
             lo_y = 0.0
@@ -1143,14 +1215,19 @@ def plot_limits(plt, mpl, np, run, summary, limits, params, params_known):
                  + subtitle_for(summary, run) + "\n" + how, fontsize=11)
     top = 0.86 if every == 1 else 0.845
     bound_h = Line2D([], [], color="red", ls="--", lw=1.2, label="bound (swarm-wide)")
+    extra = []
+    if limits.get("own"):
+        extra = [Line2D([], [], color="grey", ls="--", lw=1.2,
+                        label="a UAV's own bound\n(its colour)")]
     if N <= MANY_UAVS:
         handles = [Line2D([], [], color=colours[j], lw=2, label=f"UAV {run.ids[j]}")
-                   for j in range(N)] + [bound_h]
+                   for j in range(N)] + [bound_h] + extra
         fig.legend(handles=handles, loc="center right", fontsize=9, framealpha=0.9)
         fig.subplots_adjust(left=0.06, right=0.87, top=top, bottom=0.06, hspace=0.38,
                             wspace=0.16)
     else:
-        fig.legend(handles=[bound_h], loc="lower center", fontsize=9, framealpha=0.9)
+        fig.legend(handles=[bound_h] + extra, loc="lower center", fontsize=9, framealpha=0.9,
+                   ncol=1 + len(extra))
         fig.subplots_adjust(left=0.06, right=0.9, top=top, bottom=0.08, hspace=0.38,
                             wspace=0.16)
         add_uav_colourbar(plt, mpl, fig, list(axes.ravel()), colours, list(run.ids),

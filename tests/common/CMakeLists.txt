@@ -13,4 +13,4 @@ swarm_add_test(output_folder_test SOURCES output_folder_test.cpp DEPS swarm_outp
 # Vehicle limits and obstacles (MODEL.md §11-§12): property tests of the law and the barrier.
 swarm_add_test(envelope_test SOURCES envelope_test.cpp
   DEPS swarm_envelope swarm_obstacles swarm_target_motion LABELS unit)
-swarm_add_test(envelope_loader_test SOURCES envelope_loader_test.cpp DEPS swarm_scenario LABELS unit)
+swarm_add_test(envelope_loader_test SOURCES envelope_loader_test.cpp DEPS swarm_scenario swarm_vehicle_limits LABELS unit)

@@ -27,6 +27,12 @@ inline void expect_same_scenario(const Scenario& a, const Scenario& b) {
     EXPECT_EQ(std::tie(u.id, u.x, u.y, u.z, u.theta_deg, u.v, u.omega, u.vz, u.altitude_cmd),
               std::tie(v.id, v.x, v.y, v.z, v.theta_deg, v.v, v.omega, v.vz, v.altitude_cmd))
         << "uavs[" << i << "]";
+    const UavLimitSpec &l = u.limits, &k = v.limits;
+    EXPECT_EQ(std::tie(l.v_min, l.v_max, l.omega_max, l.vz_max, l.u1_max, l.u2_max, l.u3_max,
+                       l.governor),
+              std::tie(k.v_min, k.v_max, k.omega_max, k.vz_max, k.u1_max, k.u2_max, k.u3_max,
+                       k.governor))
+        << "uavs[" << i << "].limits";
   }
   ASSERT_EQ(a.targets.size(), b.targets.size());
   for (std::size_t i = 0; i < a.targets.size(); ++i) {

@@ -486,9 +486,9 @@ bool starts_outside_area(const Scenario& s, const UavSpec& u) {
 TEST(BuiltinScenarios, NamesAreTheShippedFiles) {
   const std::vector<std::string> names = builtin_scenario_names();
   const std::set<std::string> expected = {
-      "far_targets", "local_minimum", "moving_targets", "obstacles_moving", "obstacles_static",
-      "paper_fig2",  "paper_fig3",    "paper_fig4",     "paper_fig5",       "range_split",
-      "swarm_24x4"};
+      "far_targets", "local_minimum", "mixed_limits", "moving_targets", "obstacles_moving",
+      "obstacles_static", "paper_fig2", "paper_fig3", "paper_fig4", "paper_fig5",
+      "range_split", "swarm_24x4"};
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()), expected);
   EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
   EXPECT_NE(std::find(names.begin(), names.end(), kDefaultScenario), names.end());

@@ -29,11 +29,28 @@ TEST(ScenarioYaml, OverridesAndAwkwardValuesRoundTrip) {
 }
 
 TEST(ScenarioYaml, LimitsAndObstaclesRoundTrip) {
-  for (const char* name : {"far_targets", "obstacles_static", "obstacles_moving", "local_minimum"}) {
+  for (const char* name :
+       {"far_targets", "obstacles_static", "obstacles_moving", "local_minimum", "mixed_limits"}) {
     const Scenario s = load_scenario(name, {{"limits.governor", "0.7"}});
     ASSERT_TRUE(s.params.limit_v_max.has_value()) << name;
     expect_same_scenario(s, parse_scenario(scenario_to_yaml(s), "roundtrip"));
   }
+}
+
+TEST(ScenarioYaml, AUavsOwnLimitsAreWrittenKeyByKey) {
+  const Scenario s = load_scenario("mixed_limits");
+  ASSERT_TRUE(s.uavs[3].limits.any());
+  const std::string y = scenario_to_yaml(s);
+  EXPECT_NE(y.find(", limits: {v_max: 12, omega_max: 0.5, u1_max: 4}}\n"), std::string::npos) << y;
+  EXPECT_NE(y.find(", limits: {v_max: 12}}\n"), std::string::npos) << y;
+  // Only the keys given: the rest still come from params.limits on the agent side too.
+  const Scenario back = parse_scenario(y, "roundtrip");
+  EXPECT_FALSE(back.uavs[3].limits.v_min.has_value());
+  expect_same_scenario(s, back);
+  // A --set of the default reaches the UAVs without their own value only.
+  const Scenario set = parse_scenario(y, "roundtrip", {{"limits.omega_max", "0.7"}});
+  EXPECT_EQ(*set.uavs[3].limits.omega_max, 0.5);
+  EXPECT_EQ(*set.params.limit_omega_max, 0.7);
 }
 
 TEST(ScenarioYaml, WritesEveryParameterOfTheTable) {

@@ -64,7 +64,9 @@ INSTANTIATE_TEST_SUITE_P(
                       // inside ScenarioInfo's scenario text. Domains 4 and 5 again: the cases
                       // of this suite run one after another (RUN_SERIAL).
                       EqualityCase{"obstacles_static", {"t_end=25"}, 4},
-                      EqualityCase{"obstacles_moving", {"t_end=10"}, 5}),
+                      EqualityCase{"obstacles_moving", {"t_end=10"}, 5},
+                      // Per-UAV limits: each agent resolves its own from the same text.
+                      EqualityCase{"mixed_limits", {"t_end=20"}, 4}),
     [](const auto& info) { return info.param.scenario; });
 
 }  // namespace

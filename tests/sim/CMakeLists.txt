@@ -5,3 +5,4 @@ swarm_add_test(control_check_test SOURCES control_check_test.cpp DEPS swarm_cont
 swarm_add_test(distributed_summary_test SOURCES distributed_summary_test.cpp DEPS swarm_distributed_summary LABELS unit)
 # The shipped limits / obstacle scenarios in process (MODEL.md §11-§12).
 swarm_add_test(envelope_run_test SOURCES envelope_run_test.cpp DEPS swarm_in_process_run swarm_obstacles swarm_test_support_lib LABELS scenario)
+swarm_add_test(uav_limits_test SOURCES uav_limits_test.cpp DEPS swarm_in_process_run swarm_test_support_lib LABELS unit)

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "common/obstacles.hpp"
@@ -28,12 +29,14 @@ struct Flown {
 // Runs `name`, checking every applied control against the limits as the ticks go by.
 Flown fly(const std::string& name, const std::vector<ParamOverride>& sets = {}) {
   Flown f{load_scenario(name, sets), {}, {}};
-  const VehicleLimits l = VehicleLimits::from_params(f.scenario.params);
+  const std::vector<VehicleLimits> limits = uav_limits(f.scenario);  // each UAV's own
   const TestDir dir(name);
   RunRecorder recorder(f.scenario, dir.path(), 1);
   std::int64_t outside = 0;
   run_in_process(f.scenario, recorder, nullptr, {}, [&](const TickRecord& r) {
-    for (const UavTickRecord& u : r.uavs) {
+    for (std::size_t i = 0; i < r.uavs.size(); ++i) {
+      const UavTickRecord& u = r.uavs[i];
+      const VehicleLimits& l = limits[i];
       if (u.status != VehicleStatus::kActive) continue;
       if (!(std::abs(u.u[0]) <= l.u1_max && std::abs(u.u[1]) <= l.u2_max &&
             std::abs(u.u[2]) <= l.u3_max)) {
@@ -48,10 +51,10 @@ Flown fly(const std::string& name, const std::vector<ParamOverride>& sets = {}) 
 }
 
 void expect_states_inside(const Flown& f) {
-  const VehicleLimits l = VehicleLimits::from_params(f.scenario.params);
-  ASSERT_TRUE(l.active);
   std::int64_t outside = 0;
   for (const testing::TrajectoryRow& r : f.rows) {
+    const VehicleLimits l = limits_of(f.scenario, r.id);  // the UAV's own resolved set
+    ASSERT_TRUE(l.active) << "uav " << r.id;
     if (!(r.x[kV] >= l.v_min && r.x[kV] <= l.v_max && std::abs(r.x[kOmega]) <= l.omega_max &&
           std::abs(r.x[kVz]) <= l.vz_max)) {
       ++outside;
@@ -128,6 +131,37 @@ TEST(EnvelopeRun, TheLocalMinimumIsReportedStuck) {
   // Stopped in front of the obstacle: it never got past x = 0.
   EXPECT_LT(f.rows.back().x[kRx], 0.0);
   EXPECT_EQ(f.rows.back().x[kV], 0.0);
+}
+
+// Per-UAV limits (MODEL.md §11): UAVs 3 and 4 fly their own tighter v_max (4 also its own
+// ω_max and u1_max) while 1 and 2 cruise faster inside the swarm-wide set; all converge.
+TEST(EnvelopeRun, MixedLimitsEachUavInsideItsOwn) {
+  const Flown f = fly("mixed_limits");
+  expect_states_inside(f);
+  EXPECT_EQ(f.summary["status"], "completed");
+  EXPECT_TRUE(f.summary["events"].empty()) << f.summary["events"].dump();
+  for (const auto& u : f.summary["uavs"]) {
+    EXPECT_FALSE(u["convergence_time"].is_null()) << "uav " << u["id"];
+    EXPECT_LT(u["final_error_xy"].get<double>(), 1.0) << "uav " << u["id"];
+  }
+  std::map<int, double> max_v, max_omega;
+  for (const testing::TrajectoryRow& r : f.rows) {
+    max_v[r.id] = std::max(max_v[r.id], r.x[kV]);
+    max_omega[r.id] = std::max(max_omega[r.id], std::abs(r.x[kOmega]));
+  }
+  EXPECT_LE(max_v.at(3), 12.0);
+  EXPECT_LE(max_v.at(4), 12.0);
+  EXPECT_LE(max_omega.at(4), 0.5);
+  EXPECT_GT(std::max(max_v.at(1), max_v.at(2)), 15.0);  // the swarm-wide 0.8 · 25 cruise
+  const auto& env = f.summary["envelope"];
+  ASSERT_EQ(env["uav_limits"].size(), 2u);
+  EXPECT_EQ(env["uav_limits"][0]["uav"], 3);
+  EXPECT_EQ(env["uav_limits"][1]["uav"], 4);
+  EXPECT_EQ(env["uav_limits"][1]["omega"]["bound"], 0.5);
+  EXPECT_EQ(env["uav_limits"][1]["u1"]["bound"], 4.0);
+  EXPECT_LE(env["uav_limits"][1]["u1"]["max_abs"].get<double>(), 4.0);
+  EXPECT_EQ(env["uav_limits"][0]["omega"]["bound"], 1.0);  // UAV 3: ω_max from params.limits
+  EXPECT_NEAR(env["limits"]["v"]["max"].get<double>(), std::max(max_v.at(1), max_v.at(2)), 1e-12);
 }
 
 TEST(EnvelopeRun, WithoutLimitsAndObstaclesTheSummaryHasNoEnvelope) {
