@@ -1098,6 +1098,8 @@ def plot_limits(plt, mpl, np, run, summary, limits, params, params_known):
     every = 1
     if _is_number(dt) and dt > 0 and run.n_ticks > 1:
         every = max(1, int(round(float(np.median(np.diff(run.times))) / float(dt))))
+    # With per-UAV limits the swarm-wide bounds are black, so no UAV colour is mistaken for them.
+    swarm_colour = "black" if limits.get("own") else "red"
     for key, r, c in layout:
         ax = axes[r][c]
         title, unit, sym, signed = LIMIT_PANELS[key]
@@ -1168,7 +1170,7 @@ def plot_limits(plt, mpl, np, run, summary, limits, params, params_known):
                 note = f"every tick (summary.json): max {m_all:.4g}"
             if own_lines:
                 unbounded = ""
-                band = (band + "; " if band else "") + "own bounds dashed in the UAV's colour"
+                band = (band + "; " if band else "") + "own bounds: UAV colours"
         for value, label, colour in own_lines:
             ax.axhline(value, color=colour, ls="--", lw=1.2, zorder=5)
             if label:
@@ -1176,11 +1178,11 @@ def plot_limits(plt, mpl, np, run, summary, limits, params, params_known):
                             xytext=(4, 3), textcoords="offset points", ha="left",
                             va="bottom", fontsize=8, color=colour)
         for value, label, _ in bounds:
-            ax.axhline(value, color="red", ls="--", lw=1.2, zorder=5)
+            ax.axhline(value, color=swarm_colour, ls="--", lw=1.2, zorder=5)
             if label:
                 ax.annotate(label, (1.0, value), xycoords=("axes fraction", "data"),
                             xytext=(-4, 3), textcoords="offset points", ha="right",
-                            va="bottom", fontsize=8, color="red")
+                            va="bottom", fontsize=8, color=swarm_colour)
         good = y[np.isfinite(y)]
         vals = [float(good.min()), float(good.max())] if good.size else []
         vals += [seen_lo, seen_hi] + [b for b, _, _ in bounds] + [b for b, _, _ in own_lines]
@@ -1195,9 +1197,9 @@ def plot_limits(plt, mpl, np, run, summary, limits, params, params_known):
         ylo, yhi = ax.get_ylim()
         for value, _, upper in bounds:
             if upper:
-                ax.axhspan(value, yhi, color="red", alpha=0.07, lw=0)
+                ax.axhspan(value, yhi, color=swarm_colour, alpha=0.07, lw=0)
             else:
-                ax.axhspan(ylo, value, color="red", alpha=0.07, lw=0)
+                ax.axhspan(ylo, value, color=swarm_colour, alpha=0.07, lw=0)
         ax.set_ylim(ylo, yhi)
         ax.set_title(f"{title} [{unit}]{unbounded}\n{note}" + (f"; {band}" if band else ""),
                      fontsize=10)
@@ -1214,7 +1216,7 @@ def plot_limits(plt, mpl, np, run, summary, limits, params, params_known):
     fig.suptitle(title_for(summary, "vehicle limits (MODEL.md §11), bounds dashed") + "\n"
                  + subtitle_for(summary, run) + "\n" + how, fontsize=11)
     top = 0.86 if every == 1 else 0.845
-    bound_h = Line2D([], [], color="red", ls="--", lw=1.2, label="bound (swarm-wide)")
+    bound_h = Line2D([], [], color=swarm_colour, ls="--", lw=1.2, label="bound (swarm-wide)")
     extra = []
     if limits.get("own"):
         extra = [Line2D([], [], color="grey", ls="--", lw=1.2,

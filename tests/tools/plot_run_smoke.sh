@@ -61,12 +61,16 @@ case $mode in
     check_pngs "$out/obstacles_moving" "${plots[@]}"
     [[ ! -e $out/obstacles_moving/limits.png ]] \
       || fail "a limits.png of the earlier run survived a run without limits"
+    # Per-UAV limits (envelope.uav_limits): limits.png draws each UAV's own bounds too.
+    msg=$("$swarm" run mixed_limits --set t_end=20 --out "$out/mixed_limits" -q --every 10 \
+      --plot --in-process 2>&1) || fail "mixed_limits --plot failed: $msg"
+    check_pngs "$out/mixed_limits" "${plots[@]}" limits.png
     # Without the page limits.png is still drawn, and says it assumed m = J = 1.
     msg=$("$swarm" run local_minimum --out "$out/no_page" -q --every 10 --no-replay --plot \
       --in-process 2>&1) || fail "local_minimum --no-replay --plot failed: $msg"
     check_pngs "$out/no_page" "${plots[@]}" limits.png
     [[ $msg == *"m = J = 1 assumed"* ]] || fail "--no-replay: the assumption not reported: $msg"
-    echo "ok: obstacles drawn, limits.png only with limits, a stale limits.png removed"
+    echo "ok: obstacles drawn, limits.png only with limits (per-UAV bounds too), a stale limits.png removed"
     ;;
   bad_input)
     script=$3 work=$4
