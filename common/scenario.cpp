@@ -40,6 +40,13 @@ namespace swarm {
 
 namespace {
 
+// A number as %g writes it, shortest round trip (0.0001, not shortest_number's 1e-04).
+std::string general_number(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general);
+  return std::string(buf, r.ptr);
+}
+
 std::string format_error(const std::string& file, int line, const std::string& key,
                          const std::string& message) {
   std::string out = file + ":" + std::to_string(line) + ": ";
@@ -602,8 +609,8 @@ void check_number_rule(const Context& ctx, const Field& f, const ParamDescriptor
 void check_run_limits(const Context& ctx, const ParsedParams& pp) {
   const ScenarioParams& p = pp.params;
   if (p.dt < limits::kMinDt) {
-    ctx.fail(pp.at("dt"), "must be at least " + shortest_number(limits::kMinDt) +
-                              " s (the smallest time step), got " + shortest_number(p.dt));
+    ctx.fail(pp.at("dt"), "must be at least " + general_number(limits::kMinDt) +
+                              " s (the smallest time step), got " + general_number(p.dt));
   }
   const double ticks = std::round(p.t_end / p.dt) + 1.0;
   if (!(ticks <= static_cast<double>(limits::kMaxTicks))) {
@@ -1289,7 +1296,7 @@ std::string limits_reference_markdown() {
   md += "| scenario name | " + n(kMaxName) + " characters | distributed runs | `name` |\n";
   md += "| scenario text | " + n(kMaxScenarioText) + " bytes | distributed runs (ScenarioInfo) | the file |\n";
   md += "| ticks | " + n(kMaxTicks) + " (round(t_end / dt) + 1) | every run | `params.t_end` |\n";
-  md += "| smallest dt | " + shortest_number(kMinDt) + " s | every run | `params.dt` |\n";
+  md += "| smallest dt | " + general_number(kMinDt) + " s | every run | `params.dt` |\n";
   md += "| scenario file | " + n(kMaxFileBytes) + " bytes | every run | the file |\n";
   return md;
 }
