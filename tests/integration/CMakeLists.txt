@@ -11,7 +11,7 @@
 # default tree only) and 150, and of Linux's ephemeral ports (domains 0..100, see
 # ephemeral_port_warning). Offsets:
 #   0-5 lockstep_equality (fig2 fig3 fig4 fig5 moving_targets swarm_24x4; obstacles_static 4,
-#       obstacles_moving 5: the suite's cases run one after another)
+#       obstacles_moving 5, mixed_limits 4: the suite's cases run one after another)
 #   6 kill/rejoin  7 sim killed  8 duplicate  9 never joined  10 lease flap  11 long stop
 #   12 stalled tick  13 tick 0 waits  14 realtime held controls      (faults_test)
 #   15 wire_input  16 two swarms on one domain  17 custom_agent
