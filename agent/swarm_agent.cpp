@@ -440,6 +440,7 @@ std::optional<ExitCode> SwarmAgent::Impl::join(const PolicyFactory& factory) {
   }
   sizing = QosSizing{static_cast<int>(scenario.uavs.size()), run->mode, 8};
   sizing.liveliness_lease_s = run->liveliness_lease_s;
+  sizing.over_interface = options.transport.mode != TransportMode::kLoopback;
   age_limit = age_limit_ticks(scenario.params.row_age_limit, scenario.params.dt);
   return std::nullopt;
 }

@@ -180,6 +180,7 @@ fdds::DomainParticipantQos loopback_qos(const TransportOptions& o) {
   udp->maxInitialPeersRange = o.max_participants_per_host;
   udp->sendBufferSize = o.socket_buffer_bytes;
   udp->receiveBufferSize = o.socket_buffer_bytes;
+  udp->non_blocking_send = true;  // a full socket is a lost datagram, never a stalled write
   qos.transport().user_transports.push_back(udp);
 
   auto& builtin = qos.wire_protocol().builtin;
@@ -214,8 +215,11 @@ fdds::DomainParticipantQos interface_qos(const TransportOptions& o) {
   auto udp = std::make_shared<frtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = {o.interface_address};
   udp->maxInitialPeersRange = o.max_participants_per_host;
-  udp->sendBufferSize = o.socket_buffer_bytes;
-  udp->receiveBufferSize = o.socket_buffer_bytes;
+  const std::uint32_t buffer =
+      o.socket_buffer_bytes != 0 ? o.socket_buffer_bytes : kInterfaceSocketBufferBytes;
+  udp->sendBufferSize = buffer;
+  udp->receiveBufferSize = buffer;
+  udp->non_blocking_send = true;  // a full socket is a lost datagram, never a stalled write
   qos.transport().user_transports.push_back(udp);
   // Locators: Fast DDS defaults, restricted by the whitelist to that interface (unicast on
   // its address; discovery multicast 239.255.0.1 sent out of that interface only).

@@ -4,6 +4,7 @@
 // packet off 127.0.0.1; an interface or XML profile must be asked for, and a QoS that would
 // use every interface is refused. How and why: docs/network.md.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -28,6 +29,13 @@ using ParticipantPtr = std::unique_ptr<eprosima::fastdds::dds::DomainParticipant
 /// writers' liveliness (qos_sizing.hpp).
 inline constexpr double kParticipantLeaseS = 30.0;         ///< [s]
 inline constexpr double kParticipantAnnouncementS = 3.0;   ///< [s]
+
+/// UDP sends never block (a full socket buffer is a lost datagram, repaired by the reliable
+/// protocol): a dead peer's unresolved address holds queued datagrams against the one send
+/// socket, and a blocking send then stalls every writer of the process for seconds.
+/// Interface mode: UDP send/receive buffers when --dds-socket-buffer is not given (the kernel
+/// caps them at net.core.wmem_max / rmem_max); loopback keeps the OS default.
+inline constexpr std::uint32_t kInterfaceSocketBufferBytes = 1u << 20;  ///< [bytes]
 
 /// Builds (and validates) the participant QoS for `options`; no participant is created.
 /// kXmlProfile loads the file into the DomainParticipantFactory (a side effect). Loopback

@@ -17,10 +17,11 @@ std::string_view to_string(RunMode m) {
   return m == RunMode::kLockstep ? "lockstep" : "realtime";
 }
 
-double heartbeat_period_for(int num_uavs, RunMode mode) {
+double heartbeat_period_for(int num_uavs, RunMode mode, bool over_interface) {
   if (mode == RunMode::kRealtime) return kRealtimeHeartbeatS;
   const double n = static_cast<double>(num_uavs);
-  return std::max(kLockstepHeartbeatFloorS, n * n * kLockstepHeartbeatPerPairS);
+  const double floor = over_interface ? kLockstepInterfaceHeartbeatFloorS : kLockstepHeartbeatFloorS;
+  return std::max(floor, n * n * kLockstepHeartbeatPerPairS);
 }
 
 double liveliness_lease_for(int num_uavs) {

@@ -32,16 +32,22 @@ double liveliness_lease_for(int num_uavs);
 /// answers the next heartbeat with a NACK; nack and heartbeat response delays are 0), and,
 /// as long as a writer has unacknowledged samples, one heartbeat + ACKNACK per matched reader
 /// per H. Docs: protocol.md "Acknowledgements", BENCHMARKS.md "Loss".
-/// Lockstep: H = max(kLockstepHeartbeatFloorS, N^2 x kLockstepHeartbeatPerPairS) — about
-/// the length of a lossless tick (which grows as N^2): 5 ms up to 7 UAVs, 10 ms at 10,
-/// 90 ms at 30, 1 s at 100.
-inline constexpr double kLockstepHeartbeatFloorS = 0.005;    ///< [s]
-inline constexpr double kLockstepHeartbeatPerPairS = 1e-4;   ///< [s] per N^2
+/// Lockstep: H = max(floor, N^2 x kLockstepHeartbeatPerPairS) — about the length of a
+/// lossless tick (which grows as N^2): on loopback 5 ms up to 7 UAVs, 10 ms at 10, 90 ms at
+/// 30, 1 s at 100. Over a real interface (containers, hosts) the floor is 0.1 s: every
+/// heartbeat of a writer whose history has a hole carries a GAP over it, which Fast DDS
+/// 2.9.1 readers walk sequence number by sequence number, and after an agent restart such a
+/// hole grows by a sample per tick (docs/protocol.md "Acknowledgements and repair").
+inline constexpr double kLockstepHeartbeatFloorS = 0.005;           ///< [s] loopback
+inline constexpr double kLockstepInterfaceHeartbeatFloorS = 0.1;    ///< [s] real interface
+inline constexpr double kLockstepHeartbeatPerPairS = 1e-4;          ///< [s] per N^2
 /// Realtime: H = kRealtimeHeartbeatS at any N, so that a lost TickInfo or Control is
 /// repaired within its 10 ms tick (each sample costs one heartbeat + ACKNACK per reader).
 inline constexpr double kRealtimeHeartbeatS = 0.002;         ///< [s]
-/// [s] H of a swarm of `num_uavs` (>= 1) in `mode`. Writer-local: processes need not agree.
-double heartbeat_period_for(int num_uavs, RunMode mode = RunMode::kLockstep);
+/// [s] H of a swarm of `num_uavs` (>= 1) in `mode`, over loopback or a real interface.
+/// Writer-local: processes need not agree.
+double heartbeat_period_for(int num_uavs, RunMode mode = RunMode::kLockstep,
+                            bool over_interface = false);
 
 /// Sizes the QoS to the swarm (resource limits replace Fast DDS's max_instances = 10, which
 /// silently drops UAVs 11..N). Both ends of a topic must use the same sizing.
@@ -52,10 +58,12 @@ struct QosSizing {
   /// [s] reliable writers' heartbeat period; 0 (the default): heartbeat_period_for(num_uavs, mode)
   double heartbeat_period_s = 0.0;
   double liveliness_lease_s = kLivelinessLeaseS;  ///< [s] lease of the topics that have one
+  bool over_interface = false;  ///< a real interface or an XML profile, not loopback
 
   /// [s] The period writers use: heartbeat_period_s, or the swarm's if that is 0.
   double heartbeat_period() const {
-    return heartbeat_period_s == 0.0 ? heartbeat_period_for(num_uavs, mode) : heartbeat_period_s;
+    return heartbeat_period_s == 0.0 ? heartbeat_period_for(num_uavs, mode, over_interface)
+                                     : heartbeat_period_s;
   }
 };
 

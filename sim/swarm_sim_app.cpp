@@ -267,6 +267,7 @@ std::optional<ExitCode> SwarmSimApp::Impl::load() {
   lease_s = liveliness_lease_for(n);
   sizing = QosSizing{n, options.mode, 8};
   sizing.liveliness_lease_s = lease_s;
+  sizing.over_interface = options.transport.mode != TransportMode::kLoopback;
   seats.emplace(scenario.uavs.size(), kLossConfirmFraction * lease_s);
   return std::nullopt;
 }

@@ -127,6 +127,29 @@ TEST(ParticipantQos, SocketBuffersFollowTheOption) {
   ASSERT_NE(udp, nullptr);
   EXPECT_EQ(udp->receiveBufferSize, 4u << 20);
   EXPECT_EQ(udp->sendBufferSize, 4u << 20);
+  EXPECT_TRUE(udp->non_blocking_send);
+}
+
+// A dead peer's unresolved address (ARP) holds the shared send socket's buffer: a blocking
+// send then stalls every writer of the process. Sends never block; over an interface the
+// buffers default to 1 MiB (the kernel caps them at net.core.wmem_max / rmem_max).
+TEST(ParticipantQos, InterfaceSendsNeverBlockAndGetLargerBuffers) {
+  TransportOptions o;
+  o.mode = TransportMode::kInterface;
+  o.interface_address = "192.0.2.4";
+  const auto* udp = only_udpv4(make_participant_qos("t", o));
+  ASSERT_NE(udp, nullptr);
+  EXPECT_TRUE(udp->non_blocking_send);
+  EXPECT_EQ(udp->sendBufferSize, kInterfaceSocketBufferBytes);
+  EXPECT_EQ(udp->receiveBufferSize, kInterfaceSocketBufferBytes);
+  o.socket_buffer_bytes = 65536;
+  const auto* set = only_udpv4(make_participant_qos("t", o));
+  ASSERT_NE(set, nullptr);
+  EXPECT_EQ(set->sendBufferSize, 65536u);
+  const auto* loop = only_udpv4(make_participant_qos("t", TransportOptions{}));
+  ASSERT_NE(loop, nullptr);
+  EXPECT_TRUE(loop->non_blocking_send);
+  EXPECT_EQ(loop->sendBufferSize, 0u);  // the OS default
 }
 
 TEST(TopicQos, LivelinessLeaseFollowsTheSwarmSize) {
@@ -154,6 +177,13 @@ TEST(TopicQos, HeartbeatsArePeriodicOnlyAndFollowTheSwarmSize) {
   for (int n : {1, 10, 30, 100}) {
     EXPECT_EQ(heartbeat_period_for(n, RunMode::kRealtime), kRealtimeHeartbeatS) << n;
   }
+  // Over a real interface the lockstep floor is 0.1 s (GAPs over history holes, qos_sizing.hpp).
+  EXPECT_EQ(heartbeat_period_for(3, RunMode::kLockstep, true), kLockstepInterfaceHeartbeatFloorS);
+  EXPECT_DOUBLE_EQ(heartbeat_period_for(100, RunMode::kLockstep, true), 1.0);
+  EXPECT_EQ(heartbeat_period_for(3, RunMode::kRealtime, true), kRealtimeHeartbeatS);
+  QosSizing remote{3, RunMode::kLockstep, 8};
+  remote.over_interface = true;
+  EXPECT_EQ(remote.heartbeat_period(), kLockstepInterfaceHeartbeatFloorS);
   // The default (0) is the swarm's period; an explicit one wins.
   QosSizing sizing{30, RunMode::kLockstep, 8};
   EXPECT_DOUBLE_EQ(sizing.heartbeat_period(), 0.09);
