@@ -23,7 +23,7 @@ swarm_add_library(swarm_agent SOURCES swarm_agent.cpp
   PRIVATE_DEPS swarm_conversions)
 
 add_executable(swarm-agent main.cpp)
-target_link_libraries(swarm-agent PRIVATE swarm_agent swarm_conversions swarm_transport_cli spdlog::spdlog)
+target_link_libraries(swarm-agent PRIVATE swarm_agent swarm_run_id swarm_transport_cli spdlog::spdlog)
 swarm_warnings(swarm-agent)
 set_target_properties(swarm-agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS swarm-agent RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

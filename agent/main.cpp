@@ -7,7 +7,7 @@
 #include <csignal>
 
 #include "agent/swarm_agent.hpp"
-#include "middleware/conversions.hpp"
+#include "middleware/run_id.hpp"
 #include "middleware/transport_cli.hpp"
 
 namespace {

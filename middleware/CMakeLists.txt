@@ -6,6 +6,7 @@ swarm_add_library(swarm_transport_options SOURCES transport_options.cpp peer_res
 swarm_add_library(swarm_transport_cli SOURCES transport_cli.cpp
   DEPS swarm_transport_options CLI11::CLI11)
 swarm_add_library(swarm_qos_sizing SOURCES qos_sizing.cpp)
+swarm_add_library(swarm_run_id SOURCES run_id.cpp)  # run ids: parse, format, choose
 # THE topic table (names, types, directions, QoS per mode) and its markdown rendering.
 swarm_add_library(swarm_topic_table SOURCES topic_table.cpp DEPS swarm_qos_sizing)
 if(SWARM_BUILD_DDS)

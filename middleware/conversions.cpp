@@ -188,20 +188,6 @@ SenderKey sender_key(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
   return key;
 }
 
-std::optional<std::uint64_t> parse_run_id(const std::string& text) {
-  if (text.empty() || text.size() > 16) return std::nullopt;
-  std::uint64_t v = 0;
-  for (char c : text) {
-    const int d = c >= '0' && c <= '9' ? c - '0'
-                  : c >= 'a' && c <= 'f' ? c - 'a' + 10
-                  : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
-    if (d < 0) return std::nullopt;
-    v = v * 16 + static_cast<std::uint64_t>(d);
-  }
-  if (v == 0) return std::nullopt;
-  return v;
-}
-
 msgs::LiveUav to_live_uav(int uav_id, const SenderKey& owner) {
   msgs::LiveUav live;
   live.uav_id(uav_id);

@@ -85,10 +85,6 @@ RunPhaseSeen from_msg(msgs::RunPhase phase);
 /// The inbox's key of a participant (its GUID prefix bytes).
 SenderKey sender_key(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix);
 
-/// A run id as `swarm run` passes it (--run-id): 1 to 16 hexadecimal digits, not zero (the
-/// form the processes log it in). nullopt: not one.
-std::optional<std::uint64_t> parse_run_id(const std::string& text);
-
 /// One entry of RunStatus.live_uavs: a UAV and its agent's participant (its owner).
 msgs::LiveUav to_live_uav(int uav_id, const SenderKey& owner);
 /// RunStatus.live_uavs as the owner table: uav id -> its agent's participant.

@@ -29,7 +29,7 @@ if(SWARM_BUILD_DDS)
       swarm_scenario_yaml swarm_output_folder spdlog::spdlog)
   target_link_libraries(swarm_sim_app PUBLIC swarm_sim_progress)  # --progress-fd
   add_executable(swarm-sim swarm_sim_main.cpp)
-  target_link_libraries(swarm-sim PRIVATE swarm_sim_app swarm_conversions swarm_transport_cli spdlog::spdlog)
+  target_link_libraries(swarm-sim PRIVATE swarm_sim_app swarm_run_id swarm_transport_cli spdlog::spdlog)
   swarm_warnings(swarm-sim)
   set_target_properties(swarm-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   install(TARGETS swarm-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 
-#include "middleware/conversions.hpp"
+#include "middleware/run_id.hpp"
 #include "middleware/transport_cli.hpp"
 #include "sim/progress.hpp"
 #include "sim/swarm_sim_app.hpp"

@@ -6,7 +6,8 @@ add_subdirectory(process)
 # (tests/tools/compose_test.cpp); it is part of the command, not of the installed package.
 add_library(swarm_compose STATIC swarm/compose.cpp)
 target_include_directories(swarm_compose PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_compose PUBLIC swarm_scenario swarm_output_folder swarm_transport_options)
+target_link_libraries(swarm_compose PUBLIC swarm_scenario swarm_output_folder swarm_transport_options
+  swarm_run_id)
 swarm_warnings(swarm_compose)
 
 add_executable(swarm swarm/main.cpp swarm/commands.cpp swarm/launcher.cpp swarm/log.cpp)

@@ -19,5 +19,6 @@ swarm_add_test(participant_pubsub_test SOURCES participant_pubsub_test.cpp
   DEPS swarm_participant swarm_topics swarm_idl swarm_test_support_lib LABELS integration SERIAL)
 # msgs <-> model round trips.
 swarm_add_test(conversions_test SOURCES conversions_test.cpp DEPS swarm_conversions LABELS unit)
+swarm_add_test(run_id_test SOURCES run_id_test.cpp DEPS swarm_run_id LABELS unit)
 # A malformed sample is refused by deserialize(), never thrown into a listener.
 swarm_add_test(guarded_type_test SOURCES guarded_type_test.cpp DEPS swarm_topics swarm_idl LABELS unit)

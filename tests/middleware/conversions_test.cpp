@@ -148,14 +148,5 @@ TEST(Conversions, OwnersRoundTripThroughRunStatus) {
   EXPECT_TRUE(owners_from_msg(msgs::RunStatus{}).empty());
 }
 
-TEST(Conversions, RunIdsAreOneToSixteenHexDigitsNotZero) {
-  EXPECT_EQ(parse_run_id("5eed0f7e57"), 0x5eed0f7e57u);
-  EXPECT_EQ(parse_run_id("FFFFFFFFFFFFFFFF"), 0xffffffffffffffffu);
-  EXPECT_EQ(parse_run_id("1"), 1u);
-  for (const char* bad : {"", "0", "000", "12345678901234567", "0x12", "12g", "-1", " 1"}) {
-    EXPECT_EQ(parse_run_id(bad), std::nullopt) << bad;
-  }
-}
-
 }  // namespace
 }  // namespace swarm::middleware

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "common/scenario.hpp"
+#include "middleware/run_id.hpp"
 #include "tests/support/test_dir.hpp"
 #include "tools/swarm/compose.hpp"
 
@@ -184,8 +185,36 @@ TEST(Compose, OptionsReachTheServices) {
             "192.168.77.5");
   EXPECT_EQ(sim["volumes"][0]["source"].as<std::string>(),
             (fs::current_path() / "relative/out").lexically_normal().string());
-  // Deterministic: the same input gives the same bytes.
+  // Deterministic given the run id: the same input gives the same bytes.
+  o.run_id = "5eed";
   EXPECT_EQ(render_compose(plan_compose(sc, o, ""), o), render_compose(plan_compose(sc, o, ""), o));
+}
+
+// The sim and every agent get one --run-id: the agents then take the sim's topics of that run
+// only, from the sim that announces it (docs/trust.md), in compose and stack files alike, a
+// restarted task too. A fresh one per generated file unless --run-id is given.
+TEST(Compose, EveryServiceGetsTheSameRunId) {
+  const Scenario sc = parse_scenario(scenario_text(4), "gen.yaml");
+  for (const bool stack : {false, true}) {
+    SCOPED_TRACE(stack ? "stack" : "compose");
+    ComposeOptions o;
+    o.out_dir = "/tmp/compose_test_out";
+    o.stack = stack;
+    const ComposePlan plan = plan_compose(sc, o, "");
+    ASSERT_TRUE(swarm::middleware::parse_run_id(plan.run_id).has_value()) << plan.run_id;
+    const YAML::Node doc = YAML::Load(render_compose(plan, o));
+    ASSERT_EQ(doc["services"].size(), 5u);
+    for (const auto& kv : doc["services"]) {
+      EXPECT_EQ(values(command_of(kv.second), "--run-id"), std::vector<std::string>{plan.run_id})
+          << kv.first.as<std::string>();
+    }
+    EXPECT_NE(plan_compose(sc, o, "").run_id, plan.run_id) << "a fresh one per file";
+    o.run_id = "C0FFEE";
+    for (const auto& kv : generate(sc, o)["services"]) {
+      EXPECT_EQ(values(command_of(kv.second), "--run-id"), std::vector<std::string>{"C0FFEE"})
+          << kv.first.as<std::string>();
+    }
+  }
 }
 
 TEST(Compose, ScenarioFileIsMountedReadOnlyIntoTheSim) {
@@ -233,6 +262,10 @@ TEST(Compose, BadOptionsAreRefusedNamingTheOption) {
     return o;
   };
   EXPECT_NE(error_of(with([](auto& o) { o.subnet = "10.210.0.0"; })).find("CIDR"), std::string::npos);
+  for (const char* bad : {"0", "xyz", "12345678901234567", "1 2"}) {
+    EXPECT_NE(error_of(with([&](auto& o) { o.run_id = bad; })).find("--run-id '" + std::string(bad) + "'"),
+              std::string::npos) << bad;
+  }
   EXPECT_NE(error_of(with([](auto& o) { o.subnet = "10.210.0.300/24"; })).find("--subnet"), std::string::npos);
   EXPECT_NE(error_of(with([](auto& o) { o.subnet = "10.210.0.0/24x"; })).find("--subnet"), std::string::npos);
   EXPECT_NE(error_of(with([](auto& o) { o.subnet = "10.210.0.5/24"; })).find("did you mean 10.210.0.0/24"),
@@ -441,6 +474,7 @@ TEST(ComposeStack, PlacementsEncryptionAndTheSubnet) {
   const YAML::Node ext = generate(sc, o);
   EXPECT_TRUE(ext["networks"]["swarm"]["external"].as<bool>());
   EXPECT_FALSE(ext["networks"]["swarm"]["driver"]);
+  o.run_id = "5eed";  // deterministic given the run id
   EXPECT_EQ(render_compose(plan_compose(sc, o, ""), o), render_compose(plan_compose(sc, o, ""), o));
 }
 

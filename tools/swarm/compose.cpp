@@ -16,6 +16,7 @@
 
 #include "common/output_folder.hpp"
 #include "common/scenario_yaml.hpp"
+#include "middleware/run_id.hpp"
 #include "middleware/transport_options.hpp"
 #include "tools/swarm/commands.hpp"
 
@@ -257,11 +258,15 @@ void check_options(const ComposeOptions& o) {
   if (!o.stack && (!o.placements.empty() || !o.encrypt)) {
     throw ComposeError("--placement and --no-encrypt are options of --stack (Docker Swarm mode)");
   }
+  if (!o.run_id.empty() && !middleware::parse_run_id(o.run_id)) {
+    throw ComposeError("--run-id '" + o.run_id + "': must be 1-16 hex digits, not 0");
+  }
 }
 
 /// The sim's command up to its transport options.
-std::vector<std::string> sim_command(const ComposeOptions& o, const std::string& scenario_arg) {
-  std::vector<std::string> c = {"swarm-sim", scenario_arg};
+std::vector<std::string> sim_command(const ComposeOptions& o, const std::string& scenario_arg,
+                                     const std::string& run_id) {
+  std::vector<std::string> c = {"swarm-sim", scenario_arg, "--run-id", run_id};
   for (const std::string& s : o.sets) c.insert(c.end(), {"--set", s});
   c.insert(c.end(), {"--out", kOutInContainer, "--every", std::to_string(o.every), "--mode", o.mode});
   if (o.join_timeout_s > 0) c.insert(c.end(), {"--join-timeout", shortest(o.join_timeout_s)});
@@ -302,9 +307,9 @@ void add_services(ComposePlan& plan, const ComposeOptions& o, const std::vector<
     s.name = i == 0 ? std::string("sim") : "uav-" + std::to_string(s.uav_id);
     s.address = o.stack ? std::string() : peers[i];
     if (i == 0) {
-      s.command = sim_command(o, scenario_arg);
+      s.command = sim_command(o, scenario_arg, plan.run_id);
     } else {
-      s.command = {"swarm-agent", "--id", std::to_string(s.uav_id)};
+      s.command = {"swarm-agent", "--id", std::to_string(s.uav_id), "--run-id", plan.run_id};
       if (o.join_timeout_s > 0) s.command.insert(s.command.end(), {"--join-timeout", shortest(o.join_timeout_s)});
     }
     const auto t = transport(i);
@@ -362,6 +367,7 @@ ComposePlan plan_compose(const Scenario& scenario, const ComposeOptions& o,
     scenario_arg = std::string(kScenarioDirInContainer) + "/" + file.filename().string();
   }
   check_binds(plan, o);
+  plan.run_id = o.run_id.empty() ? middleware::random_run_id() : o.run_id;
   add_services(plan, o, ids, network, scenario_arg);
   return plan;
 }
@@ -427,6 +433,7 @@ std::string render_plain(const ComposePlan& plan, const ComposeOptions& o) {
                                    : "the EXISTING network " + o.external_network + " (" + plan.subnet + ")")
     << ";\n"
     << "# DDS: UDPv4 on each container's own address, static unicast peers (no multicast, no SHM).\n"
+    << "# Run id " << plan.run_id << ": the agents join only this run's sim (regenerate for a new id).\n"
     << "# Every container: cap_drop ALL, no-new-privileges, read-only root, tmpfs /tmp.\n"
     << "# Outputs: " << plan.out_dir << " (create it first). Run:\n"
     << "#   docker-compose -p NAME -f THIS_FILE up -d   # or: docker compose ...\n"
@@ -507,6 +514,7 @@ std::string render_stack(const ComposePlan& plan, const ComposeOptions& o) {
             : "the EXISTING network " + o.external_network + " (" + plan.subnet + ")")
     << "; nothing published.\n"
     << "# DDS: UDPv4 on each task's address in the subnet, peers by service name (no multicast).\n"
+    << "# Run id " << plan.run_id << ": the agents (restarted ones too) join only this run's sim.\n"
     << "# Every container: cap_drop ALL, read-only root, tmpfs /tmp. Agents restart on failure.\n"
     << "# Outputs: " << plan.out_dir << " on the sim's node (create it there first). Run:\n"
     << "#   docker stack deploy --resolve-image never -c THIS_FILE NAME\n"

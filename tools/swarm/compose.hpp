@@ -68,6 +68,9 @@ struct ComposeOptions {
   /// stack: "SERVICE=CONSTRAINT" (SERVICE: sim, agents or uav-<id>; CONSTRAINT: a Swarm
   /// placement constraint "KEY==VALUE" or "KEY!=VALUE"); repeatable, ANDed per service.
   std::vector<std::string> placements;
+  /// --run-id for the sim and every agent (hex, 1-16 digits, not 0): the agents join only that
+  /// run's sim (docs/trust.md). Empty: a fresh random one per generated file.
+  std::string run_id;
 };
 
 /// Restart policy of every agent service in stack mode.
@@ -89,13 +92,15 @@ struct ComposePlan {
   std::vector<ComposeService> services;  ///< sim first, then the agents in id order
   std::string out_dir;                   ///< absolute host folder
   std::string scenario_host_path;        ///< absolute file path, empty for a builtin
+  std::string run_id;                    ///< the run id every service gets (--run-id)
 };
 
 /// The services, addresses and commands for `scenario` (already loaded with `options.sets`).
 /// `scenario_file` is the scenario argument if it names an existing file, else empty.
 /// Throws ComposeError on bad options (subnet syntax or too small for the swarm, domain,
 /// mode, every, image, user, names, a bind mount outside the output folder, a placement
-/// naming no service or with a malformed constraint, stack-only options without --stack) and
+/// naming no service or with a malformed constraint, stack-only options without --stack, a
+/// malformed run id) and
 /// ScenarioError (key `name`) when there is no --out and the scenario's name is not safe.
 ComposePlan plan_compose(const Scenario& scenario, const ComposeOptions& options,
                          const std::string& scenario_file);

@@ -8,14 +8,12 @@
 #include <cerrno>
 #include <charconv>
 #include <chrono>
-#include <cstdio>
 #include <cstdlib>
 #include <deque>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iterator>
-#include <random>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -26,6 +24,7 @@
 #include <vector>
 
 #include "common/exit_code.hpp"
+#include "middleware/run_id.hpp"
 #include "sim/progress.hpp"
 #include "tools/process/process.hpp"
 #include "tools/swarm/commands.hpp"
@@ -278,21 +277,11 @@ bool prepare_out_dir(const fs::path& out, const fs::path& logs) {
   return true;
 }
 
-/// A fresh run id as the processes spell it (hex, never 0): the launcher chooses it and gives
-/// it to the sim and to every agent, which then join only that run (docs/trust.md).
-std::string choose_run_id() {
-  std::random_device rd;
-  const std::uint64_t id = (static_cast<std::uint64_t>(rd()) << 32 | rd()) |
-                           1u;  // odd: never 0
-  char text[17];
-  std::snprintf(text, sizeof text, "%llx", static_cast<unsigned long long>(id));
-  return text;
-}
-
 /// The arguments every process gets (domain, transport, join timeout, run id).
 std::vector<std::string> common_args(const LaunchOptions& o, std::size_t num_uavs) {
   std::vector<std::string> common = o.transport_args;  // --domain included
-  common.insert(common.end(), {"--run-id", choose_run_id()});
+  // The run id: the processes then join only this run (docs/trust.md).
+  common.insert(common.end(), {"--run-id", middleware::random_run_id()});
   // Default join timeout: the processes' 30 s, or 3 s per UAV for large swarms (measured on
   // 2 cores: all matched after 23-43 s at N = 60 and 119 s at N = 100).
   const double join_timeout_s = o.join_timeout_s > 0 ? o.join_timeout_s : default_join_timeout_s(num_uavs);

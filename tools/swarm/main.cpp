@@ -115,6 +115,9 @@ int main(int argc, char** argv) {
                           "--stack: SERVICE=CONSTRAINT (SERVICE sim, agents or uav-<id>), e.g. "
                           "uav-3=node.hostname==host-b; repeatable")
       ->needs(stack_flag);
+  compose_cmd->add_option("--run-id", compose.run_id,
+                          "Run id (hex) for the sim and every agent (default: a fresh random one); "
+                          "the agents join only that run's sim (docs/trust.md)");
   compose_cmd->add_option("--output,-o", compose_output, "Write the file here instead of stdout");
 
   swarm::cli::WatchOptions watch;
