@@ -137,16 +137,19 @@ TEST(ParticipantQos, InterfaceSendsNeverBlockAndGetLargerBuffers) {
   TransportOptions o;
   o.mode = TransportMode::kInterface;
   o.interface_address = "192.0.2.4";
-  const auto* udp = only_udpv4(make_participant_qos("t", o));
+  const auto qos = make_participant_qos("t", o);  // only_udpv4 points into it: keep it alive
+  const auto* udp = only_udpv4(qos);
   ASSERT_NE(udp, nullptr);
   EXPECT_TRUE(udp->non_blocking_send);
   EXPECT_EQ(udp->sendBufferSize, kInterfaceSocketBufferBytes);
   EXPECT_EQ(udp->receiveBufferSize, kInterfaceSocketBufferBytes);
   o.socket_buffer_bytes = 65536;
-  const auto* set = only_udpv4(make_participant_qos("t", o));
+  const auto set_qos = make_participant_qos("t", o);
+  const auto* set = only_udpv4(set_qos);
   ASSERT_NE(set, nullptr);
   EXPECT_EQ(set->sendBufferSize, 65536u);
-  const auto* loop = only_udpv4(make_participant_qos("t", TransportOptions{}));
+  const auto loop_qos = make_participant_qos("t", TransportOptions{});
+  const auto* loop = only_udpv4(loop_qos);
   ASSERT_NE(loop, nullptr);
   EXPECT_TRUE(loop->non_blocking_send);
   EXPECT_EQ(loop->sendBufferSize, 0u);  // the OS default
