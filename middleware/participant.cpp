@@ -180,7 +180,6 @@ fdds::DomainParticipantQos loopback_qos(const TransportOptions& o) {
   udp->maxInitialPeersRange = o.max_participants_per_host;
   udp->sendBufferSize = o.socket_buffer_bytes;
   udp->receiveBufferSize = o.socket_buffer_bytes;
-  udp->non_blocking_send = true;  // a full socket is a lost datagram, never a stalled write
   qos.transport().user_transports.push_back(udp);
 
   auto& builtin = qos.wire_protocol().builtin;

@@ -30,11 +30,12 @@ using ParticipantPtr = std::unique_ptr<eprosima::fastdds::dds::DomainParticipant
 inline constexpr double kParticipantLeaseS = 30.0;         ///< [s]
 inline constexpr double kParticipantAnnouncementS = 3.0;   ///< [s]
 
-/// UDP sends never block (a full socket buffer is a lost datagram, repaired by the reliable
-/// protocol): a dead peer's unresolved address holds queued datagrams against the one send
-/// socket, and a blocking send then stalls every writer of the process for seconds.
-/// Interface mode: UDP send/receive buffers when --dds-socket-buffer is not given (the kernel
-/// caps them at net.core.wmem_max / rmem_max); loopback keeps the OS default.
+/// Interface mode: UDP sends never block (a full socket buffer is a lost datagram, repaired
+/// by the reliable protocol) — a dead peer's unresolved address (ARP) holds queued datagrams
+/// against the one send socket, and a blocking send then stalls every writer of the process
+/// for seconds — and these send/receive buffers when --dds-socket-buffer is not given (the
+/// kernel caps them at net.core.wmem_max / rmem_max). Loopback has no address to resolve and
+/// keeps blocking sends and the OS default buffers.
 inline constexpr std::uint32_t kInterfaceSocketBufferBytes = 1u << 20;  ///< [bytes]
 
 /// Builds (and validates) the participant QoS for `options`; no participant is created.

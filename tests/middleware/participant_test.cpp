@@ -127,12 +127,12 @@ TEST(ParticipantQos, SocketBuffersFollowTheOption) {
   ASSERT_NE(udp, nullptr);
   EXPECT_EQ(udp->receiveBufferSize, 4u << 20);
   EXPECT_EQ(udp->sendBufferSize, 4u << 20);
-  EXPECT_TRUE(udp->non_blocking_send);
 }
 
 // A dead peer's unresolved address (ARP) holds the shared send socket's buffer: a blocking
-// send then stalls every writer of the process. Sends never block; over an interface the
-// buffers default to 1 MiB (the kernel caps them at net.core.wmem_max / rmem_max).
+// send then stalls every writer of the process. Over an interface sends never block and the
+// buffers default to 1 MiB (the kernel caps them at net.core.wmem_max / rmem_max); loopback
+// keeps blocking sends and the OS default.
 TEST(ParticipantQos, InterfaceSendsNeverBlockAndGetLargerBuffers) {
   TransportOptions o;
   o.mode = TransportMode::kInterface;
@@ -151,7 +151,7 @@ TEST(ParticipantQos, InterfaceSendsNeverBlockAndGetLargerBuffers) {
   const auto loop_qos = make_participant_qos("t", TransportOptions{});
   const auto* loop = only_udpv4(loop_qos);
   ASSERT_NE(loop, nullptr);
-  EXPECT_TRUE(loop->non_blocking_send);
+  EXPECT_FALSE(loop->non_blocking_send);
   EXPECT_EQ(loop->sendBufferSize, 0u);  // the OS default
 }
 
