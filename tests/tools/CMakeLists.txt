@@ -48,8 +48,11 @@ set_tests_properties(swarm_launcher PROPERTIES LABELS "tools;integration" TIMEOU
 # errors and exit codes. Needs no Docker.
 swarm_add_test(compose_test SOURCES compose_test.cpp DEPS swarm_compose yaml-cpp swarm_test_support_lib
   LABELS "unit;tools")
-target_compile_definitions(compose_test PRIVATE SWARM_EXECUTABLE="$<TARGET_FILE:swarm>")
-add_dependencies(compose_test swarm)
+# The `swarm compose` command itself (the binary): output, errors, exit codes, -o.
+swarm_add_test(compose_command_test SOURCES compose_command_test.cpp DEPS yaml-cpp swarm_test_support_lib
+  LABELS "unit;tools")
+target_compile_definitions(compose_command_test PRIVATE SWARM_EXECUTABLE="$<TARGET_FILE:swarm>")
+add_dependencies(compose_command_test swarm)
 
 # swarm::process (tools/process): spawn, exit statuses and signals, log capture, the passed
 # descriptor, terminate-then-kill. Starts only /bin/sh, /bin/true, /bin/false, /bin/sleep.
