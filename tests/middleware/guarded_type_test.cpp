@@ -1,6 +1,11 @@
 // GuardedPubSubType: a malformed sample is refused (deserialize() == false), never thrown
-// into the listener thread; a sound one still round-trips.
+// into the listener thread; a sound one still round-trips; getKey() from several threads at
+// once gives every sample its own instance.
 #include "middleware/guarded_type.hpp"
+
+#include <atomic>
+#include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -57,6 +62,37 @@ TEST(GuardedPubSubType, ABooleanByteOtherThanZeroOrOneIsRefused) {
   EXPECT_ANY_THROW(plain.deserialize(&b, &out));
   GuardedPubSubType<msgs::TickInfoPubSubType> guarded;
   EXPECT_NO_THROW(EXPECT_FALSE(guarded.deserialize(&b, &out)));
+}
+
+// What write() on one thread and a receive thread do at once in an agent: key TargetDistances
+// rows of different UAVs with the participant's one type object. Every handle must be its own
+// UAV's (with the generated type alone, 2 threads x 200,000 keys gave wrong handles here).
+TEST(GuardedPubSubType, KeysComputedOnSeveralThreadsAtOnceAreEachTheirOwn) {
+  using eprosima::fastrtps::rtps::InstanceHandle_t;
+  GuardedPubSubType<msgs::TargetDistancesPubSubType> type;
+  constexpr int kThreads = 4;
+  constexpr int kKeys = 200000;
+  std::vector<InstanceHandle_t> expected(kThreads);
+  for (int i = 0; i < kThreads; ++i) {
+    msgs::TargetDistances row;
+    row.uav_id(100 + i);
+    ASSERT_TRUE(type.getKey(&row, &expected[static_cast<std::size_t>(i)]));
+  }
+  ASSERT_NE(expected[0], expected[1]);
+  std::atomic<int> wrong{0};
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kThreads; ++i) {
+    threads.emplace_back([&, i] {
+      msgs::TargetDistances row;
+      row.uav_id(100 + i);
+      for (int k = 0; k < kKeys; ++k) {
+        InstanceHandle_t h;
+        if (!type.getKey(&row, &h) || h != expected[static_cast<std::size_t>(i)]) ++wrong;
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(wrong.load(), 0) << "of " << kThreads * kKeys << " keys";
 }
 
 }  // namespace
