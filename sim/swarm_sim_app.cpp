@@ -112,6 +112,7 @@ struct SwarmSimApp::Impl {
   fdds::DataWriter* run_status_writer = nullptr;
   fdds::DataWriter* tick_writer = nullptr;
   std::vector<fdds::DataWriter*> state_writers;  // one per UAV, on swarm/uav_state/<id>
+  fdds::DataReader* control_reader = nullptr;
   msgs::RunStatus status;  // the last RunStatus written
   bool status_written = false;
 
@@ -129,6 +130,7 @@ struct SwarmSimApp::Impl {
   std::optional<ExitCode> load();
   std::optional<ExitCode> start_dds();
   std::optional<ExitCode> gather_agents();
+  void wait_for_sim_matches(Clock::time_point deadline);
   ExitCode run_ticks();
   std::optional<ExitCode> finish();
 
@@ -298,7 +300,7 @@ std::optional<ExitCode> SwarmSimApp::Impl::start_dds() {
           TopicId::kUavState, sizing, get_uav_state_topic(node->participant(), u.id, sizing)));
     }
     node->make_reader(TopicId::kAgentStatus, sizing, &status_listener);
-    node->make_reader(TopicId::kControl, sizing, &control_listener);
+    control_reader = node->make_reader(TopicId::kControl, sizing, &control_listener);
     telemetry = std::make_unique<TelemetryWriter>(node->participant(), scenario, run_id, options.mode);
   } catch (const std::exception& e) {
     log->error("cannot start DDS: {}", e.what());
@@ -368,10 +370,52 @@ std::optional<ExitCode> SwarmSimApp::Impl::gather_agents() {
       return kExitFailure;
     }
   }
+  if (options.mode == RunMode::kRealtime) wait_for_sim_matches(after(join_start, options.join_timeout_s));
+  if (stop.load()) return kExitInterrupted;
   stats.join_s = seconds_since(join_start);
   log->info("all {} agents joined in {:.2f} s", scenario.uavs.size(), stats.join_s);
   progress->all_joined(static_cast<int>(scenario.uavs.size()), stats.join_s);
   return std::nullopt;
+}
+
+// Realtime: the wall clock starts once the sim's own endpoints have matched the agents' —
+// each UAV's UavState writer its agent's reader, the TickInfo writer and the Control reader
+// (at least) one endpoint per agent. An agent's READY says that it matched the sim, but
+// discovery is not symmetric: under datagram loss the sim's side can lag by seconds (2.9.1's
+// endpoint discovery repairs with a 1 s heartbeat), and a best-effort UavState writer that
+// has not matched its agent's reader sends it nothing — that vehicle flies in failsafe from
+// tick 0 (measured: 3 of 10 UAVs, one for 2 s, at 10 % loss). Bounded by the join deadline;
+// then the run starts anyway, with a warning naming the UAVs.
+void SwarmSimApp::Impl::wait_for_sim_matches(Clock::time_point deadline) {
+  const auto agents = static_cast<std::int32_t>(state_writers.size());
+  auto unmatched = [&] {
+    std::string ids;
+    fdds::PublicationMatchedStatus w;
+    for (std::size_t i = 0; i < state_writers.size(); ++i) {
+      if (state_writers[i]->get_publication_matched_status(w) != ReturnCode_t::RETCODE_OK ||
+          w.current_count < 1) {
+        ids += " " + std::to_string(scenario.uavs[i].id);
+      }
+    }
+    fdds::SubscriptionMatchedStatus r;
+    if (tick_writer->get_publication_matched_status(w) != ReturnCode_t::RETCODE_OK ||
+        w.current_count < agents) {
+      ids += " (TickInfo " + std::to_string(w.current_count) + " of " + std::to_string(agents) + ")";
+    }
+    if (control_reader->get_subscription_matched_status(r) != ReturnCode_t::RETCODE_OK ||
+        r.current_count < agents) {
+      ids += " (Control " + std::to_string(r.current_count) + " of " + std::to_string(agents) + ")";
+    }
+    return ids;
+  };
+  std::string missing = unmatched();
+  while (!missing.empty() && !stop.load() && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    missing = unmatched();
+  }
+  if (!missing.empty() && !stop.load()) {
+    log->warn("starting before the sim matched every agent's endpoints:{}", missing);
+  }
 }
 
 // ---------------------------------------------------------------- a tick

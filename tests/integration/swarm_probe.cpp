@@ -162,6 +162,10 @@ void SwarmProbe::act_as_agent(int uav, AnswerRule rule) {
   sizing.liveliness_lease_s = mw::liveliness_lease_for(num_uavs_);
   auto* status_writer = node_->make_writer(mw::TopicId::kAgentStatus, sizing);
   auto* control_writer = node_->make_writer(mw::TopicId::kControl, sizing);
+  // Subscribed to its UAV's state as an agent is (a realtime sim starts its clock only once
+  // every UAV's UavState writer has matched its agent's reader); the samples go unread.
+  node_->make_reader(mw::TopicId::kUavState, sizing, nullptr,
+                     mw::get_uav_state_topic(node_->participant(), uav, sizing));
   bool announce = false;
   {
     std::lock_guard lock(m_);

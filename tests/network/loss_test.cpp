@@ -115,7 +115,23 @@ TEST_F(Loss, RealtimeWithTenPercentLossKeepsEveryVehicleSafe) {
   for (const auto& u : s["uavs"]) EXPECT_EQ(u["status"], "active") << "uav " << u["id"];
   const double missed = s["distributed"]["missed_fraction"].get<double>();
   RecordProperty("missed_fraction_10pct", std::to_string(missed));
-  std::printf("realtime lattice_10, 10 %% loss: %.1f %% of controls missed their tick\n", 100 * missed);
+  int failsafes = 0;
+  for (const auto& e : s["events"]) failsafes += e["event"] == "failsafe_entered" ? 1 : 0;
+  std::printf("realtime lattice_10, 10 %% loss: %.1f %% of controls missed their tick, %d failsafe entries\n",
+              100 * missed, failsafes);
+  if (short_runs()) return;  // 10 s: the lattice has not reached its targets yet
+  // The bar at 10 % loss: at most 30 % of controls late, and every target held within
+  // 1 m at the end (footprint_spread: one entry per target, -1 = the centroid; lossless
+  // in-process the holders end within 1.3e-5 m).
+  EXPECT_LE(missed, 0.30);
+  int targets = 0;
+  for (const auto& f : s["footprint_spread"]) {
+    if (f["target"].get<int>() < 0) continue;
+    ++targets;
+    const bool held = f["max_distance"].is_number() && f["max_distance"].get<double>() <= 1.0;
+    EXPECT_TRUE(held) << "target " << f["target"] << " not held within 1 m: " << f.dump();
+  }
+  EXPECT_EQ(targets, 4) << s["footprint_spread"].dump();
 }
 
 }  // namespace
