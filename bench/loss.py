@@ -12,8 +12,9 @@ the namespace's datagram count and prints one markdown table:
             trajectory.csv byte-identical to the lossless run's, datagrams per tick.
 
 Usage: bench/loss.py SCENARIO [--mode realtime|lockstep] [--losses 0,5,10,20] [--t-end S]
-                     [--swarm build/swarm] [--out out/loss] [--domain 60] [--timeout S]
-Run it under the shared lock (COORD: flock /work/wt/mp.lock bench/loss.py ...).
+                     [--set KEY=VALUE ...] [--swarm build/swarm] [--out out/loss]
+                     [--domain 60] [--timeout S]
+Run it on an otherwise idle machine: realtime figures depend on the load.
 Exit status: 0 when every run completed, 1 otherwise, 77 when the namespace is unavailable.
 """
 
@@ -36,6 +37,8 @@ def run_one(args, pct):
            "--out", str(out), "--quiet", "--domain", str(args.domain), "--no-replay"]
     if args.t_end:
         cmd += ["--set", f"t_end={args.t_end}"]
+    for kv in args.set:
+        cmd += ["--set", kv]
     try:
         proc = subprocess.run(cmd, timeout=args.timeout, capture_output=True, text=True)
     except subprocess.TimeoutExpired:
@@ -82,6 +85,8 @@ def main():
     ap.add_argument("--mode", choices=["realtime", "lockstep"], default="realtime")
     ap.add_argument("--losses", default="0,5,10,20")
     ap.add_argument("--t-end", type=float, default=0.0, help="[s] overrides params.t_end")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a scenario parameter for every run (swarm run --set), repeatable")
     ap.add_argument("--swarm", default="build/swarm")
     ap.add_argument("--out", default="out/loss")
     ap.add_argument("--domain", type=int, default=60)

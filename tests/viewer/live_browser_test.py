@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Browser test of the live view (docs/viewer.md "Live view") in Debian's headless chromium
-driven by python3-selenium (tools/install_deps.sh --viewer). Multi-process: run it under
-flock /work/wt/mp.lock.
+driven by python3-selenium (tools/install_deps.sh --viewer). Multi-process: each swarm on
+its own domain.
 
 usage: live_browser_test.py SWARM WORK_DIR DOMAIN_A DOMAIN_B
 

@@ -6,7 +6,7 @@
 # --in-process and --port without --view are exit 2. Then, inside NETSANDBOX (a private
 # network namespace; exit 3 if any packet tries to leave loopback), a short run with --view
 # is fetched (python3 urllib) and the server's socket is checked to be bound to 127.0.0.1 only.
-# Multi-process: run under flock /work/wt/mp.lock, on its own DOMAIN.
+# Multi-process: on its own DOMAIN.
 set -uo pipefail
 swarm=$1 work=$2 domain=$3 netsandbox=$4
 rm -rf "$work" && mkdir -p "$work"
