@@ -20,8 +20,11 @@ std::string_view to_string(RunMode m);
 /// writers that stayed silent for lease x kLivelinessPeriodFraction. A reader sees a writer
 /// die within [lease - period, lease] (docs/protocol.md "Liveliness").
 inline constexpr double kLivelinessLeaseS = 0.5;          ///< [s] lease of swarms <= 15 UAVs
-inline constexpr double kLivelinessAnnouncementS = 0.15;  ///< [s] keeper period at that lease
-/// Keeper period / lease: 70 % of the lease is left for an assertion to arrive.
+inline constexpr double kLivelinessAnnouncementS = 0.05;  ///< [s] keeper period at that lease
+/// Keeper period / lease: about ten assertions per lease, so that a live writer's lease
+/// expires under datagram loss p only if ~10 assertions in a row are lost (p^10: 1e-7 at
+/// 20 %; at three per lease, 20 % loss made N = 30 lockstep agents "lost" and changed the
+/// trajectory: BENCHMARKS.md "Loss").
 inline constexpr double kLivelinessPeriodFraction = kLivelinessAnnouncementS / kLivelinessLeaseS;
 
 /// [s] Liveliness lease of a swarm of `num_uavs`: kLivelinessLeaseS up to 15 UAVs, then

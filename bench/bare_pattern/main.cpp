@@ -40,7 +40,7 @@ void add_common(CLI::App* cmd, bare::Options& o) {
                   "grid:COLUMNS (the 8 lattice neighbours)");
   cmd->add_flag("--status-mesh", o.status_mesh,
                 "Every agent also reads AgentStatus, as swarm-agent does (not part of a tick; "
-                "its writers' liveliness is asserted every 0.15 s)");
+                "its writers' liveliness is asserted every 0.05 s)");
   cmd->add_option("--domain", o.transport.domain_id, "DDS domain id (0..231)")->check(CLI::Range(0u, 231u));
   cmd->add_flag("--dds-shm", o.transport.shared_memory, "Add the shared-memory transport");
   cmd->add_option("--heartbeat-period", o.heartbeat_period_s,

@@ -42,17 +42,24 @@ uavs:
 """
 
 
+def uav_lines(n, cols):
+    """The `uavs:` entries: ids 1..n on a `cols`-column lattice SPACING apart, flying east."""
+    lines = []
+    for i in range(n):
+        r, c = divmod(i, cols)
+        lines.append(
+            "  - {{id: {id}, x: {x:.1f}, y: {y:.1f}, z: 20.0, theta_deg: 0.0, v: 10.0}}\n".format(
+                id=i + 1, x=c * SPACING, y=r * SPACING))
+    return lines
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     for n, cols in COLS.items():
         t = T_END[n]
         ticks = int(round(t / 0.01)) + 1
         lines = [HEADER.format(n=n, cols=cols, sp=SPACING, t=t, ticks=ticks)]
-        for i in range(n):
-            r, c = divmod(i, cols)
-            lines.append(
-                "  - {{id: {id}, x: {x:.1f}, y: {y:.1f}, z: 20.0, theta_deg: 0.0, v: 10.0}}\n".format(
-                    id=i + 1, x=c * SPACING, y=r * SPACING))
+        lines += uav_lines(n, cols)
         lines.append("\ntargets:\n")
         cy = (n - 1) // cols * SPACING / 2
         for j, dy in enumerate((-60.0, -20.0, 20.0, 60.0)):
