@@ -14,6 +14,7 @@
 #include <set>
 #include <thread>
 
+#include "agent/age_rule.hpp"
 #include "agent/duplicate_check.hpp"
 #include "agent/inbox.hpp"
 #include "agent/pose_addressing.hpp"
@@ -62,16 +63,6 @@ Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
 
-// What one decision's table held of the other UAVs (MODEL.md §9): complete iff a usable row
-// of every roster member; rows of others used, the sum and the largest of their ages.
-struct TableUse {
-  bool complete = true;
-  std::int64_t missing = 0;  // roster members out of the table
-  std::int64_t rows = 0;
-  std::int64_t age_sum = 0;  // [ticks]
-  std::int64_t age_max = 0;  // [ticks]
-};
-
 // The logger "agent": every line carries "[agent <id>]" (the same text as the process's
 // other lines, which use the default logger's pattern).
 std::shared_ptr<spdlog::logger> make_logger(int id) {
@@ -110,9 +101,7 @@ struct SwarmAgent::Impl {
   std::vector<int> last_roster;
   std::int64_t last_announced = -1;
   std::optional<UavStateSample> newest_state;
-  // Realtime: the newest body (position, footprint) each other UAV's row carried, and its
-  // tick: it stands in for a missing or older pose (MODEL.md §9).
-  std::map<int, std::pair<std::int64_t, NeighbourBody>> row_bodies;
+  std::optional<AgeRule> age_rule;  // what of the inbox a decision uses (MODEL.md §9)
   std::uint64_t rejections_logged = 0;
   Clock::time_point last_sim_activity = Clock::now();
 
@@ -124,7 +113,6 @@ struct SwarmAgent::Impl {
   GuidPrefix_t self;
   QosSizing sizing;
   Policy policy;
-  std::int64_t age_limit = 0;  // [ticks] A of the age rule (MODEL.md §9)
   std::optional<AgentCore> core;  // own row and pose peers: protocol, not policy
   std::optional<PoseAddressing> addressing;
 
@@ -187,9 +175,6 @@ struct SwarmAgent::Impl {
   void announce_from_state();
   void advance_tick();
   bool take_own_state(const TickAnnouncement& tick);
-  const DistanceRow* usable_row(int member);
-  const NeighbourBody* usable_pose(int peer) const;
-  void note_row_body(const RowSample& row);
   void wait_for_news(std::unique_lock<std::mutex>& lock);
   Next wait_for_tick(const TickAnnouncement*& tick);
   Next exchange_rows(std::unique_lock<std::mutex>& lock, const TickAnnouncement& tick);
@@ -351,7 +336,7 @@ void SwarmAgent::Impl::on_distances(const msgs::TargetDistances& s, const fdds::
   if (from == self) return;  // our own row, kept locally
   const RowSample row = from_msg(s);
   if (inbox->offer_row(row, sender_key(from)).verdict == Verdict::kAccepted) {
-    if (run->mode == RunMode::kRealtime) note_row_body(row);
+    if (run->mode == RunMode::kRealtime) age_rule->note_row(row);
     cv.notify_all();
   }
 }
@@ -441,7 +426,8 @@ std::optional<ExitCode> SwarmAgent::Impl::join(const PolicyFactory& factory) {
   sizing = QosSizing{static_cast<int>(scenario.uavs.size()), run->mode, 8};
   sizing.liveliness_lease_s = run->liveliness_lease_s;
   sizing.over_interface = options.transport.mode != TransportMode::kLoopback;
-  age_limit = age_limit_ticks(scenario.params.row_age_limit, scenario.params.dt);
+  age_rule.emplace(run->mode == RunMode::kLockstep,
+                   age_limit_ticks(scenario.params.row_age_limit, scenario.params.dt));
   return std::nullopt;
 }
 
@@ -702,43 +688,6 @@ bool SwarmAgent::Impl::take_own_state(const TickAnnouncement& tick) {
   return true;
 }
 
-// Realtime: the newest row of `member` if the age rule admits it at tick k (a row of a peer
-// already one tick on has age 0), counted in work.use; lockstep: the tick's row.
-const DistanceRow* SwarmAgent::Impl::usable_row(int member) {
-  const DistanceRow* row = inbox->row(work.k, member);
-  if (row == nullptr) return nullptr;
-  const std::int64_t age = run->mode == RunMode::kLockstep
-                               ? 0
-                               : std::max<std::int64_t>(0, work.k - inbox->newest_row_tick(member));
-  if (age > age_limit) return nullptr;
-  ++work.use.rows;
-  work.use.age_sum += age;
-  work.use.age_max = std::max(work.use.age_max, age);
-  return row;
-}
-
-// As usable_row, for a pose (not counted). Realtime: the newer of the peer's pose and the
-// body its newest row carried (rows reach every agent, poses only the pose peers the sender
-// addressed, and a new address needs a discovery round trip).
-const NeighbourBody* SwarmAgent::Impl::usable_pose(int peer) const {
-  const NeighbourBody* body = inbox->pose(work.k, peer);
-  if (run->mode == RunMode::kLockstep) return body;
-  std::int64_t sent = body ? inbox->newest_pose_tick(peer) : -1;
-  if (const auto it = row_bodies.find(peer); it != row_bodies.end() && it->second.first > sent) {
-    body = &it->second.second;
-    sent = it->second.first;
-  }
-  if (body == nullptr) return nullptr;
-  return std::max<std::int64_t>(0, work.k - sent) > age_limit ? nullptr : body;
-}
-
-// Realtime: keeps the body of an accepted row if it is the sender's newest.
-void SwarmAgent::Impl::note_row_body(const RowSample& row) {
-  auto [it, inserted] = row_bodies.try_emplace(row.row.uav_id, row.tick, NeighbourBody{});
-  if (!inserted && it->second.first >= row.tick) return;
-  it->second = {row.tick, NeighbourBody{row.row.uav_id, row.body, row.row.gamma}};
-}
-
 // Publishes this UAV's row once per tick, then builds the table: this UAV's row and the
 // tick's row of every other roster member (realtime: the newest row of each, if any).
 SwarmAgent::Impl::Next SwarmAgent::Impl::exchange_rows(std::unique_lock<std::mutex>& lock,
@@ -759,7 +708,7 @@ SwarmAgent::Impl::Next SwarmAgent::Impl::exchange_rows(std::unique_lock<std::mut
   for (int member : tick.roster) {
     if (member == id) {
       work.table.push_back(*work.own_row);
-    } else if (const DistanceRow* row = usable_row(member)) {
+    } else if (const DistanceRow* row = age_rule->row(*inbox, work.k, member, work.use)) {
       work.table.push_back(*row);
     } else if (run->mode == RunMode::kLockstep) {
       return Next::kWait;
@@ -808,7 +757,7 @@ SwarmAgent::Impl::Next SwarmAgent::Impl::exchange_poses(std::unique_lock<std::mu
   work.neighbours.clear();
   work.neighbours.reserve(work.peers.size());
   for (int p : work.peers) {
-    if (const NeighbourBody* body = usable_pose(p)) {
+    if (const NeighbourBody* body = age_rule->pose(*inbox, work.k, p)) {
       work.neighbours.push_back(*body);
     } else if (run->mode == RunMode::kLockstep) {
       return Next::kWait;
