@@ -30,6 +30,7 @@ const NeighbourBody* AgeRule::pose(const Inbox& inbox, std::int64_t k, int peer)
 }
 
 void AgeRule::note_row(const RowSample& row) {
+  if (lockstep_) return;  // lockstep uses the tick's pose only
   auto [it, inserted] = row_bodies_.try_emplace(row.row.uav_id, row.tick, NeighbourBody{});
   if (!inserted && it->second.first >= row.tick) return;
   it->second = {row.tick, NeighbourBody{row.row.uav_id, row.body, row.row.gamma}};

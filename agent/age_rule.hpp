@@ -35,7 +35,8 @@ class AgeRule {
   const DistanceRow* row(const Inbox& inbox, std::int64_t k, int member, TableUse& use) const;
   /// `peer`'s body usable at tick k, or nullptr.
   const NeighbourBody* pose(const Inbox& inbox, std::int64_t k, int peer) const;
-  /// Realtime: keeps the body of an accepted row if it is its sender's newest.
+  /// Keeps the body of an accepted row if it is its sender's newest (realtime; lockstep:
+  /// nothing to keep).
   void note_row(const RowSample& row);
 
  private:

@@ -336,7 +336,7 @@ void SwarmAgent::Impl::on_distances(const msgs::TargetDistances& s, const fdds::
   if (from == self) return;  // our own row, kept locally
   const RowSample row = from_msg(s);
   if (inbox->offer_row(row, sender_key(from)).verdict == Verdict::kAccepted) {
-    if (run->mode == RunMode::kRealtime) age_rule->note_row(row);
+    age_rule->note_row(row);
     cv.notify_all();
   }
 }
