@@ -176,9 +176,9 @@ Decision Inbox::offer_row(const RowSample& s, const SenderKey& from) {
       ++stats_.rows_received;
       const int uav = s.row.uav_id;
       if (config_.lockstep) {
-        rows_[s.tick][uav] = s.row;
-      } else if (auto it = latest_rows_.find(uav); it == latest_rows_.end() || s.tick >= it->second.first) {
-        latest_rows_[uav] = {s.tick, s.row};
+        rows_[s.tick][uav] = s;
+      } else if (auto it = latest_rows_.find(uav); it == latest_rows_.end() || s.tick >= it->second.tick) {
+        latest_rows_[uav] = s;
       }
       break;
     }
@@ -275,15 +275,20 @@ void Inbox::begin_tick(std::int64_t k) {
   poses_.erase(poses_.begin(), poses_.lower_bound(k));
 }
 
-const DistanceRow* Inbox::row(std::int64_t k, int uav) const {
+const RowSample* Inbox::row_sample(std::int64_t k, int uav) const {
   if (!config_.lockstep) {
     const auto it = latest_rows_.find(uav);
-    return it == latest_rows_.end() ? nullptr : &it->second.second;
+    return it == latest_rows_.end() ? nullptr : &it->second;
   }
   const auto t = rows_.find(k);
   if (t == rows_.end()) return nullptr;
   const auto it = t->second.find(uav);
   return it == t->second.end() ? nullptr : &it->second;
+}
+
+const DistanceRow* Inbox::row(std::int64_t k, int uav) const {
+  const RowSample* s = row_sample(k, uav);
+  return s == nullptr ? nullptr : &s->row;
 }
 
 const NeighbourBody* Inbox::pose(std::int64_t k, int uav) const {
@@ -299,7 +304,7 @@ const NeighbourBody* Inbox::pose(std::int64_t k, int uav) const {
 
 std::int64_t Inbox::newest_row_tick(int uav) const {
   const auto it = latest_rows_.find(uav);
-  return config_.lockstep || it == latest_rows_.end() ? -1 : it->second.first;
+  return config_.lockstep || it == latest_rows_.end() ? -1 : it->second.tick;
 }
 
 std::int64_t Inbox::newest_pose_tick(int uav) const {

@@ -127,6 +127,8 @@ class Inbox {
 
   /// Lockstep: the row of `uav` for tick k; realtime: its newest row (k ignored). nullptr: none.
   const DistanceRow* row(std::int64_t k, int uav) const;
+  /// As row(), with the tick it was sent at and its sender's body (emulated links).
+  const RowSample* row_sample(std::int64_t k, int uav) const;
   /// As row(), for a pose.
   const NeighbourBody* pose(std::int64_t k, int uav) const;
   /// Realtime: the tick of `uav`'s newest row / pose (the one row() / pose() return); -1 when
@@ -170,9 +172,9 @@ class Inbox {
   TickWindow window_;
   InboxStats stats_;
   std::map<int, SenderKey> owners_;  // uav id -> its agent's participant (the sim's RunStatus)
-  std::map<std::int64_t, std::map<int, DistanceRow>> rows_;     // lockstep
+  std::map<std::int64_t, std::map<int, RowSample>> rows_;       // lockstep
   std::map<std::int64_t, std::map<int, NeighbourBody>> poses_;  // lockstep
-  std::map<int, std::pair<std::int64_t, DistanceRow>> latest_rows_;     // realtime
+  std::map<int, RowSample> latest_rows_;                                // realtime
   std::map<int, std::pair<std::int64_t, NeighbourBody>> latest_poses_;  // realtime
   std::vector<Kept<RowSample>> early_rows_;
   std::vector<Kept<PoseSample>> early_poses_;

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "agent/age_rule.hpp"
+#include "agent/link_filter.hpp"
 #include "agent/duplicate_check.hpp"
 #include "agent/inbox.hpp"
 #include "agent/pose_addressing.hpp"
@@ -36,8 +37,8 @@ PolicyFactory stock_policy() {
     auto core = std::make_shared<AgentCore>(scenario, uav_id);
     return [core](const TickContext& ctx) {
       const AgentCore::Decision d = core->decide(ctx.t, ctx.state, ctx.table, ctx.neighbours);
-      return TickOutput{d.guidance.control.u, d.guidance.target_index,
-                        assignment_digest(d.assignment)};
+      const std::uint64_t digest = assignment_digest(d.assignment);
+      return TickOutput{d.guidance.control.u, d.guidance.target_index, digest, d.assignment};
     };
   };
 }
@@ -102,6 +103,7 @@ struct SwarmAgent::Impl {
   std::int64_t last_announced = -1;
   std::optional<UavStateSample> newest_state;
   std::optional<AgeRule> age_rule;  // what of the inbox a decision uses (MODEL.md §9)
+  std::optional<LinkFilter> link_filter;  // scenario `links:`: what this UAV hears (MODEL.md §10)
   std::uint64_t rejections_logged = 0;
   Clock::time_point last_sim_activity = Clock::now();
 
@@ -144,6 +146,7 @@ struct SwarmAgent::Impl {
     Clock::time_point started = Clock::now();  // when the agent took up tick k
     std::optional<Clock::time_point> wake_at;  // realtime: re-check then even without news
     TableUse use;                              // the table's rows of others and their ages
+    bool links_applied = false;                // the tick's samples offered to link_filter
   };
   TickWork work;
 
@@ -179,6 +182,7 @@ struct SwarmAgent::Impl {
   Next wait_for_tick(const TickAnnouncement*& tick);
   Next exchange_rows(std::unique_lock<std::mutex>& lock, const TickAnnouncement& tick);
   Next exchange_poses(std::unique_lock<std::mutex>& lock);
+  void apply_links(const TickAnnouncement& tick);
   Next decide_and_publish(std::unique_lock<std::mutex>& lock, const TickAnnouncement& tick);
   Next work_on_tick(std::unique_lock<std::mutex>& lock);
 
@@ -426,8 +430,9 @@ std::optional<ExitCode> SwarmAgent::Impl::join(const PolicyFactory& factory) {
   sizing = QosSizing{static_cast<int>(scenario.uavs.size()), run->mode, 8};
   sizing.liveliness_lease_s = run->liveliness_lease_s;
   sizing.over_interface = options.transport.mode != TransportMode::kLoopback;
-  age_rule.emplace(run->mode == RunMode::kLockstep,
-                   age_limit_ticks(scenario.params.row_age_limit, scenario.params.dt));
+  const std::int64_t age_limit = age_limit_ticks(scenario.params.row_age_limit, scenario.params.dt);
+  age_rule.emplace(run->mode == RunMode::kLockstep, age_limit);
+  if (scenario.links) link_filter.emplace(id, *scenario.links, age_limit);
   return std::nullopt;
 }
 
@@ -766,6 +771,34 @@ SwarmAgent::Impl::Next SwarmAgent::Impl::exchange_poses(std::unique_lock<std::mu
   return Next::kProceed;
 }
 
+// Emulated links (MODEL.md §10): the wire brought the tick's rows (lockstep: every roster
+// member's; realtime: the newest of each) and the pose peers' poses; the filter decides what
+// of them this UAV hears, and the table and neighbours become what it heard, under the age
+// rule. Once per tick: a later round of the tick (a smaller roster) rebuilds from the same.
+void SwarmAgent::Impl::apply_links(const TickAnnouncement& tick) {
+  const std::int64_t k = work.k;
+  if (!work.links_applied) {
+    work.links_applied = true;
+    link_filter->note_own_body(k, body_position(work.own_state->x));
+    for (int member : tick.roster) {
+      const RowSample* row = member == id ? nullptr : inbox->row_sample(k, member);
+      if (row != nullptr) link_filter->offer_row(row->row, row->tick, row->body);
+      const NeighbourBody* pose = member == id ? nullptr : inbox->pose(k, member);
+      if (pose == nullptr) continue;
+      const std::int64_t sent = run->mode == RunMode::kLockstep ? k : inbox->newest_pose_tick(member);
+      // Lockstep: only the pose peers' poses, which every agent waits for (another that
+      // happens to be here already would make the table depend on timing).
+      if (run->mode == RunMode::kRealtime ||
+          std::binary_search(work.peers.begin(), work.peers.end(), member)) {
+        link_filter->offer_pose(*pose, sent);
+      }
+    }
+    link_filter->begin_tick(k);
+  }
+  link_filter->table(k, *work.own_row, tick.roster, work.table, work.use);
+  link_filter->neighbours(k, work.neighbours);
+}
+
 // Calls the policy and publishes Control(k, round).
 SwarmAgent::Impl::Next SwarmAgent::Impl::decide_and_publish(std::unique_lock<std::mutex>& lock,
                                                             const TickAnnouncement& tick) {
@@ -789,11 +822,18 @@ SwarmAgent::Impl::Next SwarmAgent::Impl::decide_and_publish(std::unique_lock<std
     lock.lock();
     return leave_with(kExitFailure, "policy failed");
   }
-  ControlSample sample{id, work.k, round, out.u, out.assigned_target, out.assignment_digest};
+  ControlSample sample;
+  sample.uav_id = id;
+  sample.tick = work.k;
+  sample.round = round;
+  sample.u = out.u;
+  sample.assigned_target = out.assigned_target;
+  sample.assignment_digest = out.assignment_digest;
   sample.table_rows = static_cast<std::int32_t>(work.use.rows);
   sample.table_missing = static_cast<std::int32_t>(work.use.missing);
   sample.table_age_sum = static_cast<std::int32_t>(work.use.age_sum);
   sample.table_age_max = static_cast<std::int32_t>(work.use.age_max);
+  if (link_filter) sample.table_assignment = out.assignment;
   msgs::Control c = to_msg(run_id, sample);
   control_writer->write(&c);
   keeper->note_write(control_writer);
@@ -811,6 +851,7 @@ SwarmAgent::Impl::Next SwarmAgent::Impl::work_on_tick(std::unique_lock<std::mute
   const TickAnnouncement current = *tick;  // the map may change while the lock is released
   if (const Next n = exchange_rows(lock, current); n != Next::kProceed) return n;
   if (const Next n = exchange_poses(lock); n != Next::kProceed) return n;
+  if (link_filter) apply_links(current);
   return decide_and_publish(lock, current);
 }
 

@@ -60,6 +60,10 @@ struct TickOutput {
   InputVector u = InputVector::Zero();  ///< held over [t_k, t_k+1)
   int assigned_target = kCentroid;      ///< target index this UAV flies to
   std::uint64_t assignment_digest = 0;  ///< assignment_digest() of the whole assignment
+  /// The whole assignment of `table` (one entry per UAV in it, by id). Under emulated links
+  /// it goes to the sim for summary.json "links" (MODEL.md §10.4); a policy may leave it
+  /// empty, and the sim then knows only this UAV's own target.
+  Assignment assignment;
 };
 
 using Policy = std::function<TickOutput(const TickContext&)>;

@@ -806,14 +806,6 @@ std::optional<std::string> builtin_scenario_text(const std::string& name) {
   return std::nullopt;
 }
 
-void require_distributed_support(const Scenario& scenario) {
-  require_wire_limits(scenario);
-  if (!scenario.links) return;
-  throw ScenarioError(scenario.source, 0, "links",
-                      "emulated links are applied by the in-process run only (swarm run --in-process); "
-                      "a swarm of processes would fly with ideal links");
-}
-
 void require_wire_limits(const Scenario& scenario) {
   if (scenario.uavs.size() > static_cast<std::size_t>(limits::kMaxUavs)) {
     throw ScenarioError(scenario.source, 0, "uavs",

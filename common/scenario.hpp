@@ -188,14 +188,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source,
 Scenario load_scenario(const std::string& path_or_name,
                        const std::vector<ParamOverride>& overrides = {});
 
-/// Throws ScenarioError (key "links") when the scenario needs what only the in-process path
-/// has so far: emulated links (MODEL.md §10) are applied by the in-process run alone, so a
-/// swarm of processes would silently fly with ideal links instead.
-void require_distributed_support(const Scenario& scenario);
-
 /// Throws ScenarioError (key "uavs", "targets" or "name") if the scenario exceeds what the
 /// wire carries: common/limits.hpp kMaxUavs, kMaxTargets, kMaxName. Part of
-/// require_distributed_support(); the scenario TEXT's size is checked where it is written
+/// every distributed run's checks; the scenario TEXT's size is checked where it is written
 /// (middleware::to_scenario_info).
 void require_wire_limits(const Scenario& scenario);
 

@@ -134,6 +134,15 @@ msgs::Control to_msg(std::uint64_t run_id, const ControlSample& c) {
   m.table_missing(c.table_missing);
   m.table_age_sum(c.table_age_sum);
   m.table_age_max(c.table_age_max);
+  std::vector<msgs::TableAssignment> entries;
+  entries.reserve(c.table_assignment.entries.size());
+  for (const Assignment::Entry& e : c.table_assignment.entries) {
+    msgs::TableAssignment a;
+    a.uav_id(e.uav_id);
+    a.target_index(e.target_index);
+    entries.push_back(a);
+  }
+  m.table_assignment(std::move(entries));
   return m;
 }
 
@@ -149,6 +158,10 @@ ControlSample from_msg(const msgs::Control& m) {
   c.table_missing = m.table_missing();
   c.table_age_sum = m.table_age_sum();
   c.table_age_max = m.table_age_max();
+  c.table_assignment.entries.reserve(m.table_assignment().size());
+  for (const msgs::TableAssignment& a : m.table_assignment()) {
+    c.table_assignment.entries.push_back({a.uav_id(), a.target_index()});
+  }
   return c;
 }
 

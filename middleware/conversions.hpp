@@ -41,6 +41,8 @@ struct ControlSample {
   /// The table it was decided on (MODEL.md §9): rows of others, roster members missing,
   /// the rows' age sum and largest age [ticks].
   std::int32_t table_rows = 0, table_missing = 0, table_age_sum = 0, table_age_max = 0;
+  /// Under emulated links only: that table's assignment, one entry per UAV in it (else empty).
+  Assignment table_assignment;
 };
 
 /// A TickInfo sample.

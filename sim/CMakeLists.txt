@@ -8,10 +8,12 @@ swarm_add_library(swarm_run_outputs SOURCES run_outputs.cpp DEPS swarm_run_metri
 # Which agent flies which UAV (ready / lost / rejoin / lease flaps), without DDS.
 swarm_add_library(swarm_seats SOURCES seats.cpp)
 # The verdict on one received Control (content first, then the sender), without DDS.
-swarm_add_library(swarm_control_check SOURCES control_check.cpp)
+swarm_add_library(swarm_control_check SOURCES control_check.cpp DEPS swarm_assignment)
 # summary.json's "distributed" section, without DDS.
 swarm_add_library(swarm_distributed_summary SOURCES distributed_summary.cpp
   DEPS swarm_link_metrics nlohmann_json::nlohmann_json)
+# The agents' reported tables under emulated links, as the decisions of summary.json "links".
+swarm_add_library(swarm_link_reports SOURCES link_reports.cpp DEPS swarm_link_metrics swarm_assignment)
 swarm_add_library(swarm_in_process_run SOURCES in_process_run.cpp
   DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs swarm_worker_pool)
 # swarm-sim --progress-fd: JSON-lines progress for the launcher (no DDS).
@@ -24,7 +26,7 @@ if(SWARM_BUILD_DDS)
     DEPS swarm_topics swarm_conversions swarm_run_metrics swarm_scenario)
   swarm_add_library(swarm_sim_app SOURCES swarm_sim_app.cpp
     DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs swarm_seats swarm_control_check
-      swarm_distributed_summary swarm_telemetry_writer
+      swarm_distributed_summary swarm_link_reports swarm_telemetry_writer
       swarm_dds_node swarm_liveliness_keeper swarm_assignment_digest swarm_conversions
       swarm_scenario_yaml swarm_output_folder spdlog::spdlog)
   target_link_libraries(swarm_sim_app PUBLIC swarm_sim_progress)  # --progress-fd

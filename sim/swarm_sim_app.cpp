@@ -12,6 +12,7 @@
 #include <mutex>
 #include <optional>
 #include <random>
+#include <set>
 #include <thread>
 #include <utility>
 
@@ -25,6 +26,7 @@
 #include "middleware/conversions.hpp"
 #include "sim/control_check.hpp"
 #include "sim/distributed_summary.hpp"
+#include "sim/link_reports.hpp"
 #include "sim/plant.hpp"
 #include "sim/progress.hpp"
 #include "sim/run_outputs.hpp"
@@ -88,6 +90,7 @@ struct SwarmSimApp::Impl {
   Scenario scenario;
   std::uint64_t run_id = 0;
   std::map<int, std::size_t> index_of;  // uav id -> plant index
+  std::set<int> uav_ids;                // the scenario's
   double lease_s = kLivelinessLeaseS;   // [s]
   QosSizing sizing;
   std::filesystem::path out;
@@ -147,6 +150,9 @@ struct SwarmSimApp::Impl {
   std::vector<std::optional<InputVector>> record_tick(const std::map<int, ControlSample>& got);
   void report_progress(std::int64_t k);
   void note_table(const ControlSample& c);
+  std::shared_ptr<LinkTick> start_link_tick(const Assignment& reference);
+  void note_linked_table(LinkTick& tick, const ControlSample& c);
+  std::vector<int> active_ids;  // under links: the active UAVs of the tick being recorded
 
   // ---- listeners (Fast DDS threads) ----
   void on_status(const msgs::AgentStatus& st, const fdds::SampleInfo& info);
@@ -227,9 +233,13 @@ void SwarmSimApp::Impl::on_control(const msgs::Control& msg, const fdds::SampleI
   const auto it = index_of.find(c.uav_id);
   const bool known = it != index_of.end();
   const bool owner = known && seats->owned_by(it->second, sender_key(writer_participant(info)));
+  const int num_targets = static_cast<int>(scenario.targets.size());
   const ControlVerdict verdict = check_control(
       {.known_id = known, .finite = c.u.allFinite(), .assigned_target = c.assigned_target,
-       .num_targets = static_cast<int>(scenario.targets.size()), .tick = c.tick,
+       .num_targets = num_targets,
+       .table_well_formed = table_assignment_well_formed(c.table_assignment, c.uav_id,
+                                                         c.assigned_target, uav_ids, num_targets),
+       .tick = c.tick,
        .round = c.round, .current_tick = current_tick, .current_round = current_round,
        .from_owner = owner});
   if (owner && (verdict == ControlVerdict::kApply || verdict == ControlVerdict::kLate)) {
@@ -256,12 +266,15 @@ std::optional<ExitCode> SwarmSimApp::Impl::load() {
                              options.sets);
     // out/<name> only for a safe name (common/output_folder.hpp); else --out is needed.
     out = options.out_dir.empty() ? default_output_folder(scenario) : std::filesystem::path(options.out_dir);
-    require_distributed_support(scenario);
+    require_wire_limits(scenario);
   } catch (const ScenarioError& e) {
     spdlog::error("{}", e.what());
     return kExitBadInput;
   }
-  for (std::size_t i = 0; i < scenario.uavs.size(); ++i) index_of[scenario.uavs[i].id] = i;
+  for (std::size_t i = 0; i < scenario.uavs.size(); ++i) {
+    index_of[scenario.uavs[i].id] = i;
+    uav_ids.insert(scenario.uavs[i].id);
+  }
   run_id = options.run_id != 0 ? options.run_id
                                 : std::random_device{}() * 0x100000001ull ^
                                       static_cast<std::uint64_t>(Clock::now().time_since_epoch().count());
@@ -546,10 +559,12 @@ std::map<int, ControlSample> SwarmSimApp::Impl::collect_controls(std::int64_t k,
 // lost), for which the plant applies its failsafe (MODEL.md §8) — the record shows that.
 std::vector<std::optional<InputVector>> SwarmSimApp::Impl::record_tick(
     const std::map<int, ControlSample>& got) {
-  // The decentralized assignment must equal what the sim computes centrally.
+  // The decentralized assignment must equal what the sim computes centrally — with ideal
+  // links. Under emulated links agents decide on what they heard: summary.json "links".
   const Assignment& central = guidance->assign_active(*plant, record);
   const std::uint64_t central_digest = assignment_digest(central);
   bool mismatch = false;
+  std::shared_ptr<LinkTick> link_tick = start_link_tick(central);
   std::vector<std::optional<InputVector>> inputs(plant->vehicles().size());
   for (std::size_t i = 0; i < plant->vehicles().size(); ++i) {
     const PlantVehicle& v = plant->vehicles()[i];
@@ -557,9 +572,13 @@ std::vector<std::optional<InputVector>> SwarmSimApp::Impl::record_tick(
     if (const auto c = got.find(v.id); c != got.end()) {
       inputs[i] = c->second.u;
       held_target[i] = c->second.assigned_target;
-      mismatch = mismatch || c->second.assignment_digest != central_digest ||
-                 c->second.assigned_target != central.target_of(v.id);
-      note_table(c->second);
+      if (link_tick) {
+        note_linked_table(*link_tick, c->second);
+      } else {
+        mismatch = mismatch || c->second.assignment_digest != central_digest ||
+                   c->second.assigned_target != central.target_of(v.id);
+        note_table(c->second);
+      }
     } else {
       ++missed[i];  // realtime: late or missing; the vehicle flies on its last target's law
     }
@@ -569,6 +588,7 @@ std::vector<std::optional<InputVector>> SwarmSimApp::Impl::record_tick(
     r.ref = reference_for(guidance->field(), held_target[i], v.altitude_cmd).R;
   }
   stats.assignment_mismatch_ticks += mismatch;
+  record.links = std::move(link_tick);
   recorder->record(record);
   return inputs;
 }
@@ -578,6 +598,32 @@ std::vector<std::optional<InputVector>> SwarmSimApp::Impl::record_tick(
 void SwarmSimApp::Impl::note_table(const ControlSample& c) {
   auto n = [](std::int32_t v) { return static_cast<std::int64_t>(std::max<std::int32_t>(0, v)); };
   stats.tables.add(c.table_missing <= 0, n(c.table_rows), n(c.table_age_sum), n(c.table_age_max));
+}
+
+// Under emulated links: the tick's LinkTick (its decisions follow), else null.
+std::shared_ptr<LinkTick> SwarmSimApp::Impl::start_link_tick(const Assignment& reference) {
+  if (!scenario.links) return nullptr;
+  auto tick = std::make_shared<LinkTick>();
+  tick->k = record.k;
+  tick->t = record.t;
+  tick->reference = reference;
+  tick->num_targets = static_cast<int>(scenario.targets.size());
+  active_ids.clear();
+  for (const PlantVehicle& v : plant->vehicles()) {
+    if (v.status == VehicleStatus::kActive) active_ids.push_back(v.id);
+  }
+  std::sort(active_ids.begin(), active_ids.end());
+  return tick;
+}
+
+// An applied control's table under emulated links: a decision of the tick (sim/link_reports),
+// and into distributed.tables.
+void SwarmSimApp::Impl::note_linked_table(LinkTick& tick, const ControlSample& c) {
+  const ReportedTable reported{c.uav_id, c.assigned_target, c.table_assignment, c.table_rows,
+                               c.table_missing, c.table_age_sum, c.table_age_max};
+  LinkDecision d = to_decision(reported, active_ids);
+  stats.tables.add(d.complete, d.rows_used, d.age_sum, d.age_max);
+  tick.decisions.push_back(std::move(d));  // plant order is id order: sorted by uav id
 }
 
 void SwarmSimApp::Impl::report_progress(std::int64_t k) {

@@ -11,3 +11,5 @@ swarm_add_test(tick_window_test SOURCES tick_window_test.cpp
 swarm_add_test(inbox_test SOURCES inbox_test.cpp DEPS swarm_inbox LABELS unit)
 swarm_add_test(age_rule_test SOURCES age_rule_test.cpp DEPS swarm_age_rule LABELS unit)
 swarm_add_test(sim_trust_test SOURCES sim_trust_test.cpp DEPS swarm_sim_trust LABELS unit)
+swarm_add_test(link_filter_test SOURCES link_filter_test.cpp
+  DEPS swarm_link_filter swarm_swarm_guidance swarm_scenario LABELS unit)

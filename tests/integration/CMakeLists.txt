@@ -11,9 +11,11 @@
 # default tree only) and 150, and of Linux's ephemeral ports (domains 0..100, see
 # ephemeral_port_warning). Offsets:
 #   0-5 lockstep_equality (fig2 fig3 fig4 fig5 moving_targets swarm_24x4; obstacles_static 4,
-#       obstacles_moving 5, mixed_limits 4: the suite's cases run one after another)
+#       obstacles_moving 5, mixed_limits 4, range_split 0, paper_fig5 with links 1: the
+#       suite's cases run one after another)
 #   6 kill/rejoin  7 sim killed  8 duplicate  9 never joined  10 lease flap  11 long stop
-#   12 stalled tick  13 tick 0 waits  14 realtime held controls      (faults_test)
+#   12 stalled tick  13 tick 0 waits  14 realtime held controls      (faults_test; 14 also
+#       realtime_links_test)
 #   15 wire_input  16 two swarms on one domain  17 custom_agent
 #   18 network_hygiene (its own network namespace)  19 docker compose (own subnets)
 #   20 process negatives (swarm-sim / swarm-agent refusing bad input)
@@ -58,3 +60,4 @@ swarm_add_integration_test(trust_test swarm_test_probe)
 swarm_add_integration_test(custom_agent_test)
 add_dependencies(custom_agent_test custom_agent)
 swarm_add_integration_test(process_negatives_test)
+swarm_add_integration_test(realtime_links_test)

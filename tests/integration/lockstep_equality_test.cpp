@@ -2,17 +2,33 @@
 // swarm-agent process per UAV over Fast DDS (loopback, its own domain) gives the same
 // trajectories to 1e-9 (paper_fig5: byte-identical trajectory.csv, the claim of README.md and
 // docs/cli.md), and at every tick all agents agree on the assignment.
+#include <fstream>
+
 #include "tests/integration/swarm_test_support.hpp"
 
 namespace swarm::testing {
 namespace {
 
 struct EqualityCase {
+  EqualityCase(std::string name, std::vector<std::string> run_sets, int offset, bool bytes = false,
+               std::string links_section = {})
+      : scenario(std::move(name)), sets(std::move(run_sets)), domain_offset(offset),
+        byte_identical(bytes), links(std::move(links_section)) {}
   std::string scenario;
   std::vector<std::string> sets;  // run lengths kept inside the suite's budget
   int domain_offset;  // test_domain(domain_offset)
   bool byte_identical = false;  // trajectory.csv equal byte for byte, not only to 1e-9
+  std::string links;  // non-empty: the scenario with this `links:` section (MODEL.md §10)
 };
+
+// The shipped scenario `name` with a `links:` section (YAML flow map) in `dir`.
+std::string with_links(const std::string& name, const std::string& links, const std::filesystem::path& dir) {
+  const auto text = builtin_scenario_text(name);
+  if (!text) throw std::invalid_argument("no shipped scenario " + name);
+  const auto path = dir / (name + "_links.yaml");
+  std::ofstream(path) << *text << "\nlinks: " << links << "\n";
+  return path.string();
+}
 
 // CTest names and failure messages show the scenario, not the struct's bytes.
 void PrintTo(const EqualityCase& c, std::ostream* os) { *os << c.scenario; }
@@ -23,9 +39,11 @@ TEST_P(LockstepEquality, TrajectoriesAgreeWithInProcess) {
   const EqualityCase& c = GetParam();
   std::vector<std::string> sets = c.sets;
   if (short_runs()) sets = {"t_end=3"};
-  const Scenario s = load_scenario(c.scenario);
-  LocalSwarm swarm("equality_" + c.scenario, test_domain(c.domain_offset));
-  swarm.start_sim(c.scenario, sets, {"--quiet"});
+  LocalSwarm swarm("equality_" + c.scenario + (c.links.empty() ? "" : "_links"),
+                   test_domain(c.domain_offset));
+  const std::string scenario = c.links.empty() ? c.scenario : with_links(c.scenario, c.links, swarm.dir());
+  const Scenario s = load_scenario(scenario);
+  swarm.start_sim(scenario, sets, {"--quiet"});
   for (const UavSpec& u : s.uavs) swarm.start_agent(u.id);
   const auto rc = swarm.wait_all(600s);
   ASSERT_TRUE(rc.has_value()) << "swarm-sim did not finish";
@@ -35,7 +53,7 @@ TEST_P(LockstepEquality, TrajectoriesAgreeWithInProcess) {
   }
 
   const auto ref_dir = swarm.dir() / "in_process";
-  const nlohmann::json ref = run_in_process_reference(c.scenario, sets, ref_dir);
+  const nlohmann::json ref = run_in_process_reference(scenario, sets, ref_dir);
   EXPECT_TRUE(csv_files_agree(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv", 1e-9));
   if (c.byte_identical) {
     EXPECT_TRUE(files_identical(ref_dir / "trajectory.csv", swarm.out() / "trajectory.csv"));
@@ -52,6 +70,13 @@ TEST_P(LockstepEquality, TrajectoriesAgreeWithInProcess) {
   for (std::size_t i = 0; i < s.uavs.size(); ++i) {
     EXPECT_EQ(dist["uavs"][i]["final_assignment"], ref["uavs"][i]["final_assignment"]);
   }
+  // Emulated links: every agent heard what the in-process UAV heard, and decided the same.
+  ASSERT_EQ(dist.contains("links"), s.links.has_value());
+  if (s.links) {
+    EXPECT_EQ(dist["links"], ref["links"]);
+    EXPECT_EQ(dist["distributed"]["tables"]["incomplete_table_decisions"],
+              ref["links"]["incomplete_table_decisions"]);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -66,8 +91,16 @@ INSTANTIATE_TEST_SUITE_P(
                       EqualityCase{"obstacles_static", {"t_end=25"}, 4},
                       EqualityCase{"obstacles_moving", {"t_end=10"}, 5},
                       // Per-UAV limits: each agent resolves its own from the same text.
-                      EqualityCase{"mixed_limits", {"t_end=20"}, 4}),
-    [](const auto& info) { return info.param.scenario; });
+                      EqualityCase{"mixed_limits", {"t_end=20"}, 4},
+                      // Emulated links (MODEL.md §10), applied by each receiving agent:
+                      // loss, a 1-tick delay and a range that splits the swarm in two ...
+                      EqualityCase{"range_split", {"t_end=20"}, 0},
+                      // ... and links lossy enough that the agents disagree and conflict.
+                      EqualityCase{"paper_fig5", {}, 1, true,
+                                   "{loss: 0.3, delay_ticks: 3, range_m: 150.0, seed: 12345}"}),
+    [](const auto& info) {
+      return info.param.scenario + (info.param.links.empty() ? "" : "_links");
+    });
 
 }  // namespace
 }  // namespace swarm::testing

@@ -64,7 +64,18 @@ TEST(Conversions, PoseRoundTrips) {
 }
 
 TEST(Conversions, ControlRoundTrips) {
-  ControlSample c{2, 17, 3, InputVector(0.5, -1.5, 2.5), 1, 0xdeadbeefcafeull};
+  ControlSample c;
+  c.uav_id = 2;
+  c.tick = 17;
+  c.round = 3;
+  c.u = InputVector(0.5, -1.5, 2.5);
+  c.assigned_target = 1;
+  c.assignment_digest = 0xdeadbeefcafeull;
+  c.table_rows = 2;
+  c.table_missing = 1;
+  c.table_age_sum = 7;
+  c.table_age_max = 4;
+  c.table_assignment.entries = {{2, 1}, {5, -1}, {9, 0}};
   const ControlSample back = from_msg(to_msg(5, c));
   EXPECT_EQ(back.uav_id, 2);
   EXPECT_EQ(back.tick, 17);
@@ -72,6 +83,14 @@ TEST(Conversions, ControlRoundTrips) {
   EXPECT_EQ(back.u, c.u);
   EXPECT_EQ(back.assigned_target, 1);
   EXPECT_EQ(back.assignment_digest, c.assignment_digest);
+  EXPECT_EQ(back.table_rows, 2);
+  EXPECT_EQ(back.table_missing, 1);
+  EXPECT_EQ(back.table_age_sum, 7);
+  EXPECT_EQ(back.table_age_max, 4);
+  ASSERT_EQ(back.table_assignment.entries.size(), 3u);
+  EXPECT_EQ(back.table_assignment.entries[1].uav_id, 5);
+  EXPECT_EQ(back.table_assignment.entries[1].target_index, -1);
+  EXPECT_EQ(back.table_assignment.entries[2].target_index, 0);
 }
 
 TEST(Conversions, TickInfoRoundTrips) {

@@ -86,3 +86,35 @@ TEST(ControlCheck, VerdictNamesAreTheSummaryKeys) {
 
 }  // namespace
 }  // namespace swarm
+
+namespace swarm {
+namespace {
+
+TEST(ControlCheck, AMalformedTableAssignmentIsMalformed) {
+  ControlFacts f = good();
+  f.table_well_formed = false;
+  EXPECT_EQ(check_control(f), ControlVerdict::kMalformed);
+  f.from_owner = false;  // content first
+  EXPECT_EQ(check_control(f), ControlVerdict::kMalformed);
+}
+
+TEST(ControlCheck, ATableAssignmentIsWellFormedOnlyAsTheAgentsSendIt) {
+  const std::set<int> ids{1, 2, 5};
+  auto ok = [&](std::vector<Assignment::Entry> e, int own = 2, int target = 0) {
+    return table_assignment_well_formed(Assignment{std::move(e)}, own, target, ids, 3);
+  };
+  EXPECT_TRUE(ok({}));                                   // a policy that reports none
+  EXPECT_TRUE(ok({{1, 1}, {2, 0}, {5, -1}}));
+  EXPECT_TRUE(ok({{2, 0}}));                             // heard nobody
+  EXPECT_FALSE(ok({{1, 1}, {5, 2}}));                    // without its own UAV
+  EXPECT_FALSE(ok({{1, 1}, {2, 2}}));                    // its own entry is not what it flies to
+  EXPECT_FALSE(ok({{2, 0}, {1, 1}}));                    // not by increasing id
+  EXPECT_FALSE(ok({{2, 0}, {2, 0}}));                    // twice
+  EXPECT_FALSE(ok({{2, 0}, {7, 1}}));                    // unknown id
+  EXPECT_FALSE(ok({{1, 3}, {2, 0}}));                    // target out of range
+  EXPECT_FALSE(ok({{1, -2}, {2, 0}}));
+  EXPECT_FALSE(ok({{1, 0}, {2, 0}, {5, 0}, {6, 0}}));   // more entries than UAVs
+}
+
+}  // namespace
+}  // namespace swarm

@@ -77,11 +77,8 @@ for f in trajectory.csv summary.json; do
   [[ -s "$work/out_ok/$f" ]] || { echo "FAIL run_short: no $f"; fails=$((fails + 1)); }
 done
 check progress_shown 0 "ticks/s" -- "$swarm" run paper_fig5 --set t_end=1 --out "$work/out_p" --in-process
-# Emulated links are in-process only: a swarm of processes refuses them before it starts.
-check links_distributed 2 "links: emulated links are applied by the in-process run only" -- \
-  "$swarm" run range_split --out "$work/out_links"
-[[ -e "$work/out_links" ]] && { echo "FAIL links_distributed left $work/out_links"; fails=$((fails + 1)); }
-check links_compose 2 "links: emulated links" -- "$swarm" compose range_split
+# Emulated links cross the wire too (MODEL.md §10): a compose swarm takes a `links:` scenario.
+check links_compose 0 "swarm-sim" -- "$swarm" compose range_split
 # The summary prints times for people: 7.64 s, not the double's 7.640000000000001.
 check summary_times 0 "converged at 7\.64 s" -- "$swarm" run paper_fig5 --out "$work/out_fig5" --in-process
 summary=$("$swarm" run paper_fig5 --out "$work/out_fig5" --in-process 2>/dev/null)

@@ -263,7 +263,7 @@ int run_command(const RunOptions& options, const std::atomic<bool>& stop) {
                              parse_sets(options.sets));
     // out/<name> only for a safe name (common/output_folder.hpp); else --out is needed.
     out = options.out_dir.empty() ? default_output_folder(scenario) : std::filesystem::path(options.out_dir);
-    if (!options.in_process) require_distributed_support(scenario);
+    if (!options.in_process) require_wire_limits(scenario);
   } catch (const ScenarioError& e) {
     log().error("{}", e.what());
     return kExitBadInput;

@@ -577,7 +577,7 @@ int compose_command(const ComposeOptions& options, const std::string& output_fil
     std::vector<ParamOverride> sets;
     for (const std::string& s : options.sets) sets.push_back(parse_override(s));
     const Scenario scenario = load_scenario(arg, sets);
-    require_distributed_support(scenario);
+    require_wire_limits(scenario);
     std::error_code ec;
     const bool is_file = fs::is_regular_file(arg, ec);
     const ComposePlan plan = plan_compose(scenario, options, is_file ? arg : std::string());
