@@ -162,6 +162,17 @@ void controls() {
   c.assigned_target(2);
   c.assignment_digest(0xcbf2'9ce4'8422'2325ULL);
   emit<ControlPubSubType>(WireType::kControl, "control", c);
+  TableAssignment a;  // under emulated links: the table's assignment
+  a.uav_id(3);
+  a.target_index(0);
+  TableAssignment own;
+  own.uav_id(4);
+  own.target_index(2);
+  c.table_rows(1);
+  c.table_age_sum(2);
+  c.table_age_max(2);
+  c.table_assignment({a, own});
+  emit<ControlPubSubType>(WireType::kControl, "linked", c);
   c.assigned_target(-1);
   c.u2(kInf);
   c.round(-5);
