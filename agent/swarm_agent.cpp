@@ -278,6 +278,11 @@ void SwarmAgent::Impl::on_tick(const msgs::TickInfo& s, const fdds::SampleInfo& 
     return;
   }
   last_sim_activity = Clock::now();
+  // A TickInfo of the pinned sim is the sim alive, whatever order the lease callbacks come
+  // in: after this process was stopped (SIGSTOP) the expiry could be delivered after the
+  // sample that renewed the lease, and no "alive again" followed (seen once: the agent left
+  // a living sim 1 s later, Faults.BriefStopIsALeaseFlapNotALoss).
+  sim_not_alive_since.reset();
   ++counters.tick_infos_received;
   if (!t.finished) inbox->announce(t.tick);  // kept-early rows of that tick are due
   if (!t.finished && t.tick > last_announced) {
