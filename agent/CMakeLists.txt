@@ -21,7 +21,7 @@ swarm_add_library(swarm_link_filter SOURCES link_filter.cpp DEPS swarm_age_rule 
 # Who speaks for the sim (the pinned participant) and roster checks, without DDS.
 swarm_add_library(swarm_sim_trust SOURCES sim_trust.cpp DEPS swarm_inbox)
 # SwarmAgent: joining, the tick protocol, validation, liveliness; a Policy decides.
-swarm_add_library(swarm_agent SOURCES swarm_agent.cpp
+swarm_add_library(swarm_agent SOURCES swarm_agent.cpp swarm_agent_join.cpp swarm_agent_tick.cpp
   DEPS swarm_agent_core swarm_pose_addressing swarm_duplicate_check swarm_inbox swarm_age_rule swarm_link_filter swarm_sim_trust swarm_dds_node
     swarm_liveliness_keeper swarm_assignment_digest swarm_participant swarm_link_metrics spdlog::spdlog
   PRIVATE_DEPS swarm_conversions)

@@ -124,7 +124,7 @@ class SwarmAgent {
   AgentStats stats() const;
 
  private:
-  struct Impl;  // DDS endpoints, inbox and tick state (agent/swarm_agent.cpp)
+  struct Impl;  // DDS endpoints, inbox and tick state (agent/swarm_agent_internal.hpp)
   AgentOptions options_;
   PolicyFactory factory_;
   std::atomic<bool> stop_{false};

@@ -60,6 +60,7 @@ mw::PolicyFactory nearest_saturated_policy(double u_limit) {
       out.u = control.u.cwiseMax(-u_limit).cwiseMin(u_limit);
       out.assigned_target = target;
       out.assignment_digest = mw::assignment_digest(assignment);
+      out.assignment = assignment;  // for summary.json "links" under emulated links
       return out;
     };
   };
