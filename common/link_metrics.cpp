@@ -61,7 +61,6 @@ LinkMetrics::LinkMetrics(const LinkParams& params, std::int64_t age_limit, doubl
 
 void LinkMetrics::observe(const LinkTick& tick) {
   bool off_reference = false;
-  final_tables_.clear();
   for (const LinkDecision& d : tick.decisions) {
     ages_.add(d.complete, d.rows_used, d.age_sum, d.age_max);
     if (d.assignment.target_of(d.uav_id) != tick.reference.target_of(d.uav_id)) {
@@ -70,7 +69,8 @@ void LinkMetrics::observe(const LinkTick& tick) {
     std::vector<int> ids;
     ids.reserve(d.assignment.entries.size());
     for (const Assignment::Entry& e : d.assignment.entries) ids.push_back(e.uav_id);
-    final_tables_.emplace_back(d.uav_id, std::move(ids));
+    // A UAV's last decision stands (realtime: its control of the last tick may be late).
+    final_tables_[d.uav_id] = std::move(ids);
   }
   const bool disagree = has_disagreement(tick);
   const LinkConflicts c = find_conflicts(tick);

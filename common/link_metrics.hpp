@@ -4,6 +4,7 @@
 // Fed one LinkTick per tick by whichever path ran the agents' decisions.
 
 #include <cstdint>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -82,7 +83,7 @@ class LinkMetrics {
   std::int64_t conflict_ticks_ = 0, off_reference_ticks_ = 0;
   std::int64_t last_unsettled_k_ = -1;  // last tick with a disagreement or a conflict
   std::int64_t last_k_ = -1;
-  std::vector<std::pair<int, std::vector<int>>> final_tables_;
+  std::map<int, std::vector<int>> final_tables_;  // by UAV: the ids of its last decision's table
 };
 
 }  // namespace swarm

@@ -86,6 +86,21 @@ TEST(LinkMetrics, SummaryCountsAndSettledTime) {
   EXPECT_EQ(s["final_tables"][1]["table"], nlohmann::json({1, 2}));
 }
 
+// A UAV without a decision at the last tick (a fault; realtime: its last control late) keeps
+// the table of its last decision in final_tables.
+TEST(LinkMetrics, AFinalTableIsThatOfEachUavsLastDecision) {
+  LinkMetrics m(LinkParams{}, 10, 0.01);
+  const Assignment ref = make({{1, 0}, {2, 1}});
+  m.observe(tick(0, {decision(1, make({{1, 0}, {2, 1}})), decision(2, make({{2, 1}}))}, ref));
+  m.observe(tick(1, {decision(1, make({{1, 0}}))}, ref));
+  const nlohmann::json s = m.summary();
+  ASSERT_EQ(s["final_tables"].size(), 2u);
+  EXPECT_EQ(s["final_tables"][0]["uav"], 1);
+  EXPECT_EQ(s["final_tables"][0]["table"], nlohmann::json({1}));
+  EXPECT_EQ(s["final_tables"][1]["uav"], 2);
+  EXPECT_EQ(s["final_tables"][1]["table"], nlohmann::json({2}));
+}
+
 TEST(LinkMetrics, NotSettledWhenTheLastTickConflicts) {
   LinkMetrics m(LinkParams{}, 10, 0.01);
   m.observe(tick(0, {decision(1, make({{1, 0}})), decision(2, make({{2, 0}}))},
