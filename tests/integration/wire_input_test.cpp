@@ -175,6 +175,14 @@ TEST(WireInput, BadSamplesAreRejectedForTheirReasonAndNeverApplied) {
   c.assigned_target(7);       // paper_fig5 has targets 0 and 1 (and -1, the centroid)
   control_writer->write(&c);  // malformed
   c.assigned_target(0);
+  msgs::TableAssignment a1, a2;
+  a1.uav_id(2);
+  a1.target_index(1);
+  a2.uav_id(1);
+  a2.target_index(0);
+  c.table_assignment({a1, a2});  // not by increasing id (sim/control_check.hpp)
+  control_writer->write(&c);     // malformed
+  c.table_assignment({});
   c.tick(k + 1000);
   control_writer->write(&c);  // future
   c.tick(now());
@@ -202,7 +210,7 @@ TEST(WireInput, BadSamplesAreRejectedForTheirReasonAndNeverApplied) {
   const auto& rc = s["distributed"]["rejected_controls"];
   EXPECT_EQ(rc["nonfinite"].get<int>(), 1) << rc.dump();
   EXPECT_EQ(rc["unknown_id"].get<int>(), 1) << rc.dump();
-  EXPECT_EQ(rc["malformed"].get<int>(), 1) << rc.dump();
+  EXPECT_EQ(rc["malformed"].get<int>(), 2) << rc.dump();
   EXPECT_EQ(rc["future"].get<int>(), 1) << rc.dump();
   // The stale one is late whoever sent it (sim/control_check.hpp). The current one from the
   // intruder is not_owner if it arrives while its tick is open, late if the sim has moved on
