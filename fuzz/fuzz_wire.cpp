@@ -39,7 +39,7 @@ mw::Inbox make_inbox(bool lockstep) {
 const mw::SenderKey kOwner{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
 const mw::SenderKey kStranger{};
 
-// What SwarmAgent (agent/swarm_agent*.cpp) and SwarmSimApp (sim/swarm_sim_app.cpp) do with a
+// What SwarmAgent (agent/swarm_agent*.cpp) and SwarmSimApp (sim/swarm_sim_*.cpp) do with a
 // taken sample, as far as it is in pure units: the conversion of middleware/conversions.hpp,
 // then the Inbox (rows, poses, ticks, READY owners) and the ScenarioInfo parse.
 void validate(const ScenarioInfo& s) {

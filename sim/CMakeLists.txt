@@ -24,7 +24,7 @@ if(SWARM_BUILD_DDS)
   # The Telemetry writer for monitors (swarm watch; docs/viewer.md).
   swarm_add_library(swarm_telemetry_writer SOURCES telemetry.cpp
     DEPS swarm_topics swarm_conversions swarm_run_metrics swarm_scenario)
-  swarm_add_library(swarm_sim_app SOURCES swarm_sim_app.cpp
+  swarm_add_library(swarm_sim_app SOURCES swarm_sim_app.cpp swarm_sim_tick.cpp
     DEPS swarm_plant swarm_swarm_guidance swarm_run_outputs swarm_seats swarm_control_check
       swarm_distributed_summary swarm_link_reports swarm_telemetry_writer
       swarm_dds_node swarm_liveliness_keeper swarm_assignment_digest swarm_conversions
