@@ -26,8 +26,19 @@ std::vector<int> PoseAddressing::initial_recipients() {
 std::optional<std::vector<int>> PoseAddressing::update(std::int64_t k,
                                                        std::span<const DistanceRow> table,
                                                        const Eigen::Vector3d& own_gamma) {
-  const std::vector<int> upcoming = core_.upcoming_pose_peers(
+  std::vector<int> upcoming = core_.upcoming_pose_peers(
       table, previous_gamma_, own_gamma, static_cast<double>(PoseRecipients::kLeadTicks));
+  // Growing: address the UAVs of kGrowthLead leads at once, so that a swarm whose relative
+  // motion ramps up (UAVs fanning out at the start) re-addresses a few times, not every tick.
+  const std::vector<int> current = recipients_.recipients();
+  const bool grows = std::any_of(upcoming.begin(), upcoming.end(), [&](int id) {
+    return !std::binary_search(current.begin(), current.end(), id);
+  });
+  if (grows) {
+    upcoming = core_.upcoming_pose_peers(
+        table, previous_gamma_, own_gamma,
+        static_cast<double>(kGrowthLead * PoseRecipients::kLeadTicks));
+  }
   previous_gamma_.clear();
   for (const DistanceRow& row : table) previous_gamma_[row.uav_id] = row.gamma;
   return recipients_.update(k, upcoming);

@@ -7,7 +7,8 @@
 // (known to every agent, so matching happens during the join). Each tick, once the tick's
 // distance table is complete, it is re-addressed (PoseRecipients: grow at once, shrink after a
 // hold) to the UAVs that may become pose peers within PoseRecipients::kLeadTicks ticks
-// (AgentCore::upcoming_pose_peers, using the previous tick's footprints).
+// (AgentCore::upcoming_pose_peers, using the previous tick's footprints); when it must grow,
+// to those of kGrowthLead leads (each change re-announces the writer to every participant).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -42,6 +43,9 @@ class PoseAddressing {
   std::vector<int> recipients() const { return recipients_.recipients(); }
   /// How many times the writer was re-addressed (initial address included if non-empty).
   std::uint64_t changes() const { return recipients_.changes(); }
+
+  /// When the set must grow, it grows to the peers of this many leads (a superset).
+  static constexpr std::int64_t kGrowthLead = 3;
 
  private:
   const AgentCore& core_;
