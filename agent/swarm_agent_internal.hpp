@@ -20,17 +20,17 @@
 #include <thread>
 
 #include "agent/age_rule.hpp"
-#include "agent/link_filter.hpp"
 #include "agent/duplicate_check.hpp"
 #include "agent/inbox.hpp"
+#include "agent/link_filter.hpp"
 #include "agent/pose_addressing.hpp"
+#include "agent/swarm_agent.hpp"
 #include "common/links.hpp"
 #include "idl/swarm_msgs.h"
 #include "idl/swarm_msgsPubSubTypes.h"
 #include "middleware/conversions.hpp"
 #include "middleware/dds_node.hpp"
 #include "middleware/liveliness_keeper.hpp"
-#include "agent/swarm_agent.hpp"
 
 namespace swarm::middleware {
 

@@ -23,11 +23,11 @@
 #include "allocator/assignment_digest.hpp"
 #include "common/links.hpp"
 #include "common/output_folder.hpp"
-#include "middleware/dds_node.hpp"
-#include "middleware/liveliness_keeper.hpp"
 #include "idl/swarm_msgs.h"
 #include "idl/swarm_msgsPubSubTypes.h"
 #include "middleware/conversions.hpp"
+#include "middleware/dds_node.hpp"
+#include "middleware/liveliness_keeper.hpp"
 #include "sim/control_check.hpp"
 #include "sim/distributed_summary.hpp"
 #include "sim/link_reports.hpp"
@@ -36,8 +36,8 @@
 #include "sim/run_outputs.hpp"
 #include "sim/seats.hpp"
 #include "sim/swarm_guidance.hpp"
-#include "sim/telemetry.hpp"
 #include "sim/swarm_sim_app.hpp"
+#include "sim/telemetry.hpp"
 
 namespace swarm::middleware {
 
