@@ -84,28 +84,16 @@ void LinkFilter::begin_tick(std::int64_t k) {
 
 void LinkFilter::table(std::int64_t k, const DistanceRow& own, std::span<const int> roster,
                        std::vector<DistanceRow>& out, TableUse& use) const {
-  out.clear();
+  const auto in_roster = [&](int id) { return std::binary_search(roster.begin(), roster.end(), id); };
+  const TableCounts c = merge_table(k, age_limit_, own, rows_, in_roster, out);
   use = TableUse{};
-  bool own_placed = false;
-  std::int64_t in_roster = 0;  // entries of others that are roster members
-  for (const auto& e : rows_.entries()) {
-    if (!usable(k, e.sent_tick, age_limit_)) continue;
-    if (!own_placed && e.sender > own.uav_id) {
-      out.push_back(own);
-      own_placed = true;
-    }
-    out.push_back(e.sample);
-    const std::int64_t age = k - e.sent_tick;
-    ++use.rows;
-    use.age_sum += age;
-    use.age_max = std::max(use.age_max, age);
-    if (std::binary_search(roster.begin(), roster.end(), e.sender)) ++in_roster;
-  }
-  if (!own_placed) out.push_back(own);
+  use.rows = c.rows;
+  use.age_sum = c.age_sum;
+  use.age_max = c.age_max;
   const auto others = static_cast<std::int64_t>(roster.size()) -
-                      (std::binary_search(roster.begin(), roster.end(), own.uav_id) ? 1 : 0);
-  use.missing = others - in_roster;
-  use.complete = use.missing == 0 && in_roster == use.rows;
+                      (in_roster(own.uav_id) ? 1 : 0);
+  use.missing = others - c.active;
+  use.complete = use.missing == 0 && c.active == c.rows;
 }
 
 void LinkFilter::neighbours(std::int64_t k, std::vector<NeighbourBody>& out) const {

@@ -98,4 +98,40 @@ class ReceiverTable {
   std::vector<Entry> entries_;
 };
 
+/// Of the rows of other UAVs in a merged table: how many, their ages [ticks] summed and the
+/// largest, and how many of their senders are active at the tick.
+struct TableCounts {
+  std::int64_t rows = 0;
+  std::int64_t age_sum = 0;
+  std::int64_t age_max = 0;
+  std::int64_t active = 0;
+};
+
+/// A receiver's table at tick k (MODEL.md §10.2): its own current row `own` merged in id order
+/// with every row of `held` that the age rule admits at k; `active(sender)` says whether a
+/// sender is active at k. The one rule of the in-process path (sim/swarm_guidance) and of a
+/// receiving agent (agent/link_filter).
+template <class Row, class Active>
+TableCounts merge_table(std::int64_t k, std::int64_t age_limit, const Row& own,
+                        const ReceiverTable<Row>& held, Active&& active, std::vector<Row>& out) {
+  out.clear();
+  TableCounts c;
+  bool own_placed = false;
+  for (const auto& e : held.entries()) {
+    if (!usable(k, e.sent_tick, age_limit)) continue;
+    if (!own_placed && e.sender > own.uav_id) {
+      out.push_back(own);
+      own_placed = true;
+    }
+    out.push_back(e.sample);
+    const std::int64_t age = k - e.sent_tick;
+    ++c.rows;
+    c.age_sum += age;
+    c.age_max = std::max(c.age_max, age);
+    if (active(e.sender)) ++c.active;
+  }
+  if (!own_placed) out.push_back(own);
+  return c;
+}
+
 }  // namespace swarm

@@ -141,23 +141,13 @@ void SwarmGuidance::decide_linked(const Plant& plant, TickRecord& record,
     LinkDecision d;
     d.uav_id = v.id;
     // This UAV's table: its own current row, merged in id order with the usable rows.
-    view_.clear();
-    bool own_placed = false;
-    std::int64_t active_rows = 1;
-    for (const auto& e : links_->rows(i).entries()) {
-      if (!usable(record.k, e.sent_tick, age_limit)) continue;
-      if (!own_placed && e.sender > v.id) {
-        view_.push_back(table_[b]);
-        own_placed = true;
-      }
-      view_.push_back(e.sample);
-      const std::int64_t age = record.k - e.sent_tick;
-      ++d.rows_used;
-      d.age_sum += age;
-      d.age_max = std::max(d.age_max, age);
-      if (active_[links_->index_of(e.sender)]) ++active_rows;
-    }
-    if (!own_placed) view_.push_back(table_[b]);
+    const TableCounts c = merge_table(
+        record.k, age_limit, table_[b], links_->rows(i),
+        [&](int id) { return active_[links_->index_of(id)] != 0; }, view_);
+    d.rows_used = c.rows;
+    d.age_sum = c.age_sum;
+    d.age_max = c.age_max;
+    const std::int64_t active_rows = 1 + c.active;
     d.complete = active_rows == static_cast<std::int64_t>(view_.size()) &&
                  active_rows == static_cast<std::int64_t>(bodies_.size());
     d.assignment = assign(config_.assignment, view_, config_.num_targets);

@@ -154,10 +154,11 @@ struct SwarmSimApp::Impl {
   void collect_realtime(std::unique_lock<std::mutex>& lock, std::int64_t k, const std::vector<int>& roster);
   std::vector<std::optional<InputVector>> record_tick(const std::map<int, ControlSample>& got);
   void report_progress(std::int64_t k);
-  void note_table(const ControlSample& c);
+  // An applied control's reported table (sim/link_reports): into distributed.tables, and
+  // under emulated links a decision of the tick's LinkTick.
+  void note_table(const ControlSample& c, LinkTick* tick);
   std::shared_ptr<LinkTick> start_link_tick(const Assignment& reference);
-  void note_linked_table(LinkTick& tick, const ControlSample& c);
-  std::vector<int> active_ids;  // under links: the active UAVs of the tick being recorded
+  std::vector<int> active_ids;  // the active UAVs of the tick being recorded, by id
 
   // ---- listeners (Fast DDS threads) ----
   void on_status(const msgs::AgentStatus& st, const fdds::SampleInfo& info);

@@ -138,6 +138,10 @@ std::vector<std::optional<InputVector>> SwarmSimApp::Impl::record_tick(
   const std::uint64_t central_digest = assignment_digest(central);
   bool mismatch = false;
   std::shared_ptr<LinkTick> link_tick = start_link_tick(central);
+  active_ids.clear();
+  for (const PlantVehicle& v : plant->vehicles()) {
+    if (v.status == VehicleStatus::kActive) active_ids.push_back(v.id);  // plant order: by id
+  }
   std::vector<std::optional<InputVector>> inputs(plant->vehicles().size());
   for (std::size_t i = 0; i < plant->vehicles().size(); ++i) {
     const PlantVehicle& v = plant->vehicles()[i];
@@ -145,13 +149,11 @@ std::vector<std::optional<InputVector>> SwarmSimApp::Impl::record_tick(
     if (const auto c = got.find(v.id); c != got.end()) {
       inputs[i] = c->second.u;
       held_target[i] = c->second.assigned_target;
-      if (link_tick) {
-        note_linked_table(*link_tick, c->second);
-      } else {
+      if (!link_tick) {
         mismatch = mismatch || c->second.assignment_digest != central_digest ||
                    c->second.assigned_target != central.target_of(v.id);
-        note_table(c->second);
       }
+      note_table(c->second, link_tick.get());
     } else {
       ++missed[i];  // realtime: late or missing; the vehicle flies on its last target's law
     }
@@ -166,13 +168,6 @@ std::vector<std::optional<InputVector>> SwarmSimApp::Impl::record_tick(
   return inputs;
 }
 
-// The table an applied control was decided on, into distributed.tables (a negative count
-// from a broken agent counts as 0: it is a report, not an input of the plant).
-void SwarmSimApp::Impl::note_table(const ControlSample& c) {
-  auto n = [](std::int32_t v) { return static_cast<std::int64_t>(std::max<std::int32_t>(0, v)); };
-  stats.tables.add(c.table_missing <= 0, n(c.table_rows), n(c.table_age_sum), n(c.table_age_max));
-}
-
 // Under emulated links: the tick's LinkTick (its decisions follow), else null.
 std::shared_ptr<LinkTick> SwarmSimApp::Impl::start_link_tick(const Assignment& reference) {
   if (!scenario.links) return nullptr;
@@ -181,22 +176,18 @@ std::shared_ptr<LinkTick> SwarmSimApp::Impl::start_link_tick(const Assignment& r
   tick->t = record.t;
   tick->reference = reference;
   tick->num_targets = static_cast<int>(scenario.targets.size());
-  active_ids.clear();
-  for (const PlantVehicle& v : plant->vehicles()) {
-    if (v.status == VehicleStatus::kActive) active_ids.push_back(v.id);
-  }
-  std::sort(active_ids.begin(), active_ids.end());
   return tick;
 }
 
-// An applied control's table under emulated links: a decision of the tick (sim/link_reports),
-// and into distributed.tables.
-void SwarmSimApp::Impl::note_linked_table(LinkTick& tick, const ControlSample& c) {
+// The table an applied control was decided on (sim/link_reports: a negative count from a
+// broken agent counts as 0 — it is a report, not an input of the plant), into
+// distributed.tables; under emulated links also a decision of the tick.
+void SwarmSimApp::Impl::note_table(const ControlSample& c, LinkTick* tick) {
   const ReportedTable reported{c.uav_id, c.assigned_target, c.table_assignment, c.table_rows,
                                c.table_missing, c.table_age_sum, c.table_age_max};
   LinkDecision d = to_decision(reported, active_ids);
   stats.tables.add(d.complete, d.rows_used, d.age_sum, d.age_max);
-  tick.decisions.push_back(std::move(d));  // plant order is id order: sorted by uav id
+  if (tick) tick->decisions.push_back(std::move(d));  // plant order is id order: sorted by uav id
 }
 
 void SwarmSimApp::Impl::report_progress(std::int64_t k) {
